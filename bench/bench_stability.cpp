@@ -27,6 +27,7 @@
 
 #include "bench/bench_common.hpp"
 #include "bench/bench_registry.hpp"
+#include "solver/contact/smooth_segment.hpp"
 #include "solver/core/errors.hpp"
 #include "solver/scene/grain_mesh.hpp"
 #include "solver/scene/scene_spec.hpp"
@@ -170,7 +171,10 @@ Outcome long_run_case(Step steps) {
 Outcome impact_case(Real speed) {
   Outcome o = outcome("head_on_impact", "closing_speed_m_per_s=" + std::to_string(speed));
   Model m = steel();
-  const Real R = outer_radius();
+  // Vertex to vertex: a vertex node meets the other grain's smooth contact
+  // surface, which lies `inset` inside its vertex (solver/contact/
+  // smooth_segment.hpp), so the clearance is from there (half an inset each).
+  const Real R = outer_radius() - 0.5 * regular_polygon_vertex_inset(outer_radius(), 16);
   const Real gap = 1e-4 * R;
   disk(m, -R - gap, 0, speed / 2, 0);
   disk(m, R + gap, 0, -speed / 2, 0);

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "pipelines/config/config_schema.hpp"
 #include "pipelines/config/run_config.hpp"
 #include "pipelines/run/run_command.hpp"
 
@@ -60,7 +61,11 @@ int main(int argc, char** argv) {
   nightly->add_flag("--quiet", opt.quiet, "no progress output");
   nightly->footer("Example:\n  granfem nightly configs/paper --out out/nightly");
 
-  app.add_subcommand("keys", "print the config key table (Markdown; configs/README.md is its output)");
+  bool schema = false;
+  CLI::App* keys =
+      app.add_subcommand("keys", "print the config key table (Markdown; configs/README.md is its output)");
+  keys->add_flag("--schema", schema,
+                 "print a JSON Schema (draft 2020-12) of the config instead (configs/schema.json is its output)");
 
   try {
     app.parse(argc, argv);
@@ -77,7 +82,7 @@ int main(int argc, char** argv) {
     if (*run) return granfem::run::run_command(config, opt);
     if (*validate) return granfem::run::validate_command(config, validate_sets);
     if (*nightly) return granfem::run::nightly_command(dir, opt);
-    std::cout << granfem::config::keys_markdown();
+    std::cout << (schema ? granfem::config::config_schema_json() : granfem::config::keys_markdown());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granfem: %s\n", e.what());

@@ -184,6 +184,7 @@ void JsonReader::number(std::string_view key, Real& v, Quantity q, Bounds b,
   note(key);
   if (docs_) {
     document(key, "number", std::string(si_symbol(q)), format_number(v), b.describe(), doc);
+    docs_->set_bounds(child(key), b.lo, b.lo_open, b.hi, b.hi_open);  // exact, for the JSON Schema
     return;
   }
   if (const json* j = raw(key)) v = number_value(*j, child(key), q, b);
@@ -196,6 +197,7 @@ void JsonReader::numbers(std::string_view key, std::vector<Real>& v, Quantity q,
     std::string def = "[";
     for (std::size_t i = 0; i < v.size(); ++i) def += (i ? ", " : "") + format_number(v[i]);
     document(key, "array of numbers", std::string(si_symbol(q)), def + "]", b.describe(), doc);
+    docs_->set_bounds(child(key), b.lo, b.lo_open, b.hi, b.hi_open);
     return;
   }
   const json* j = raw(key);
@@ -220,6 +222,7 @@ void JsonReader::integer(std::string_view key, std::int64_t& v, Bounds b,
   note(key);
   if (docs_) {
     document(key, "integer", "", std::to_string(v), b.describe(), doc);
+    docs_->set_bounds(child(key), b.lo, b.lo_open, b.hi, b.hi_open);
     return;
   }
   const json* j = raw(key);
@@ -243,6 +246,7 @@ void JsonReader::integer(std::string_view key, std::uint64_t& v, std::string_vie
   note(key);
   if (docs_) {
     document(key, "integer", "", std::to_string(v), ">= 0", doc);
+    docs_->set_bounds(child(key), 0.0, false, std::nullopt, false);
     return;
   }
   const json* j = raw(key);
@@ -258,6 +262,7 @@ void JsonReader::integers(std::string_view key, std::vector<int>& v, Bounds b,
     std::string def = "[";
     for (std::size_t i = 0; i < v.size(); ++i) def += (i ? ", " : "") + std::to_string(v[i]);
     document(key, "array of integers", "", def + "]", b.describe(), doc);
+    docs_->set_bounds(child(key), b.lo, b.lo_open, b.hi, b.hi_open);
     return;
   }
   const json* j = raw(key);

@@ -19,6 +19,17 @@ void KeyTable::add(KeyDoc row) {
   rows_.push_back(std::move(row));
 }
 
+void KeyTable::set_bounds(const std::string& pointer, std::optional<double> lo, bool lo_open,
+                          std::optional<double> hi, bool hi_open) {
+  for (auto& r : rows_)
+    if (r.pointer == pointer) {
+      r.lo = lo;
+      r.hi = hi;
+      r.lo_open = lo_open;
+      r.hi_open = hi_open;
+    }
+}
+
 std::string KeyTable::markdown() const {
   std::string out =
       "| key (JSON pointer) | type | unit (SI) | default | allowed | description |\n"

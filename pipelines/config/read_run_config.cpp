@@ -22,6 +22,8 @@ constexpr Keyword<GrainShape> shape_keywords[] = {
     {"triangle", GrainShape::triangle},   {"rectangle", GrainShape::rectangle},
     {"polygon", GrainShape::polygon},     {"outline", GrainShape::outline},
 };
+constexpr Keyword<MassScalingKind> mass_scaling_keywords[] = {
+    {"none", MassScalingKind::none}, {"uniform", MassScalingKind::uniform}, {"selective", MassScalingKind::selective}};
 constexpr Keyword<PlaneMode> plane_keywords[] = {
     {"plane_strain", PlaneMode::plane_strain}, {"plane_stress", PlaneMode::plane_stress}};
 constexpr Keyword<InitialVelocitySpec::Mode> initial_keywords[] = {
@@ -274,6 +276,13 @@ void read_solver(const JsonReader& s, SolverSettings& st) {
   s.integer("energy_check_interval", st.energy_check_interval, in_range(1, 1e9), "steps between energy-balance checks");
   s.number("mass_scaling_dt", st.mass_scaling_dt, Quantity::time, non_negative(),
            "uniform mass scaling to reach this step; 0 = off (the added mass is in report.json)");
+  const JsonReader ms = s.object("mass_scaling", "mass added so that the step reaches dt_target (issue 7)");
+  ms.enum_of("kind", st.mass_scaling.kind, mass_scaling_keywords,
+             "uniform: every nodal mass scaled; selective: each grain's deformation modes only, "
+             "rigid translation and rotation inertia untouched (Olovsson et al. 2005)");
+  ms.number("dt_target", st.mass_scaling.dt_target, Quantity::time, non_negative(),
+            "step to reach (dt_safety x stable step raised to it); > 0 unless kind is none");
+  ms.reject_unknown_keys();
   const JsonReader a = s.object("activity", "quiescent grains advanced as rigid bodies (issue 8)");
   a.boolean("enabled", st.activity.enabled, "skip the element update of grains that touch nothing and carry no stress");
   a.number("energy_ratio", st.activity.energy_ratio, Quantity::none, non_negative(),
@@ -426,6 +435,13 @@ void check_consistency(const JsonReader& root, const RunConfig& c) {
   if (p.enabled && p.from >= t_end)
     throw ConfigError("/outputs/profiles/from = " + format_number(p.from) + ": must be < /solver/t_end (" +
                       format_number(t_end) + ") [s]");
+  const MassScaling& ms = c.solver.mass_scaling;
+  if (ms.kind != MassScalingKind::none && !(ms.dt_target > 0))
+    throw ConfigError("/solver/mass_scaling/dt_target = " + format_number(ms.dt_target) +
+                      ": must be > 0 [s] when /solver/mass_scaling/kind is not none");
+  if (ms.kind != MassScalingKind::none && c.solver.mass_scaling_dt > 0)
+    throw ConfigError("/solver/mass_scaling_dt = " + format_number(c.solver.mass_scaling_dt) +
+                      ": set either it or /solver/mass_scaling, not both");
   const int count = c.scene.packing.count;
   if (count > 0) {
     const auto& g = c.outputs.histories.grains;

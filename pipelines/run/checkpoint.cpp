@@ -2,7 +2,9 @@
 
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <sstream>
+#include <type_traits>
 #include <vector>
 
 #include "pipelines/output/atomic_file.hpp"
@@ -12,35 +14,28 @@ namespace granfem::run {
 
 namespace {
 
-constexpr char magic[8] = {'G', 'F', 'E', 'M', 'C', 'K', 'P', '1'};
+constexpr char magic_v1[8] = {'G', 'F', 'E', 'M', 'C', 'K', 'P', '1'};
+constexpr char magic_v2[8] = {'G', 'F', 'E', 'M', 'C', 'K', 'P', '2'};
 
-// The state as named arrays of doubles, in a fixed order (write and compare
-// walk the same list).
-std::vector<std::pair<std::string, std::vector<Real>>> state_arrays(const ExplicitSolver& s) {
-  const Model& m = s.model();
-  std::vector<std::pair<std::string, std::vector<Real>>> a;
-  a.emplace_back("x", m.nodes.x);
-  a.emplace_back("y", m.nodes.y);
-  a.emplace_back("vx", m.nodes.vx);
-  a.emplace_back("vy", m.nodes.vy);
-  std::vector<Real> walls;
-  for (const auto& w : m.walls) {
-    walls.push_back(w.ux);
-    walls.push_back(w.uy);
-  }
-  a.emplace_back("wall displacement", walls);
-  // Element stresses are not state: the total co-rotational update computes
-  // them from the current positions alone (solver/elements/), on demand.
-  const EnergyLedger& l = s.energy();
-  a.emplace_back("ledger", std::vector<Real>{l.kinetic, l.internal, l.hourglass, l.contact, l.friction_dissipated,
-                                             l.damping_dissipated, l.deactivation, l.external_work});
-  a.emplace_back("time", std::vector<Real>{s.time()});
-  return a;
+// The model's public arrays the continuation reads, in a fixed order (write
+// and restore walk the same list). fx, fy: the forces of the current state,
+// valid when a ledger pass computed them at this step (the solver's blob says
+// whether; the next step then reuses them instead of recomputing).
+// M: Model or const Model (write reads, restore writes through the same list).
+template <class M, class V = std::conditional_t<std::is_const_v<M>, const std::vector<Real>, std::vector<Real>>>
+std::vector<std::pair<std::string, V*>> model_arrays(M& m, V& walls) {
+  return {{"x", &m.nodes.x},   {"y", &m.nodes.y},   {"vx", &m.nodes.vx},
+          {"vy", &m.nodes.vy}, {"fx", &m.nodes.fx}, {"fy", &m.nodes.fy},
+          {"wall displacement", &walls}};
 }
 
 template <class T>
 void put(std::string& out, const T& v) {
   out.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+void put_bytes(std::string& out, const std::vector<char>& b) {
+  put(out, static_cast<std::uint64_t>(b.size()));
+  out.append(b.data(), b.size());
 }
 template <class T>
 T get(std::istream& in, const std::filesystem::path& p) {
@@ -57,10 +52,21 @@ std::string read_string(std::istream& in, const std::filesystem::path& p) {
   return s;
 }
 
+std::vector<char> read_bytes(std::istream& in, const std::filesystem::path& p) {
+  const auto n = get<std::uint64_t>(in, p);
+  if (n > (std::uint64_t{1} << 36)) throw Error(p.string() + ": corrupt checkpoint (section length)");
+  std::vector<char> b(n);
+  if (!in.read(b.data(), static_cast<std::streamsize>(n))) throw Error(p.string() + ": truncated checkpoint");
+  return b;
+}
+
 CheckpointHeader read_header(std::istream& in, const std::filesystem::path& p) {
   char m[8];
-  if (!in.read(m, 8) || std::memcmp(m, magic, 8) != 0) throw Error(p.string() + ": not a granfem checkpoint");
   CheckpointHeader h;
+  if (!in.read(m, 8)) throw Error(p.string() + ": not a granfem checkpoint");
+  if (std::memcmp(m, magic_v2, 8) == 0) h.version = 2;
+  else if (std::memcmp(m, magic_v1, 8) == 0) h.version = 1;
+  else throw Error(p.string() + ": not a granfem checkpoint");
   h.key = read_string(in, p);
   h.step = get<Step>(in, p);
   h.time = get<Real>(in, p);
@@ -69,20 +75,32 @@ CheckpointHeader read_header(std::istream& in, const std::filesystem::path& p) {
 
 }  // namespace
 
-void write_checkpoint(const std::filesystem::path& path, const std::string& key, const ExplicitSolver& s) {
-  std::string out(magic, 8);
+void write_checkpoint(const std::filesystem::path& path, const std::string& key, const ExplicitSolver& s,
+                      const std::vector<char>& pipeline_state) {
+  std::string out(magic_v2, 8);
   put(out, static_cast<std::uint32_t>(key.size()));
   out += key;
   put(out, s.step_count());
   put(out, s.time());
-  const auto arrays = state_arrays(s);
+  const Model& m = s.model();
+  std::vector<Real> walls;
+  for (const auto& w : m.walls) {
+    walls.push_back(w.ux);
+    walls.push_back(w.uy);
+  }
+  const std::vector<Real>& wall_values = walls;
+  const auto arrays = model_arrays(m, wall_values);
   put(out, static_cast<std::uint32_t>(arrays.size()));
   for (const auto& [name, v] : arrays) {
     put(out, static_cast<std::uint32_t>(name.size()));
     out += name;
-    put(out, static_cast<std::uint64_t>(v.size()));
-    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(Real));
+    put(out, static_cast<std::uint64_t>(v->size()));
+    out.append(reinterpret_cast<const char*>(v->data()), v->size() * sizeof(Real));
   }
+  std::vector<char> blob;
+  s.save_state(blob);
+  put_bytes(out, blob);
+  put_bytes(out, pipeline_state);
   output::write_file_atomic(path, out);
 }
 
@@ -92,27 +110,45 @@ CheckpointHeader read_checkpoint_header(const std::filesystem::path& path) {
   return read_header(in, path);
 }
 
-std::string compare_with_checkpoint(const std::filesystem::path& path, const ExplicitSolver& s) {
+std::vector<char> restore_checkpoint(const std::filesystem::path& path, const std::string& key, Model& model,
+                                     ExplicitSolver& s) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path.string() + ": cannot open checkpoint");
   const CheckpointHeader h = read_header(in, path);
-  if (h.step != s.step_count())
-    return "step " + std::to_string(s.step_count()) + " != " + std::to_string(h.step);
-  const auto arrays = state_arrays(s);
+  if (h.version != 2)
+    throw Error(path.string() + ": a version-" + std::to_string(h.version) +
+                " checkpoint (written by a granfem that could only replay, without solver state); run "
+                "without --resume, or delete the checkpoints folder");
+  if (h.key != key)
+    throw Error(path.string() + ": checkpoint of another config (key " + h.key + ", this run " + key + ")");
+  std::vector<Real> walls(2 * model.walls.size());
+  const auto arrays = model_arrays(model, walls);
   const auto n = get<std::uint32_t>(in, path);
-  if (n != arrays.size()) return "number of arrays";
+  if (n != arrays.size())
+    throw Error(path.string() + ": " + std::to_string(n) + " arrays, expected " + std::to_string(arrays.size()));
   for (const auto& [name, v] : arrays) {
     const std::string file_name = read_string(in, path);
-    if (file_name != name) return "array " + name + " (file has " + file_name + ")";
+    if (file_name != name) throw Error(path.string() + ": array " + file_name + " where " + name + " was expected");
     const auto len = get<std::uint64_t>(in, path);
-    if (len != v.size()) return name + " length";
-    std::vector<Real> w(len);
-    if (!in.read(reinterpret_cast<char*>(w.data()), static_cast<std::streamsize>(len * sizeof(Real))))
+    if (len != v->size())
+      throw Error(path.string() + ": array " + name + " has " + std::to_string(len) + " values, this model " +
+                  std::to_string(v->size()) + " (another scene?)");
+    if (!in.read(reinterpret_cast<char*>(v->data()), static_cast<std::streamsize>(len * sizeof(Real))))
       throw Error(path.string() + ": truncated checkpoint");
-    for (std::size_t i = 0; i < len; ++i)
-      if (std::memcmp(&w[i], &v[i], sizeof(Real)) != 0) return name + "[" + std::to_string(i) + "]";
   }
-  return "";
+  for (std::size_t w = 0; w < model.walls.size(); ++w) {
+    model.walls[w].ux = walls[2 * w];
+    model.walls[w].uy = walls[2 * w + 1];
+  }
+  const std::vector<char> solver_blob = read_bytes(in, path);
+  std::vector<char> pipeline_blob = read_bytes(in, path);
+  if (in.peek() != std::char_traits<char>::eof()) throw Error(path.string() + ": trailing bytes (corrupt checkpoint)");
+  try {
+    s.restore_state(solver_blob);
+  } catch (const Error& e) {
+    throw Error(path.string() + ": " + e.what());
+  }
+  return pipeline_blob;
 }
 
 std::optional<std::filesystem::path> latest_checkpoint(const std::filesystem::path& folder) {

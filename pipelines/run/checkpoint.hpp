@@ -1,20 +1,26 @@
-// Checkpoints (issue 5): a binary dump of the state the run has reached:
-// nodes (positions, velocities), walls' displacements (element stresses
-// are a function of the positions in the total co-rotational formulation), time, step, the energy ledger, keyed to the solver cache
-// key (a checkpoint of another config is refused).
+// Checkpoints (issue 5): a binary dump of the state the run has reached, from
+// which --resume RESTARTS (no replay): the model's public arrays the
+// continuation reads (node positions, velocities and forces -- a ledger pass
+// at the checkpoint step leaves f^n computed and the next step reuses it --
+// and the walls' displacements), the solver's private state
+// (ExplicitSolver::save_state: step, time base, ledger and its sums, counters,
+// activity and contact history), and the pipeline's own state (samplers,
+// frames list, outputs), keyed to the solver cache key (a checkpoint of
+// another config is refused). Element stresses are not state: the total
+// co-rotational update computes them from the current positions alone.
+// Masses and element data are rebuilt by the solver's constructor from the
+// config, so restart = build the scene and the solver as for a fresh run,
+// then restore_checkpoint().
 //
-// Resume (--resume): ExplicitSolver keeps private state that no public API
-// restores (the step counter, the ledger's accumulators, the contact
-// system's tangential history; see /work/briefs/pipeline-requests.md), so
-// the run resumes by deterministic replay to the checkpoint's step, checks
-// that the replayed state equals the checkpoint BIT FOR BIT (any difference
-// is an error naming the first field that differs), and continues. The
-// result is bitwise the uninterrupted run's at the same thread count; the
-// replay re-records histories and skips frames already on disk.
+// Layout (version 2): magic "GFEMCKP2", key, step, time, named arrays of
+// doubles, solver blob, pipeline blob. Version 1 files ("GFEMCKP1", the
+// replay era: no solver state) are recognised and refused by restore with a
+// message saying so.
 #pragma once
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "solver/time/explicit_solver.hpp"
 
@@ -24,16 +30,24 @@ struct CheckpointHeader {
   std::string key;   // solver cache key of the run that wrote it
   Step step = 0;
   Real time = 0;     // [s]
+  int version = 2;   // file layout; 1 = no solver state (cannot be restored)
 };
 
-// Writes the solver's current state (atomically). [in] key: solver cache key.
-void write_checkpoint(const std::filesystem::path& path, const std::string& key, const ExplicitSolver& s);
+// Writes the solver's current state (atomically). [in] key: solver cache key;
+// pipeline_state: the caller's own blob (samplers, frames list), stored opaque.
+void write_checkpoint(const std::filesystem::path& path, const std::string& key, const ExplicitSolver& s,
+                      const std::vector<char>& pipeline_state);
 // Reads only the header. Throws granfem::Error naming the path on a bad file.
 CheckpointHeader read_checkpoint_header(const std::filesystem::path& path);
-// "" when the solver's state equals the file's bit for bit, else the first
-// field that differs (e.g. "node 17 vx").
-std::string compare_with_checkpoint(const std::filesystem::path& path, const ExplicitSolver& s);
-// The checkpoint of the highest step in `folder`, if any.
+// Restores a checkpoint into a solver freshly built (from the same config) on
+// `model`: the model's arrays, then the solver's state. [in] key: this run's
+// solver cache key (another config's checkpoint is refused). [out] model,
+// s: at the checkpoint's state; returns the pipeline blob. Throws
+// granfem::Error naming the path and what does not match.
+std::vector<char> restore_checkpoint(const std::filesystem::path& path, const std::string& key, Model& model,
+                                     ExplicitSolver& s);
+// The checkpoint of the highest step in `folder`, if any (unreadable files
+// are skipped; a version-1 file is returned, restore_checkpoint refuses it).
 std::optional<std::filesystem::path> latest_checkpoint(const std::filesystem::path& folder);
 
 }  // namespace granfem::run

@@ -155,3 +155,41 @@ const output::CsvTable* HistorySampler::table(const std::string& name) const {
 }
 
 }  // namespace granfem::run
+
+// ---- checkpoints (--resume) --------------------------------------------------
+#include "solver/core/state_blob.hpp"
+
+namespace granfem::run {
+
+void HistorySampler::save_state(std::vector<char>& out) const {
+  StateWriter w(out, "GFHISTS1", 1);
+  w.put(static_cast<std::uint64_t>(tables_.size()));
+  for (const auto& [name, t] : tables_) {
+    w.put_string(name);
+    w.put(static_cast<std::uint64_t>(t.columns().size()));
+    std::vector<Real> values;
+    for (std::size_t r = 0; r < t.n_rows(); ++r)
+      for (std::size_t c = 0; c < t.columns().size(); ++c) values.push_back(t.at(r, c));
+    w.put_vector(values);
+  }
+}
+
+void HistorySampler::restore_state(const std::vector<char>& in) {
+  StateReader r(in, "GFHISTS1", 1, "history sampler state");
+  r.expect(static_cast<std::uint64_t>(tables_.size()), "table count");
+  for (auto& [name, t] : tables_) {
+    if (r.get_string("table name") != name) throw Error("history sampler state: tables in another order");
+    const std::size_t nc = t.columns().size();
+    r.expect(static_cast<std::uint64_t>(nc), "column count");
+    if (t.n_rows() != 0) throw Error("history sampler state: restore into a sampler that has rows");
+    std::vector<Real> values;
+    r.get_vector(values, "rows");
+    if (nc == 0 || values.size() % nc != 0) throw Error("history sampler state: a partial row");
+    for (std::size_t k = 0; k < values.size(); k += nc)
+      t.add_row(std::vector<Real>(values.begin() + static_cast<std::ptrdiff_t>(k),
+                                  values.begin() + static_cast<std::ptrdiff_t>(k + nc)));
+  }
+  r.finish();
+}
+
+}  // namespace granfem::run

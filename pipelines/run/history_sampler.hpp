@@ -28,6 +28,11 @@ class HistorySampler {
   // Element evaluations of von Mises one sample costs (the plan tests use it).
   Step von_mises_cost() const;
   const output::CsvTable* table(const std::string& name) const;  // "energy", "cell_kinetic_energy", ...
+  // Checkpoints (--resume restarts): the rows recorded so far. [out] out: a
+  // section is appended. restore_state() on a sampler built from the same spec
+  // and model (no rows yet) throws granfem::Error on another layout.
+  void save_state(std::vector<char>& out) const;
+  void restore_state(const std::vector<char>& in);
 
  private:
   struct VmTarget {

@@ -88,3 +88,28 @@ void ProfileSampler::write(const std::filesystem::path& folder, std::vector<std:
 }
 
 }  // namespace granfem::run
+
+// ---- checkpoints (--resume) --------------------------------------------------
+#include "solver/core/state_blob.hpp"
+
+namespace granfem::run {
+
+void ProfileSampler::save_state(std::vector<char>& out) const {
+  StateWriter w(out, "GFPROFS1", 1);
+  w.put_vector(momentum_);
+  w.put_vector(mass_);
+  w.put_vector(area_);
+  w.put(static_cast<std::uint64_t>(samples_));
+}
+
+void ProfileSampler::restore_state(const std::vector<char>& in) {
+  StateReader r(in, "GFPROFS1", 1, "profile sampler state");
+  const auto bins = static_cast<std::int64_t>(momentum_.size());
+  r.get_vector(momentum_, "momentum sums", bins);
+  r.get_vector(mass_, "mass sums", bins);
+  r.get_vector(area_, "area sums", bins);
+  samples_ = static_cast<std::size_t>(r.get<std::uint64_t>());
+  r.finish();
+}
+
+}  // namespace granfem::run

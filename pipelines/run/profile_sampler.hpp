@@ -28,6 +28,11 @@ class ProfileSampler {
   output::CsvTable table() const;
   void write(const std::filesystem::path& folder, std::vector<std::filesystem::path>& written) const;
   Real wall_speed() const { return U_; }
+  // Checkpoints (--resume restarts): the sums over the samples so far. [out]
+  // out: a section is appended. restore_state() throws granfem::Error on a
+  // blob of another bin count.
+  void save_state(std::vector<char>& out) const;
+  void restore_state(const std::vector<char>& in);
 
  private:
   config::ProfilesSpec spec_;

@@ -1,5 +1,6 @@
 #include "pipelines/run/run_scene.hpp"
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -18,6 +19,7 @@
 #include "pipelines/run/progress.hpp"
 #include "pipelines/run/render_stage.hpp"
 #include "solver/core/errors.hpp"
+#include "solver/core/state_blob.hpp"
 #include "solver/scene/scene_spec.hpp"
 #include "solver/time/explicit_solver.hpp"
 
@@ -145,24 +147,84 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   std::optional<ProfileSampler> prof;
   if (plan.profiles.active) prof.emplace(c.outputs.profiles, m);
 
-  // --resume: the checkpoint to replay to (see checkpoint.hpp).
-  std::optional<fs::path> resume_from;
-  Step resume_step = -1;
-  if (opt.resume) {
-    resume_from = latest_checkpoint(dir / c.outputs.checkpoints.folder);
-    if (resume_from) {
-      const CheckpointHeader h = read_checkpoint_header(*resume_from);
-      if (h.key != key)
-        throw Error(resume_from->string() + ": checkpoint of another config (key " + h.key + ", this run " + key + ")");
-      resume_step = h.step;
-    }
-  }
-  r.solver["resumed_from_step"] = resume_step;
-
   if (plan.any_frames) fs::create_directories(dir / "frames");
   std::vector<Real> scratch;
   std::vector<output::PvdEntry> pvd;
   Step frames_recorded = 0;
+
+  // The pipeline's part of a checkpoint: what the samplers recorded, the
+  // frames and VTU series so far, the outputs list (--resume restarts from it).
+  auto save_pipeline_state = [&]() {
+    std::vector<char> out;
+    StateWriter w(out, "GFPIPEL1", 1);
+    w.put(static_cast<std::uint64_t>(r.frames.size()));
+    for (const FrameEntry& e : r.frames) {
+      w.put(e.step);
+      w.put(e.time);
+      w.put_string(e.file);
+      w.put(std::array<std::uint8_t, 4>{e.fringe, e.chains, e.movie, e.vtu});
+    }
+    w.put(static_cast<std::uint64_t>(pvd.size()));
+    for (const output::PvdEntry& e : pvd) {
+      w.put(e.time);
+      w.put_string(e.file);
+    }
+    w.put(static_cast<std::uint64_t>(r.outputs.size()));
+    for (const std::string& o : r.outputs) w.put_string(o);
+    std::vector<char> part;
+    if (hist) hist->save_state(part);
+    w.put_bytes(part);
+    part.clear();
+    if (prof) prof->save_state(part);
+    w.put_bytes(part);
+    w.finish();
+    return out;
+  };
+  auto restore_pipeline_state = [&](const std::vector<char>& in, const fs::path& from) {
+    StateReader rd(in, "GFPIPEL1", 1, from.string() + ": pipeline state");
+    const auto nf = rd.get<std::uint64_t>();
+    for (std::uint64_t i = 0; i < nf; ++i) {
+      FrameEntry e;
+      rd.get(e.step);
+      rd.get(e.time);
+      e.file = rd.get_string("frame file");
+      const auto f = rd.get<std::array<std::uint8_t, 4>>();
+      e.fringe = f[0];
+      e.chains = f[1];
+      e.movie = f[2];
+      e.vtu = f[3];
+      r.frames.push_back(e);
+    }
+    const auto np = rd.get<std::uint64_t>();
+    for (std::uint64_t i = 0; i < np; ++i) {
+      output::PvdEntry e;
+      rd.get(e.time);
+      e.file = rd.get_string("VTU file");
+      pvd.push_back(e);
+    }
+    const auto no = rd.get<std::uint64_t>();
+    for (std::uint64_t i = 0; i < no; ++i) r.outputs.push_back(rd.get_string("output"));
+    std::vector<char> part;
+    rd.get_bytes(part, "history sampler section");
+    if (hist) hist->restore_state(part);
+    else if (!part.empty()) throw Error(from.string() + ": has histories, this config records none");
+    rd.get_bytes(part, "profile sampler section");
+    if (prof) prof->restore_state(part);
+    else if (!part.empty()) throw Error(from.string() + ": has profiles, this config records none");
+    rd.finish();
+  };
+
+  // --resume: restart from the latest checkpoint (see checkpoint.hpp): the
+  // state of its step, samples and frames of that step included, so the loop
+  // continues with the next step; no step before it is solved again.
+  Step resume_step = -1;
+  if (opt.resume) {
+    if (const auto from = latest_checkpoint(dir / c.outputs.checkpoints.folder)) {
+      const std::vector<char> ps = restore_checkpoint(*from, key, model, solver);
+      restore_pipeline_state(ps, *from);
+      resume_step = solver.step_count();
+    }
+  }
   auto flush = [&](bool final) {
     std::vector<fs::path> written;
     if (hist) hist->write(dir / c.outputs.histories.folder, written);
@@ -184,17 +246,29 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   Progress progress(label, 0, last, solver.dt(), opt.quiet);
   t0 = Clock::now();
   const Step updates0 = solver.counters().element_updates;
+  const Step steps0 = solver.step_count();
+  // Steps solved here that lie at or before the restored checkpoint's step: 0
+  // by construction (the report proves it; the replay era solved them all).
+  Step steps_replayed = 0;
+  bool restored_step = resume_step >= 0;  // its samples, frames, checkpoint are in the checkpoint
   try {
     for (;;) {
       const Step k = solver.step_count();
+      if (restored_step) {
+        restored_step = false;
+        if (k >= last) break;
+        if (ContactSystem* cts = solver.contact()) cts->set_record_pair_forces(plan.chains_due(k + 1, c.outputs));
+        solver.step();
+        progress.update(solver.step_count());
+        continue;
+      }
       solver.sync_quiescent_nodes();  // quiescent grains' nodes, for samplers and frames (cheap when none)
       if (hist && plan.histories.due(k, last)) hist->sample(solver);
       if (prof && plan.profiles.due(k, last)) prof->sample(solver);
       if (plan.frame_due(k)) {
         FrameEntry e{k, solver.time(), frame_file(k), plan.fringes.due(k, last), plan.chains_due(k, c.outputs),
                      plan.movie.due(k, last), plan.vtu.due(k, last)};
-        const bool on_disk = resume_step >= k && fs::exists(dir / e.file);  // replay: identical, keep it
-        if (!on_disk) {
+        {
           const frame::Frame f = make_frame(solver, plan.von_mises_field_due(k), e.chains, scratch);
           frame::write_frame((dir / e.file).string(), f);
           ++frames_recorded;
@@ -212,22 +286,17 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
         }
         r.frames.push_back(e);
       }
-      if (resume_from && k == resume_step) {
-        const std::string diff = compare_with_checkpoint(*resume_from, solver);
-        if (!diff.empty())
-          throw Error("--resume: the replayed state differs from " + resume_from->string() + " at " + diff +
-                      " (thread count or build changed?)");
-      }
-      if (plan.checkpoints.due(k, last) && k > resume_step) {
+      if (plan.checkpoints.due(k, last)) {
         char name[48];
         std::snprintf(name, sizeof name, "checkpoint_%09lld.ckpt", static_cast<long long>(k));
         const fs::path p = dir / c.outputs.checkpoints.folder / name;
         flush(false);  // histories so far, consistent with the checkpoint
-        write_checkpoint(p, key, solver);
-        r.outputs.push_back(rel(p, dir));
+        r.outputs.push_back(rel(p, dir));  // listed in its own pipeline state: a restart lists it once
+        write_checkpoint(p, key, solver, save_pipeline_state());
       }
       if (k >= last) break;
       if (ContactSystem* cts = solver.contact()) cts->set_record_pair_forces(plan.chains_due(k + 1, c.outputs));
+      if (solver.step_count() < resume_step) ++steps_replayed;
       solver.step();
       progress.update(solver.step_count());
     }
@@ -254,8 +323,16 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
               {"ns_per_element_step", element_steps > 0 ? 1e9 * wall / static_cast<double>(element_steps) : 0.0},
               {"threads", solver.threads()},
               {"added_mass_fraction", solver.added_mass_fraction()},
+              {"mass_scaling", c.solver.mass_scaling.kind == MassScalingKind::selective ? "selective"
+                               : c.solver.mass_scaling.kind == MassScalingKind::uniform || c.solver.mass_scaling_dt > 0
+                                   ? "uniform"
+                                   : "none"},
               {"resumed_from_step", resume_step},
-              {"resume_verified", resume_step >= 0},  // replay matched the checkpoint bit for bit
+              // --resume restarts from the checkpoint's state: the steps this
+              // process solved, and those at or before the checkpoint (0).
+              {"resume", {{"restored_from_step", resume_step},
+                          {"steps_replayed", steps_replayed},
+                          {"steps_solved", steps - steps0}}},
               {"cpu", cpu_model()}};
   r.energy = ledger_json(solver.energy());
   if (const ContactSystem* cts = solver.contact()) {

@@ -198,3 +198,56 @@ Real ActivityManager::quiescent_kinetic_energy() const {
 }
 
 }  // namespace granfem
+
+// ---- checkpoints (issue 5) ---------------------------------------------------
+#include "solver/core/state_blob.hpp"
+
+namespace granfem {
+namespace {
+constexpr char kActivityMagic[9] = "GFACTIV1";
+constexpr std::uint32_t kActivityVersion = 1;
+}  // namespace
+
+void ActivityManager::save_state(std::vector<char>& out) const {
+  StateWriter w(out, kActivityMagic, kActivityVersion);
+  // Identity of the scene: what the constructor derived from the model.
+  w.put(static_cast<std::int64_t>(active_.size()));
+  w.put_vector(radius_);
+  w.put_vector(pinned_);
+  w.put(m_min_);
+  w.put(reach_);
+  // The state proper.
+  w.put_vector(active_);
+  w.put_vector(rigid_);
+  w.put_vector(t_safe_);
+  w.put(s_max_);
+  w.put(n_active_);
+  w.put(generation_);
+  w.put(n_deactivations_);
+  w.put(n_wakes_);
+}
+
+void ActivityManager::restore_state(const std::vector<char>& in) {
+  StateReader r(in, kActivityMagic, kActivityVersion, "activity state");
+  r.expect(static_cast<std::int64_t>(active_.size()), "body count");
+  std::vector<Real> radius;
+  r.get_vector(radius, "bounding radii", static_cast<std::int64_t>(radius_.size()));
+  if (radius != radius_) throw Error("activity state: the grains' reference bounding radii differ from this model's");
+  std::vector<std::uint8_t> pinned;
+  r.get_vector(pinned, "pinned bodies", static_cast<std::int64_t>(pinned_.size()));
+  if (pinned != pinned_) throw Error("activity state: the pinned (prescribed) bodies differ from this model's");
+  r.expect(m_min_, "smallest body mass");
+  r.expect(reach_, "reach");
+  const auto nb = static_cast<std::int64_t>(active_.size());
+  r.get_vector(active_, "active flags", nb);
+  r.get_vector(rigid_, "rigid states", nb);
+  r.get_vector(t_safe_, "safe times", nb);
+  r.get(s_max_);
+  r.get(n_active_);
+  r.get(generation_);
+  r.get(n_deactivations_);
+  r.get(n_wakes_);
+  r.finish();
+}
+
+}  // namespace granfem

@@ -70,6 +70,14 @@ class ActivityManager {
   Index n_wakes() const { return n_wakes_; }
   Real reach() const { return reach_; }
 
+  // Checkpoints (issue 5): the activity state (which grains sleep, their rigid
+  // motions, t_safe, the speed bound, counters, generation). [out] out: a
+  // section is appended. restore_state() on a manager built from the same
+  // model and settings continues bitwise; it throws Error on a blob of another
+  // scene (body count, reference radii or pins differ) or a corrupt one.
+  void save_state(std::vector<char>& out) const;
+  void restore_state(const std::vector<char>& in);
+
  private:
   // Bounding circle of body b now: centre, radius, velocity.
   struct Circle { Real cx, cy, r, vx, vy; };

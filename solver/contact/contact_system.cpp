@@ -1,7 +1,9 @@
 // The contact system: orchestrates boundary extraction (once), the grid broad
 // phase (rebuilt only when some boundary node or wall has moved more than half
 // the skin), the node-to-segment narrow phase both ways between every pair of
-// bodies (single surface), node-to-rigid-wall contact, the composed contact
+// bodies (single surface) against each master segment's smooth C1 curve
+// (smooth_segment.hpp: the force is the exact gradient of the booked penalty
+// energy), node-to-rigid-wall contact, the composed contact
 // law (penalty + damping + Coulomb elastic slip), the energy terms, the
 // guards (penetration, pass-through) and the per-body-pair resultants.
 //
@@ -23,6 +25,7 @@
 #include "solver/contact/contact_response.hpp"
 #include "solver/contact/node_to_segment.hpp"
 #include "solver/contact/rigid_wall_contact.hpp"
+#include "solver/contact/smooth_segment.hpp"
 #include "solver/core/errors.hpp"
 #include "solver/elements/element_reference.hpp"
 
@@ -38,6 +41,7 @@ struct SlotResult {
   Real stored = 0, friction = 0, damping = 0;  // [J/m]
   Real penetration = 0, penetration_rel = 0;   // [m], [-]
   Index master = -1;      // master segment (body contact) or asperity (wall; -1 = line)
+  Real w[4] = {0, 0, 0, 0}; // master weights of (prev, a, b, next) (smooth_segment.hpp) [-]
   char active = 0;        // 1 = force applied
   char deep = 0;          // 1 = node beyond the pass-through depth
 };
@@ -88,6 +92,15 @@ struct ContactSystem::Impl {
   std::vector<char> deep_prev, deep_now;       // per boundary node: beyond the pass-through depth
   bool built = false;
   Real skin = 0;
+  // Smooth master surface (smooth_segment.hpp): per segment, whether its
+  // start vertex a is a sharp corner (fixed from the reference geometry), and
+  // the broad-phase padding and the rebuild travel that cover the curve's
+  // departure from the chord (update_curve_pad).
+  std::vector<char> vertex_sharp;
+  Real curve_pad = 0;       // added to the skin of the segment candidates [m]
+  Real rebuild_travel = 0;  // a node or wall moving farther than this since the build triggers a rebuild [m]
+  Real offset_bound = 0;    // bound of any curve's offset from its chord until the next rebuild [m]
+  void update_curve_pad(const Model& model);
   // OpenMP threads of the slot loops (results do not depend on it: the gather
   // is serial in slot order). The solver sets its own count.
   int threads = 1;
@@ -149,6 +162,21 @@ ContactSystem::ContactSystem(const Model& model, const ContactSettings& settings
       I.has_law[k] = any;
     }
   }
+  // Sharp vertices: the two segment normals (reference geometry) turn by more
+  // than 30 degrees (sharp_corner_cos, node_to_segment.hpp).
+  {
+    const BoundarySurface& S = I.surf;
+    const std::vector<Real>& X0 = model.nodes.x0;
+    const std::vector<Real>& Y0 = model.nodes.y0;
+    I.vertex_sharp.assign(S.n_segments(), 0);
+    for (Index s = 0; s < S.n_segments(); ++s) {
+      const Index sp = S.seg_prev[s];
+      Real npx, npy, nsx, nsy;
+      segment_normal(X0[S.seg_a[sp]], Y0[S.seg_a[sp]], X0[S.seg_b[sp]], Y0[S.seg_b[sp]], npx, npy);
+      segment_normal(X0[S.seg_a[s]], Y0[S.seg_a[s]], X0[S.seg_b[s]], Y0[S.seg_b[s]], nsx, nsy);
+      I.vertex_sharp[s] = npx * nsx + npy * nsy < sharp_corner_cos;
+    }
+  }
   I.deep_prev.assign(I.surf.n_nodes(), 0);
   I.deep_now.assign(I.surf.n_nodes(), 0);
   set_active_bodies(nullptr);
@@ -161,7 +189,7 @@ ContactSystem& ContactSystem::operator=(ContactSystem&&) noexcept = default;
 
 bool ContactSystem::Impl::needs_rebuild(const Model& model) const {
   if (!built) return true;
-  const Real limit2 = 0.25 * skin * skin;  // (skin / 2)^2
+  const Real limit2 = rebuild_travel * rebuild_travel;  // (skin / 2)^2 for straight segments
   for (std::size_t w = 0; w < model.walls.size(); ++w) {
     const Real dx = model.walls[w].ux - wall_ux_build[w], dy = model.walls[w].uy - wall_uy_build[w];
     if (dx * dx + dy * dy > limit2) return true;
@@ -208,7 +236,10 @@ void ContactSystem::Impl::rebuild(const Model& model) {
   std::swap(wall_cand, wall_cand_old);
   std::swap(seg_hist, seg_hist_old);
   std::swap(wall_hist, wall_hist_old);
-  grid.build(model, surf, skin, seg_cand);
+  // The candidate test measures the distance to the chord; the smooth curve
+  // departs from it (update_curve_pad).
+  update_curve_pad(model);
+  grid.build(model, surf, skin + curve_pad, seg_cand);
   build_wall_candidates(model, surf, skin, wall_cand);
   if (active) filter_inactive(model);
 
@@ -247,6 +278,40 @@ void ContactSystem::Impl::rebuild(const Model& model) {
   built = true;
   ++stats.broad_phase_rebuilds;
   stats.candidate_pairs = static_cast<Index>(seg_cand.seg.size()) + wall_cand.n_slots();
+}
+
+// Broad phase for the smooth surface (smooth_segment.hpp). A node that is no
+// candidate was farther than skin + pad from every chord, so farther than
+// skin + pad - bulge from every curve. Until the next rebuild it moves at
+// most `travel` and a curve point at most w travel (w =
+// smooth_segment_motion_weight = 13/12, the nodes of the curve moving at most
+// travel each), so it stays outside every curve when
+// travel = (skin + pad - bulge) / (1 + w). The bulge bound is taken now and
+// doubled as a margin for the deformation until the next rebuild. The pad is
+// zero unless the bulge is large (coarse polygons): then it keeps the travel
+// at least skin / (4 (1 + w)). Straight segments (bulge 0) keep the classic
+// Verlet travel skin / 2 (walls are exact shapes: no bulge).
+void ContactSystem::Impl::update_curve_pad(const Model& model) {
+  const Real* X = model.nodes.x.data();
+  const Real* Y = model.nodes.y.data();
+  const bool periodic = model.periodic_x;
+  const Real period = model.x_max - model.x_min;
+  Real bulge = 0;
+  for (Index s = 0; s < surf.n_segments(); ++s) {
+    const Index id[4] = {surf.seg_a[surf.seg_prev[s]], surf.seg_a[s], surf.seg_b[s], surf.seg_b[surf.seg_next[s]]};
+    Real x[4], y[4];
+    for (int j = 0; j < 4; ++j) {
+      // Relative to a, nearest image (a body straddling the periodic seam).
+      x[j] = periodic ? X[id[1]] + nearest_image(X[id[j]] - X[id[1]], period) : X[id[j]];
+      y[j] = Y[id[j]];
+    }
+    bulge = std::max(bulge, curve_bulge_bound(x, y, vertex_sharp[s] != 0, vertex_sharp[surf.seg_next[s]] != 0));
+  }
+  const Real margin = 2 * bulge;
+  offset_bound = margin;
+  curve_pad = std::max(Real(0), margin - 0.75 * skin);
+  rebuild_travel = bulge > 0 ? std::min(0.5 * skin, (skin + curve_pad - margin) / (1 + smooth_segment_motion_weight))
+                             : 0.5 * skin;
 }
 
 // Drops the candidate slots that involve an inactive body (slave node's body,
@@ -331,16 +396,71 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
       const Index bn = C.slot_node[i];
       const Index ns = S.node[bn];
       Real best_abs = 1e300;
-      SegmentProjection best;
+      CurveProjection best;
       Index best_seg = -1;
       Real best_shift = 0;
+      // Closest point on candidate s's smooth curve (smooth_segment.hpp),
+      // started from the chord projection xi0; keeps the nearest by |gap|.
+      auto try_segment = [&](Index s, Real shift, Real xi0) {
+        const Index id[4] = {S.seg_a[S.seg_prev[s]], S.seg_a[s], S.seg_b[s], S.seg_b[S.seg_next[s]]};
+        const Real px[4] = {X[id[0]], X[id[1]], X[id[2]], X[id[3]]};
+        const Real py[4] = {Y[id[0]], Y[id[1]], Y[id[2]], Y[id[3]]};
+        const CurveProjection p = project_on_curve(X[ns] + shift, Y[ns], px, py, I.vertex_sharp[s] != 0,
+                                                   I.vertex_sharp[S.seg_next[s]] != 0, std::clamp(xi0, Real(0), Real(1)));
+        if (!p.ok || p.t < -xi_tolerance || p.t > 1 + xi_tolerance) return;
+        if (std::abs(p.gap) < best_abs) { best_abs = std::abs(p.gap); best = p; best_seg = s; best_shift = shift; }
+      };
+      // Cheap bounds from the chord: the curve's offset from the chord along
+      // its normal lies in [lo, hi] (curve_offset_range, smooth_segment.hpp),
+      // so an accepted closest point has |gap| >= the distance from the chord
+      // gap to [lo, hi], and a negative gap needs chord gap < hi (the curve
+      // normal stays within 90 degrees of the chord's). The closest-point iteration then runs only when some
+      // candidate can touch, and only on candidates that can beat the best so
+      // far, in increasing order of the bound (the result is the nearest
+      // face, as without the bounds). A node beyond a chord's ends by half a
+      // segment has its closest point on a neighbouring piece.
+      constexpr int max_near = 16;
+      struct Near { Real lb, xi, shift; Index s; };
+      Near near[max_near];
+      int n_near = 0;
+      bool may_touch = false, overflow = false;
       for (Index c = C.slot_begin[i]; c < C.slot_begin[i + 1]; ++c) {
         const Index s = C.seg[c];
         const Index a = S.seg_a[s], b = S.seg_b[s];
         const Real shift = periodic ? nearest_image(X[ns] - X[a], period) - (X[ns] - X[a]) : 0;
-        const SegmentProjection p = project_on_segment(X[ns] + shift, Y[ns], X[a], Y[a], X[b], Y[b]);
-        if (p.xi < -xi_tolerance || p.xi > 1 + xi_tolerance) continue;
-        if (std::abs(p.gap) < best_abs) { best_abs = std::abs(p.gap); best = p; best_seg = s; best_shift = shift; }
+        const SegmentProjection q = project_on_segment(X[ns] + shift, Y[ns], X[a], Y[a], X[b], Y[b]);
+        if (q.xi < -0.5 || q.xi > 1.5) continue;
+        if (q.gap >= I.offset_bound) {  // far outside: cannot touch; a weaker bound, no neighbour loads
+          if (n_near == max_near) { overflow = true; continue; }
+          near[n_near++] = {q.gap - I.offset_bound, q.xi, shift, s};
+          continue;
+        }
+        const Index ip = S.seg_a[S.seg_prev[s]], in = S.seg_b[S.seg_next[s]];
+        const Real px[4] = {X[ip], X[a], X[b], X[in]};
+        const Real py[4] = {Y[ip], Y[a], Y[b], Y[in]};
+        Real lo, hi;
+        curve_offset_range(px, py, I.vertex_sharp[s] != 0, I.vertex_sharp[S.seg_next[s]] != 0, q.nx, q.ny, lo, hi);
+        may_touch = may_touch || q.gap < hi;
+        if (n_near == max_near) { overflow = true; continue; }
+        near[n_near++] = {std::max({Real(0), q.gap - hi, lo - q.gap}), q.xi, shift, s};
+      }
+      if (may_touch && overflow) {  // many candidates (a very fine master): all of them, in id order
+        for (Index c = C.slot_begin[i]; c < C.slot_begin[i + 1]; ++c) {
+          const Index s = C.seg[c];
+          const Index a = S.seg_a[s], b = S.seg_b[s];
+          const Real shift = periodic ? nearest_image(X[ns] - X[a], period) - (X[ns] - X[a]) : 0;
+          const SegmentProjection q = project_on_segment(X[ns] + shift, Y[ns], X[a], Y[a], X[b], Y[b]);
+          if (q.xi >= -0.5 && q.xi <= 1.5) try_segment(s, shift, q.xi);
+        }
+      } else if (may_touch) {
+        for (;;) {
+          int k = -1;
+          for (int j = 0; j < n_near; ++j)
+            if (near[j].lb < best_abs && (k < 0 || near[j].lb < near[k].lb)) k = j;
+          if (k < 0) break;
+          try_segment(near[k].s, near[k].shift, near[k].xi);
+          near[k].lb = 1e300;  // done
+        }
       }
       if (best_seg >= 0 && best.gap < 0) {
         const Real pen = -best.gap;
@@ -351,21 +471,19 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
           r.penetration_rel = pen / S.seg_size[best_seg];
         } else {
           const Index a = S.seg_a[best_seg], b = S.seg_b[best_seg];
-          const Real xi = std::clamp(best.xi, Real(0), Real(1));
+          const Index ip = S.seg_a[S.seg_prev[best_seg]], in = S.seg_b[S.seg_next[best_seg]];
+          const Real xi = std::clamp(best.t, Real(0), Real(1));
           // LS-DYNA uses the master segment's stiffness; the smaller of
           // master and slave keeps a fine slave mesh stable against a coarse
           // master (stable_step_limit bounds it with the slave's own k).
           const Real k = std::min(S.seg_stiffness[best_seg], S.node_stiffness[bn]);
-          // Contact direction: the smoothed normal (node_to_segment.hpp);
-          // the penetration stays the exact distance to the segment.
-          const Index sp = S.seg_prev[best_seg], sn = S.seg_next[best_seg];
-          Real npx, npy, nnx, nny, nx, ny;
-          segment_normal(X[S.seg_a[sp]], Y[S.seg_a[sp]], X[a], Y[a], npx, npy);
-          segment_normal(X[b], Y[b], X[S.seg_b[sn]], Y[S.seg_b[sn]], nnx, nny);
-          smoothed_normal(npx, npy, best.nx, best.ny, nnx, nny, xi, nx, ny);
+          // Contact direction: the normal of the smooth surface at the
+          // closest point, the exact gradient of the gap (smooth_segment.hpp).
+          const Real nx = best.nx, ny = best.ny;
           const Real tx = -ny, ty = nx;
-          const Real vrx = VX[ns] - ((1 - xi) * VX[a] + xi * VX[b]);
-          const Real vry = VY[ns] - ((1 - xi) * VY[a] + xi * VY[b]);
+          const Real* w = best.w;
+          const Real vrx = VX[ns] - (w[0] * VX[ip] + w[1] * VX[a] + w[2] * VX[b] + w[3] * VX[in]);
+          const Real vry = VY[ns] - (w[0] * VY[ip] + w[1] * VY[a] + w[2] * VY[b] + w[3] * VY[in]);
           const Real vn = vrx * nx + vry * ny, vt = vrx * tx + vry * ty;
           const Real mm = (1 - xi) * M[a] + xi * M[b];
           const Real m_eff = (M[ns] > 0 && mm > 0) ? M[ns] * mm / (M[ns] + mm) : 0;
@@ -376,12 +494,13 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
           r.active = 1;
           r.master = best_seg;
           r.xi = xi;
+          for (int j = 0; j < 4; ++j) r.w[j] = w[j];
           r.fn = cr.fn;
           r.ft = cr.ft;
           r.fx = cr.fn * nx + cr.ft * tx;
           r.fy = cr.fn * ny + cr.ft * ty;
-          r.px = X[a] + xi * (X[b] - X[a]) - best_shift;  // on the master surface, in the slave's image
-          r.py = Y[a] + xi * (Y[b] - Y[a]);
+          r.px = best.cx - best_shift;  // on the master surface, in the slave's image
+          r.py = best.cy;
           r.stored = cr.stored;
           r.friction = cr.friction_dissipated;
           r.damping = cr.damping_dissipated;
@@ -490,10 +609,12 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
         note_deep(bn, ns, r, "is inside body " + std::to_string(S.seg_body[r.master]) + " beyond segment " +
                                  std::to_string(r.master) + " (pass-through)");
       if (r.active) {
-        const Index a = S.seg_a[r.master], b = S.seg_b[r.master];
+        // Reaction on the master's four curve nodes with the curve weights
+        // (the exact gradient of the gap, smooth_segment.hpp).
+        const Index id[4] = {S.seg_a[S.seg_prev[r.master]], S.seg_a[r.master], S.seg_b[r.master],
+                             S.seg_b[S.seg_next[r.master]]};
         FX[ns] += r.fx; FY[ns] += r.fy;
-        FX[a] -= (1 - r.xi) * r.fx; FY[a] -= (1 - r.xi) * r.fy;
-        FX[b] -= r.xi * r.fx; FY[b] -= r.xi * r.fy;
+        for (int q = 0; q < 4; ++q) { FX[id[q]] -= r.w[q] * r.fx; FY[id[q]] -= r.w[q] * r.fy; }
         stored += r.stored; fric += r.friction; damp += r.damping;
         pen_max = std::max(pen_max, r.penetration);
         pen_rel_max = std::max(pen_rel_max, r.penetration_rel);
@@ -589,7 +710,10 @@ Real ContactSystem::stable_step_limit(const Model& model) const {
   // solver uses, build_element_reference's omega_max) and
   // omega_c^2 = 4 k_max / m for a boundary node: two penalty passes (its own
   // against the other body's segment, theirs against its segment) against an
-  // equal mass, or one pass against a rigid wall (Gershgorin row sum).
+  // equal mass, or one pass against a rigid wall (Gershgorin row sum). With
+  // the smooth surface a pass couples the slave to four master nodes with
+  // weights of absolute sum <= 13/12 (smooth_segment.hpp), so a pass's row sum
+  // is k (1 + 13/12) instead of 2 k: the factor 4 becomes 2 (1 + 13/12).
   // dt = 2 / sqrt(omega_e^2 + omega_c^2) per node, the smallest over nodes.
   // The hourglass part of omega_e uses the default coefficient 0.1 (it is a
   // few percent of the bound).
@@ -612,7 +736,7 @@ Real ContactSystem::stable_step_limit(const Model& model) const {
     const Index nd = S.node[bn];
     const Real m = model.nodes.mass[nd];
     if (!(m > 0)) continue;  // masses not assembled yet: no bound from this node
-    const Real wc2 = 4 * kscale * S.node_stiffness[bn] / m;
+    const Real wc2 = 2 * (1 + smooth_segment_motion_weight) * kscale * S.node_stiffness[bn] / m;
     dt = std::min(dt, 2 / std::sqrt(we[nd] * we[nd] + wc2));
   }
   return dt;
@@ -624,5 +748,121 @@ const std::vector<PairResultant>& ContactSystem::pair_resultants() const { retur
 Real ContactSystem::skin() const { return impl_->skin; }
 Index ContactSystem::n_boundary_segments() const { return impl_->surf.n_segments(); }
 Index ContactSystem::n_boundary_nodes() const { return impl_->surf.n_nodes(); }
+
+}  // namespace granfem
+
+// ---- checkpoints (issue 5) ---------------------------------------------------
+#include "solver/core/state_blob.hpp"
+
+namespace granfem {
+namespace {
+constexpr char kContactMagic[9] = "GFCONTC1";
+constexpr std::uint32_t kContactVersion = 2;  // 2: smooth-surface padding and rebuild travel
+}  // namespace
+
+void ContactSystem::save_state(std::vector<char>& out) const {
+  const Impl& I = *impl_;
+  StateWriter w(out, kContactMagic, kContactVersion);
+  // Identity of the scene: what the constructor derived from model and settings.
+  w.put(I.surf.n_nodes());
+  w.put(I.surf.n_segments());
+  w.put(I.skin);
+  w.put(I.n_groups);
+  // Candidate lists of the last build and what they were built at.
+  w.put(static_cast<std::uint8_t>(I.built));
+  for (const auto* v : {&I.seg_cand.slot_node, &I.seg_cand.slot_body, &I.seg_cand.slot_begin, &I.seg_cand.seg,
+                        &I.wall_cand.slot_node, &I.wall_cand.slot_wall, &I.wall_cand.slot_begin,
+                        &I.wall_cand.asperity})
+    w.put_vector(*v);
+  w.put_vector(I.seg_hist);
+  w.put_vector(I.wall_hist);
+  w.put_vector(I.x_build);
+  w.put_vector(I.y_build);
+  w.put_vector(I.wall_ux_build);
+  w.put_vector(I.wall_uy_build);
+  // Smooth master surface: the padding and the rebuild travel of the last
+  // build (update_curve_pad; they decide the next rebuild and the narrow
+  // phase's offset bound), and the corner flags (identity, from the reference).
+  w.put(I.curve_pad);
+  w.put(I.rebuild_travel);
+  w.put(I.offset_bound);
+  w.put_vector(I.vertex_sharp);
+  w.put_vector(I.deep_prev);
+  w.put_vector(I.pairs);
+  // Statistics, field by field (one holds a string).
+  const ContactStats& st = I.stats;
+  w.put(st.max_penetration);
+  w.put(st.max_penetration_rel);
+  w.put(st.active_pairs);
+  w.put(st.max_active_pairs);
+  w.put(st.broad_phase_rebuilds);
+  w.put(st.pass_through_events);
+  w.put(st.penetration_now);
+  w.put(st.penetration_rel_now);
+  w.put(st.active_contacts);
+  w.put(st.candidate_pairs);
+  w.put(st.calls);
+  w.put_string(st.last_pass_through);
+}
+
+void ContactSystem::restore_state(const std::vector<char>& in) {
+  Impl& I = *impl_;
+  StateReader r(in, kContactMagic, kContactVersion, "contact state");
+  r.expect(I.surf.n_nodes(), "boundary node count");
+  r.expect(I.surf.n_segments(), "boundary segment count");
+  r.expect(I.skin, "broad-phase skin");
+  r.expect(I.n_groups, "contact group count");
+  I.built = r.get<std::uint8_t>() != 0;
+  r.get_vector(I.seg_cand.slot_node, "segment slots");
+  r.get_vector(I.seg_cand.slot_body, "segment slot bodies", I.seg_cand.n_slots());
+  r.get_vector(I.seg_cand.slot_begin, "segment slot offsets", I.seg_cand.n_slots() + 1);
+  r.get_vector(I.seg_cand.seg, "segment candidates");
+  r.get_vector(I.wall_cand.slot_node, "wall slots");
+  r.get_vector(I.wall_cand.slot_wall, "wall slot walls", I.wall_cand.n_slots());
+  r.get_vector(I.wall_cand.slot_begin, "wall slot offsets", I.wall_cand.n_slots() + 1);
+  r.get_vector(I.wall_cand.asperity, "wall candidates");
+  r.get_vector(I.seg_hist, "segment slip history", I.seg_cand.n_slots());
+  r.get_vector(I.wall_hist, "wall slip history", I.wall_cand.n_slots());
+  const std::int64_t built_nodes = I.built ? I.surf.n_nodes() : -1;
+  r.get_vector(I.x_build, "build positions x", built_nodes);
+  r.get_vector(I.y_build, "build positions y", built_nodes);
+  r.get_vector(I.wall_ux_build, "build wall displacements x");
+  r.get_vector(I.wall_uy_build, "build wall displacements y", static_cast<std::int64_t>(I.wall_ux_build.size()));
+  r.get(I.curve_pad);
+  r.get(I.rebuild_travel);
+  r.get(I.offset_bound);
+  std::vector<char> sharp;
+  r.get_vector(sharp, "sharp-corner flags", static_cast<std::int64_t>(I.vertex_sharp.size()));
+  if (sharp != I.vertex_sharp) throw Error("contact state: the boundary's sharp corners differ from this model's");
+  r.get_vector(I.deep_prev, "pass-through flags", I.surf.n_nodes());
+  r.get_vector(I.pairs, "pair resultants");
+  ContactStats& st = I.stats;
+  r.get(st.max_penetration);
+  r.get(st.max_penetration_rel);
+  r.get(st.active_pairs);
+  r.get(st.max_active_pairs);
+  r.get(st.broad_phase_rebuilds);
+  r.get(st.pass_through_events);
+  r.get(st.penetration_now);
+  r.get(st.penetration_rel_now);
+  r.get(st.active_contacts);
+  r.get(st.candidate_pairs);
+  r.get(st.calls);
+  st.last_pass_through = r.get_string("last pass-through");
+  r.finish();
+  // The candidate slots index into the boundary: refuse any out of range
+  // (a corrupt blob must not become an out-of-bounds read in add_forces).
+  for (const auto* v : {&I.seg_cand.slot_node, &I.wall_cand.slot_node})
+    for (Index n : *v)
+      if (n < 0 || n >= I.surf.n_nodes())
+        throw Error("contact state: a candidate slot names boundary node " + std::to_string(n) + ", out of range");
+  for (Index s : I.seg_cand.seg)
+    if (s < 0 || s >= I.surf.n_segments())
+      throw Error("contact state: a candidate names segment " + std::to_string(s) + ", out of range");
+  // Per-slot scratch of this step (written before it is read).
+  I.seg_out.assign(I.seg_cand.n_slots(), SlotResult{});
+  I.wall_out.assign(I.wall_cand.n_slots(), SlotResult{});
+  I.deep_now.assign(I.surf.n_nodes(), 0);
+}
 
 }  // namespace granfem

@@ -80,6 +80,18 @@ class ContactSystem {
   Index n_boundary_segments() const;
   Index n_boundary_nodes() const;
 
+  // Checkpoints (issue 5): everything add_forces depends on besides the model
+  // and the settings: the candidate lists of the last broad-phase build and the
+  // positions it was built at (a forced rebuild would change the candidate sets
+  // and the rebuild schedule, hence the bits), the elastic-slip (tangential)
+  // history per slot, the pass-through memory, the statistics and the last pair
+  // resultants. [out] out: a section is appended. restore_state() on a system
+  // built from the same model and settings, after set_active_bodies() with the
+  // restored mask, continues bitwise; it throws Error on a blob of another
+  // scene (boundary sizes or skin differ) or a corrupt one.
+  void save_state(std::vector<char>& out) const;
+  void restore_state(const std::vector<char>& in);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -71,6 +71,10 @@ inline void segment_normal(Real xp, Real yp, Real xq, Real yq, Real& nx, Real& n
   ny = l > 0 ? -dx / l : 0;
 }
 
+// FORMER contact direction, no longer used by the contact system: pushing
+// along it while booking the energy of the straight-segment gap is not
+// conservative (smooth_segment.hpp explains; tests/unit/test_smooth_segment.cpp
+// reproduces the defect with it). Kept for that reproduction.
 // Smoothed contact normal at xi on segment a -> b: the segment's vertex
 // normals (each the normalised sum of the two adjacent segment normals)
 // interpolated linearly and normalised (averaged nodal normals, Wriggers,

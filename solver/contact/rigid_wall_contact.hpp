@@ -11,7 +11,10 @@
 // builder (solver/scene/rough_wall.hpp); this file only needs the circles.
 // Limitation: only nodes are tested against asperities, so a circle of radius
 // r can sink between two slave nodes a distance L apart by at most the sag
-// L^2 / (8 r) (0.02 mm for a 64-element steel grain against r = grain radius).
+// r - sqrt(r^2 - L^2/4) ~ L^2 / (8 r) beyond the nodes' own penetration:
+// 0.075 mm (9 % of an element) for a 64-quad grain (L = 1.50 mm) against
+// r = the grain radius 3.79 mm, reached with the tip at mid-segment
+// (measured: tests/verification/test_asperity_tip.cpp).
 #pragma once
 #include <cmath>
 #include <vector>

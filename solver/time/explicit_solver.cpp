@@ -32,6 +32,7 @@
 #include "solver/mesh/lumped_mass.hpp"
 #include "solver/mesh/node_corner_map.hpp"
 #include "solver/time/central_difference.hpp"
+#include "solver/time/selective_mass_scaling.hpp"
 
 namespace granfem {
 namespace {
@@ -121,6 +122,37 @@ struct ExplicitSolver::Impl {
   // and passes this floor within a few steps of reaching any physical level.
   Real growth_floor = 0;          // [J]
   Real added_mass_fraction = 0;   // mass scaling: added mass / physical mass [-]
+  // Selective mass scaling (issue 7): the update is fed the effective forces
+  // M a_s (selective_mass_scaling.hpp) in sms_fx/fy; nodes.fx/fy stay physical.
+  std::unique_ptr<SelectiveMassScaling> sms;
+  std::vector<Real> sms_fx, sms_fy;  // [N]
+  // The forces the update divides by the lumped mass: physical, or M a_s.
+  const Real* update_fx() {
+    if (!sms) return model.nodes.fx.data();
+    sms->effective_forces(model, dt, model.nodes.fx.data(), model.nodes.fy.data(), sms_fx, sms_fy, threads);
+    return sms_fx.data();
+  }
+  // Ledger terms of the added mass dM at state n (selective_mass_scaling.hpp):
+  // returns 1/2 v^{n-1/2} dM v^{n+1/2} (v^{n+1/2} predicted from the effective
+  // forces ufx, ufy [N]); adds 1/2 v_bar dM v_bar to kinetic_mean and the
+  // damping tail dt/2 alpha v_bar dM v^{n-1/2} to d_tail [J] (the damping
+  // -alpha M_s v_bar that the update applies to the scaled modes).
+  Real sms_ledger_kinetic(const Real* ufx, const Real* ufy, Real& kinetic_mean, Real& d_tail) {
+    const Nodes& nd = model.nodes;
+    const size_t n = nd.mass.size();
+    std::vector<Real> px(n), py(n), bx(n), by(n);
+    for (size_t i = 0; i < n; ++i) {
+      px[i] = cd.c_old * nd.vx[i] + cd.c_force * ufx[i] * inv_mass[i];
+      py[i] = cd.c_old * nd.vy[i] + cd.c_force * ufy[i] * inv_mass[i];
+      bx[i] = 0.5 * (nd.vx[i] + px[i]);
+      by[i] = 0.5 * (nd.vy[i] + py[i]);
+    }
+    kinetic_mean += sms->added_kinetic_energy(model, bx.data(), by.data(), bx.data(), by.data());
+    if (settings.damping_alpha != 0)
+      d_tail += dt * settings.damping_alpha *
+                sms->added_kinetic_energy(model, bx.data(), by.data(), nd.vx.data(), nd.vy.data());
+    return sms->added_kinetic_energy(model, nd.vx.data(), nd.vy.data(), px.data(), py.data());
+  }
   bool quiescent_nodes_stale = false;
   // Time: t_base + (step - step_base) dt; a jump between contacts moves the base.
   Real t_base = 0;
@@ -323,14 +355,16 @@ struct ExplicitSolver::Impl {
     const int T = threads;
     std::vector<Real> ke(T, 0), dtail(T, 0), kmean(T, 0);
     const Real alpha = settings.damping_alpha;
+    const Real* ufx = update_fx();
+    const Real* ufy = sms ? sms_fy.data() : nd.fy.data();
     for_each_thread(T, [&](const int t) {
       Real k = 0, d = 0, km = 0;
       for (const IndexRange& r : node_ranges) {
       Index begin, end;
       chunk(r.end - r.begin, t, T, begin, end);
       for (Index i = r.begin + begin; i < r.begin + end; ++i) {
-        const Real vxp = cd.c_old * nd.vx[i] + cd.c_force * nd.fx[i] * inv_mass[i];
-        const Real vyp = cd.c_old * nd.vy[i] + cd.c_force * nd.fy[i] * inv_mass[i];
+        const Real vxp = cd.c_old * nd.vx[i] + cd.c_force * ufx[i] * inv_mass[i];
+        const Real vyp = cd.c_old * nd.vy[i] + cd.c_force * ufy[i] * inv_mass[i];
         k += 0.5 * nd.mass[i] * (nd.vx[i] * vxp + nd.vy[i] * vyp);
         const Real bx = 0.5 * (nd.vx[i] + vxp), by = 0.5 * (nd.vy[i] + vyp);
         km += 0.5 * nd.mass[i] * (bx * bx + by * by);
@@ -349,6 +383,7 @@ struct ExplicitSolver::Impl {
       d_tail += dtail[t];
       kinetic_mean += kmean[t];
     }
+    if (sms) kinetic += sms_ledger_kinetic(ufx, ufy, kinetic_mean, d_tail);
     if (activity) {  // quiescent grains: the exact kinetic energy of their rigid motion
       const Real q = activity->quiescent_kinetic_energy();
       kinetic += q;
@@ -467,7 +502,7 @@ struct ExplicitSolver::Impl {
     const bool damped = settings.damping_alpha != 0;
     // Hot path: forces not yet computed, no ledger due, undamped: the node
     // gather is fused with the update (same bits as the two separate passes).
-    const bool fused = !ledger_due && !forces_valid && !damped;
+    const bool fused = !ledger_due && !forces_valid && !damped && !sms;
     if (ledger_due) {
       ledger_pass();
       check_energy();
@@ -492,6 +527,13 @@ struct ExplicitSolver::Impl {
     const bool with_contact = contact != nullptr;
     std::vector<int> bad(T, 0);
     std::vector<Real> mvv(T, 0);
+    const Real* ufx = fused ? nullptr : update_fx();
+    const Real* ufy = sms ? sms_fy.data() : nd.fy.data();
+    std::vector<Real> sms_v0x, sms_v0y;  // v^{n-1/2}: damping of the added mass
+    if (sms && damped) {
+      sms_v0x = nd.vx;
+      sms_v0y = nd.vy;
+    }
     for_each_thread(T, [&](const int t) {
       for (const IndexRange& r : node_ranges) {
         Index begin, end;
@@ -503,13 +545,12 @@ struct ExplicitSolver::Impl {
                                      nd.fx.data(), nd.fy.data(), inv_mass.data(), nd.vx.data(),
                                      nd.vy.data(), nd.x.data(), nd.y.data());
         else if (damped)
-          bad[t] |= central_difference_update_damped(begin, end, cd, nd.fx.data(), nd.fy.data(),
+          bad[t] |= central_difference_update_damped(begin, end, cd, ufx, ufy,
                                                     nd.mass.data(), inv_mass.data(), nd.vx.data(),
                                                     nd.vy.data(), nd.x.data(), nd.y.data(), &mvv[t]);
         else
-          bad[t] |= central_difference_update(begin, end, cd, nd.fx.data(), nd.fy.data(),
-                                             inv_mass.data(), nd.vx.data(), nd.vy.data(),
-                                             nd.x.data(), nd.y.data());
+          bad[t] |= central_difference_update(begin, end, cd, ufx, ufy, inv_mass.data(),
+                                             nd.vx.data(), nd.vy.data(), nd.x.data(), nd.y.data());
       }
     });
     Real mvv_sum = 0;
@@ -542,6 +583,14 @@ struct ExplicitSolver::Impl {
       }
     }
     // Damping work of the step: dt/2 (alpha m v_bar) . (v^{n-1/2} + v^{n+1/2}) = alpha dt m |v_bar|^2.
+    if (sms && damped) {  // the damping -alpha M_s v_bar also works on the added mass dM
+      for (size_t i = 0; i < sms_v0x.size(); ++i) {
+        sms_v0x[i] = 0.5 * (sms_v0x[i] + nd.vx[i]);
+        sms_v0y[i] = 0.5 * (sms_v0y[i] + nd.vy[i]);
+      }
+      mvv_sum += 2 * sms->added_kinetic_energy(model, sms_v0x.data(), sms_v0y.data(), sms_v0x.data(),
+                                               sms_v0y.data());
+    }
     damping_sum += settings.damping_alpha * dt * mvv_sum;
 
     for (int t = 0; t < T; ++t)
@@ -668,8 +717,14 @@ ExplicitSolver::ExplicitSolver(Model& model, const SolverSettings& settings,
   // nodal mass times f, so every element frequency times 1/sqrt(f) and the
   // step dt_safety x stable reaches the target. It slows all inertial
   // dynamics alike (the benchmark reports the error it costs).
-  if (settings.mass_scaling_dt > 0 && settings.mass_scaling_dt > settings.dt_safety * s.stable_dt) {
-    const Real f = std::pow(settings.mass_scaling_dt / (settings.dt_safety * s.stable_dt), 2);
+  const MassScaling& ms = settings.mass_scaling;
+  if (ms.kind != MassScalingKind::none && settings.mass_scaling_dt > 0)
+    throw Error("solver settings: set mass_scaling or mass_scaling_dt, not both");
+  if (ms.kind != MassScalingKind::none && !(ms.dt_target > 0 && std::isfinite(ms.dt_target)))
+    throw Error("solver settings: mass_scaling.dt_target must be > 0 [s] when a kind is chosen");
+  const Real uniform_dt = ms.kind == MassScalingKind::uniform ? ms.dt_target : settings.mass_scaling_dt;
+  if (uniform_dt > 0 && uniform_dt > settings.dt_safety * s.stable_dt) {
+    const Real f = std::pow(uniform_dt / (settings.dt_safety * s.stable_dt), 2);
     for (size_t i = 0; i < model.nodes.mass.size(); ++i) {
       model.nodes.mass[i] *= f;
       s.inv_mass[i] = 1.0 / model.nodes.mass[i];
@@ -678,11 +733,38 @@ ExplicitSolver::ExplicitSolver(Model& model, const SolverSettings& settings,
     for (Real& d : s.block_dt) d *= std::sqrt(f);
     s.added_mass_fraction = f - 1;
   }
+  // Selective mass scaling (issue 7; selective_mass_scaling.hpp): the
+  // deformation modes' mass times beta, so every deformation frequency drops
+  // by exactly sqrt(beta) (K R = 0) and the elements' step grows by sqrt(beta);
+  // the rigid modes, which set the grains' flow, keep their inertia.
+  if (ms.kind == MassScalingKind::selective && ms.dt_target > settings.dt_safety * s.stable_dt) {
+    if (settings.activity.enabled)
+      throw Error("solver settings: selective mass scaling and activity (quiescent grains) "
+                  "cannot be combined");
+    const Real beta = std::pow(ms.dt_target / (settings.dt_safety * s.stable_dt), 2);
+    s.sms = std::make_unique<SelectiveMassScaling>(model, beta);
+    s.stable_dt *= std::sqrt(beta);
+    for (Real& d : s.block_dt) d *= std::sqrt(beta);
+    s.added_mass_fraction = s.sms->added_mass_fraction();
+  }
   const Real elements_dt = s.stable_dt;
   if (contact && contact->enabled) {
     s.contact = std::make_unique<ContactSystem>(model, *contact);
     s.contact->set_threads(s.threads);
-    s.stable_dt = std::min(s.stable_dt, s.contact->stable_step_limit(model));
+    const Real mass_factor = s.sms ? s.sms->beta() : 1 + s.added_mass_fraction;
+    if (mass_factor > 1) {
+      // The penalty's bound (omega_e^2 + omega_c^2 per node) of the scaled
+      // system: on a copy whose densities carry the factor (the element part
+      // omega_e, which the bound takes from the element's own mass, drops by
+      // its square root, as it does in the solver) and whose nodal masses are
+      // the scaled ones (selective: each node's effective mass).
+      Model scaled = model;
+      for (Material& mat : scaled.materials) std::get<LinearElastic>(mat).rho *= mass_factor;
+      if (s.sms) s.sms->effective_nodal_mass(model, scaled.nodes.mass);
+      s.stable_dt = std::min(s.stable_dt, s.contact->stable_step_limit(scaled));
+    } else {
+      s.stable_dt = std::min(s.stable_dt, s.contact->stable_step_limit(model));
+    }
   }
   if (settings.dt_fixed > 0) {
     if (settings.dt_fixed > s.stable_dt && !settings.allow_step_above_stable) {
@@ -880,5 +962,143 @@ int ExplicitSolver::threads() const { return impl_->threads; }
 ContactSystem* ExplicitSolver::contact() { return impl_->contact.get(); }
 const Model& ExplicitSolver::model() const { return impl_->model; }
 const ExplicitSolver::Counters& ExplicitSolver::counters() const { return impl_->counters; }
+
+}  // namespace granfem
+
+// ---- checkpoints (issue 5) ---------------------------------------------------
+#include "solver/core/state_blob.hpp"
+
+namespace granfem {
+namespace {
+constexpr char kSolverMagic[9] = "GFSOLVR1";
+constexpr std::uint32_t kSolverVersion = 1;
+}  // namespace
+
+void ExplicitSolver::save_state(std::vector<char>& out) const {
+  const Impl& s = *impl_;
+  StateWriter w(out, kSolverMagic, kSolverVersion);
+  // Identity of the scene and settings (checked on restore).
+  w.put(s.model.nodes.n_nodes());
+  w.put(s.model.n_elements());
+  w.put(s.model.n_bodies());
+  w.put(static_cast<std::int64_t>(s.model.walls.size()));
+  w.put(static_cast<std::int64_t>(s.fixes.size()));
+  w.put(static_cast<std::uint8_t>(s.contact != nullptr));
+  w.put(static_cast<std::uint8_t>(s.activity != nullptr));
+  w.put(s.dt);
+  // Time base and step.
+  w.put(s.step);
+  w.put(s.t_base);
+  w.put(s.step_base);
+  w.put(s.next_stop);
+  // Forces of the current state: valid when a ledger pass computed them (the
+  // next step then reuses model.nodes.fx/fy instead of recomputing, and the
+  // contact system was called for this state already).
+  w.put(static_cast<std::uint8_t>(s.forces_valid));
+  w.put(static_cast<std::uint8_t>(s.forces_have_energy));
+  w.put(s.elem_energy.internal);  // read by the activity check's cell energy
+  w.put(s.elem_energy.hourglass);
+  w.put(s.contact_stored);
+  // Ledger and its running sums.
+  w.put(s.ledger);
+  w.put(static_cast<std::uint8_t>(s.ledger_started));
+  w.put(s.damping_sum);
+  w.put(s.damping_tail0);
+  w.put(s.reaction_sum);
+  w.put(s.reaction_tail0);
+  w.put(s.contact_friction);
+  w.put(s.contact_damping);
+  w.put(s.wall_work);
+  w.put(s.last_ledger_step);
+  w.put(s.deactivation_sum);
+  w.put(s.counters);
+  w.put(static_cast<std::uint8_t>(s.quiescent_nodes_stale));
+  w.put(s.activity_generation);
+  // The components' own sections.
+  std::vector<char> part;
+  if (s.activity) s.activity->save_state(part);
+  w.put_bytes(part);
+  part.clear();
+  if (s.contact) s.contact->save_state(part);
+  w.put_bytes(part);
+}
+
+void ExplicitSolver::restore_state(const std::vector<char>& in) {
+  Impl& s = *impl_;
+  StateReader r(in, kSolverMagic, kSolverVersion, "solver state");
+  r.expect(s.model.nodes.n_nodes(), "node count");
+  r.expect(s.model.n_elements(), "element count");
+  r.expect(s.model.n_bodies(), "body count");
+  r.expect(static_cast<std::int64_t>(s.model.walls.size()), "wall count");
+  r.expect(static_cast<std::int64_t>(s.fixes.size()), "prescribed-node count");
+  r.expect(static_cast<std::uint8_t>(s.contact != nullptr), "contact on/off");
+  r.expect(static_cast<std::uint8_t>(s.activity != nullptr), "activity on/off");
+  r.expect(s.dt, "time step dt [s]");
+  // Read everything into locals first: a refused blob leaves the solver as it was.
+  Impl t(s.model, s.settings);
+  r.get(t.step);
+  r.get(t.t_base);
+  r.get(t.step_base);
+  r.get(t.next_stop);
+  t.forces_valid = r.get<std::uint8_t>() != 0;
+  t.forces_have_energy = r.get<std::uint8_t>() != 0;
+  r.get(t.elem_energy.internal);
+  r.get(t.elem_energy.hourglass);
+  r.get(t.contact_stored);
+  r.get(t.ledger);
+  t.ledger_started = r.get<std::uint8_t>() != 0;
+  r.get(t.damping_sum);
+  r.get(t.damping_tail0);
+  r.get(t.reaction_sum);
+  r.get(t.reaction_tail0);
+  r.get(t.contact_friction);
+  r.get(t.contact_damping);
+  r.get(t.wall_work);
+  r.get(t.last_ledger_step);
+  r.get(t.deactivation_sum);
+  r.get(t.counters);
+  t.quiescent_nodes_stale = r.get<std::uint8_t>() != 0;
+  r.get(t.activity_generation);
+  std::vector<char> activity_blob, contact_blob;
+  r.get_bytes(activity_blob, "activity section");
+  r.get_bytes(contact_blob, "contact section");
+  r.finish();
+  if (t.step < 0 || t.step_base > t.step) throw Error("solver state: step counters out of order (corrupt)");
+
+  // Components first: the activity mask decides the ranges and the contact
+  // system's active set (set_active_bodies drops the candidate lists, so the
+  // contact state is restored after it).
+  if (s.activity) {
+    s.activity->restore_state(activity_blob);
+    s.rebuild_active_ranges();
+  }
+  if (s.contact) s.contact->restore_state(contact_blob);
+
+  s.step = t.step;
+  s.t_base = t.t_base;
+  s.step_base = t.step_base;
+  s.next_stop = t.next_stop;
+  s.forces_valid = t.forces_valid;
+  s.forces_have_energy = t.forces_have_energy;
+  s.elem_energy = t.elem_energy;
+  s.contact_stored = t.contact_stored;
+  s.ledger = t.ledger;
+  s.ledger_started = t.ledger_started;
+  s.damping_sum = t.damping_sum;
+  s.damping_tail0 = t.damping_tail0;
+  s.reaction_sum = t.reaction_sum;
+  s.reaction_tail0 = t.reaction_tail0;
+  s.contact_friction = t.contact_friction;
+  s.contact_damping = t.contact_damping;
+  s.wall_work = t.wall_work;
+  s.last_ledger_step = t.last_ledger_step;
+  s.deactivation_sum = t.deactivation_sum;
+  s.counters = t.counters;
+  s.quiescent_nodes_stale = t.quiescent_nodes_stale;
+  s.activity_generation = t.activity_generation;
+  // Forces valid means f^n at x^n is in model.nodes.fx/fy: the caller restored
+  // them with the positions (the corner forces are not needed: the next step
+  // gathers nothing, and a ledger pass recomputes them bit for bit).
+}
 
 }  // namespace granfem

@@ -108,6 +108,20 @@ class ExplicitSolver {
   };
   const Counters& counters() const;
 
+  // Opaque state for checkpoints (issue 5): everything the continuation depends
+  // on that is not public in Model (time base, step, dt, ledger and its running
+  // sums, counters, corner-force validity, activity state, the contact system's
+  // history). restore_state() on a solver built from the same model and
+  // settings continues bitwise as the uninterrupted solver, given the model's
+  // public state of the same instant: nodes x, y, vx, vy and, because a ledger
+  // pass may have computed f^n already (the next step then reuses it), fx, fy;
+  // and the walls' ux, uy. Masses, element data and the step are rebuilt by the
+  // constructor (and the step is checked). [out] out: the blob is appended.
+  void save_state(std::vector<char>& out) const;
+  // Throws Error on a mismatched blob (another scene: node, element, body or
+  // wall counts, the step, contact or activity on/off differ; or a corrupt one).
+  void restore_state(const std::vector<char>& in);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -5,6 +5,18 @@
 
 namespace granfem {
 
+// Mass scaling kinds (issue 7): none; uniform (every nodal mass times f, as
+// commercial explicit codes do); selective (mass added to each body's
+// deformation modes only, solver/time/selective_mass_scaling.hpp).
+enum class MassScalingKind { none, uniform, selective };
+
+struct MassScaling {
+  MassScalingKind kind = MassScalingKind::none;
+  // The step dt_safety x stable step is raised to this target [s] (nothing
+  // is added when the natural step already reaches it); > 0 unless kind none.
+  Real dt_target = 0;
+};
+
 struct SolverSettings {
   Real t_end = 0;                  // end time [s]
   Real dt_safety = 0.9;            // step = safety x stable step [-], in (0, 1]
@@ -31,6 +43,9 @@ struct SolverSettings {
   // step dt_safety x stable reaches this target [s]; 0 = off. The mass added
   // is reported (ExplicitSolver::added_mass_fraction, report.json).
   Real mass_scaling_dt = 0;
+  // Mass scaling by kind (issue 7). kind uniform with dt_target is the same as
+  // mass_scaling_dt = dt_target; setting both is refused.
+  MassScaling mass_scaling;
 };
 
 }  // namespace granfem

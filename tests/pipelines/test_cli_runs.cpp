@@ -201,6 +201,7 @@ TEST(CliRuns, ResumeAfterAKilledRunMatchesTheUninterruptedRunBitForBit) {
   // 0.5 ms: long enough that the kill lands mid-run (checked below).
   const fs::path cfg = d.write("r.json", tiny_with(R"({"solver": {"t_end": "5 ms", "threads": 1},
       "outputs": {"plots": false, "histories": {"every": "0.05 ms", "grains": [0], "von_mises": [{"grain_max": 2}]},
+                  "profiles": {"from": "0.2 ms", "every": "0.1 ms", "bins": 6},
                   "vtu": {"every": "2.5 ms"}, "checkpoints": {"every": "0.5 ms"}}})"));
   const fs::path ref = d.path / "ref", run = d.path / "run";
   ASSERT_EQ(granfem("run " + cfg.string() + " --out " + ref.string() + " --quiet", d.path / "log_ref").code, 0);
@@ -233,18 +234,101 @@ TEST(CliRuns, ResumeAfterAKilledRunMatchesTheUninterruptedRunBitForBit) {
   const Result r = granfem("run " + cfg.string() + " --out " + run.string() + " --resume --quiet", d.path / "log_run");
   ASSERT_EQ(r.code, 0) << r.err;
   const json rep = read_json(run / "report.json");
-  EXPECT_GT(rep["solver"]["resumed_from_step"].get<std::int64_t>(), 0);
-  EXPECT_EQ(rep["solver"]["resume_verified"], true);
+  // A real restart, proven by counters: it continued from the checkpoint's
+  // step and solved only the steps after it (none before was solved again).
+  const std::int64_t from = rep["solver"]["resumed_from_step"].get<std::int64_t>();
+  EXPECT_GT(from, 0);
+  EXPECT_EQ(rep["solver"]["resume"]["restored_from_step"].get<std::int64_t>(), from);
+  EXPECT_EQ(rep["solver"]["resume"]["steps_replayed"].get<std::int64_t>(), 0);
+  EXPECT_EQ(rep["solver"]["resume"]["steps_solved"].get<std::int64_t>(),
+            rep["solver"]["steps"].get<std::int64_t>() - from);
+  EXPECT_EQ(rep["solver"]["steps"], read_json(ref / "report.json")["solver"]["steps"]);
+  // ... and the uninterrupted run solved all of them itself.
+  EXPECT_EQ(read_json(ref / "report.json")["solver"]["resume"]["steps_solved"], rep["solver"]["steps"]);
   for (const char* f : {"histories/energy.csv", "histories/von_mises.csv", "histories/grain_kinetic_energy.csv",
-                        "vtu/series.pvd"})
-    EXPECT_EQ(read_text(run / f), read_text(ref / f)) << f;  // bitwise (17-digit CSVs)
+                        "profiles/profiles.csv", "vtu/series.pvd"})
+    EXPECT_TRUE(!read_text(ref / f).empty() && read_text(run / f) == read_text(ref / f)) << f;  // bitwise (17-digit CSVs)
   // The final state: the last VTU and the last checkpoint, byte for byte.
   const json rref = read_json(ref / "report.json");
   EXPECT_EQ(rep["energy"], rref["energy"]);
+  EXPECT_EQ(rep["outputs"], rref["outputs"]);  // restored outputs list + the new ones, in run order
+  int compared = 0;
   for (const auto& o : rref["outputs"]) {
     const std::string p = o;
     if (p.rfind("checkpoints/", 0) == 0 || p.rfind("vtu/", 0) == 0) {
       EXPECT_EQ(read_text(run / p), read_text(ref / p)) << p;
+      ++compared;
     }
   }
+  EXPECT_GE(compared, 10 + 2);  // 10 checkpoints (every 0.5 ms of 5 ms) and 2 VTU files at least
+}
+
+TEST(CliRuns, MassScalingKindAndAddedMassAreInTheReport) {
+  // Selective and uniform scaling to 2e-7 s (the tiny scene's natural step is
+  // ~7.7e-8 s): the step is the target (the contact bound uses the scaled
+  // masses), the kind and the added mass are reported. Added mass: uniform
+  // (2e-7 / (0.9 x stable))^2 - 1 ~ 5.8; selective the same less the rigid
+  // modes' share, trace(M P) / trace(M) ~ 2 % (tests/unit/test_selective_mass_scaling.cpp).
+  for (const std::string kind : {"selective", "uniform"}) {
+    TempDir d;
+    const fs::path cfg = d.write("m.json", tiny_with(R"({"solver": {"mass_scaling": {"kind": ")" + kind +
+                                                      R"(", "dt_target": "2e-7 s"}}})"));
+    const fs::path out = d.path / "out";
+    const Result r = granfem("run " + cfg.string() + " --out " + out.string() + " --steps 10 --quiet", d.path / "log");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json rep = read_json(out / "report.json");
+    EXPECT_EQ(rep["status"], "ok");
+    EXPECT_EQ(rep["solver"]["mass_scaling"], kind);
+    EXPECT_NEAR(rep["solver"]["dt"].get<double>(), 2e-7, 1e-12 * 2e-7);
+    const double added = rep["solver"]["added_mass_fraction"].get<double>();
+    EXPECT_GT(added, 3.0) << kind;
+    EXPECT_LT(added, 10.0) << kind;
+  }
+}
+
+// --resume refuses, loudly, a checkpoint it cannot continue bitwise: one of
+// another config (solver key), a replay-era (version 1) file; and resuming a
+// finished run restores its last checkpoint and solves only the steps after it.
+TEST(CliRuns, ResumeRefusesACheckpointOfAnotherConfigOrTheOldFormat) {
+  TempDir d;
+  const fs::path cfg = d.write("c.json", tiny_with(R"({"outputs": {"plots": false, "checkpoints": {"every": "0.002 ms"}}})"));
+  const fs::path run = d.path / "run";
+  ASSERT_EQ(granfem("run " + cfg.string() + " --out " + run.string() + " --steps 120 --quiet", d.path / "log1").code, 0);
+  const json first = read_json(run / "report.json");
+  const std::int64_t steps = first["solver"]["steps"];
+  ASSERT_EQ(steps, 120);
+
+  // The run is complete: a resume restores its last checkpoint (before the
+  // last step: checkpoints fall on their interval only), solves the steps
+  // after it and ends with the same ledger, bit for bit.
+  Result r = granfem("run " + cfg.string() + " --out " + run.string() + " --steps 120 --resume --quiet", d.path / "log2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  json rep = read_json(run / "report.json");
+  const std::int64_t from = rep["solver"]["resume"]["restored_from_step"];
+  EXPECT_GT(from, 0);
+  EXPECT_EQ(rep["solver"]["resume"]["steps_solved"].get<std::int64_t>(), steps - from);
+  EXPECT_EQ(rep["solver"]["resume"]["steps_replayed"], 0);
+  EXPECT_EQ(rep["energy"], first["energy"]);
+
+  // Another config (a solver setting changed) in the same folder: refused.
+  const fs::path other = d.write("o.json", tiny_with(R"({"outputs": {"plots": false, "checkpoints": {"every": "0.002 ms"}},
+      "contact": {"friction": {"grain-grain": 0.5}}})"));
+  r = granfem("run " + other.string() + " --out " + run.string() + " --steps 120 --resume --quiet", d.path / "log3");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(read_json(run / "report.json")["status"].get<std::string>().find("checkpoint of another config"),
+            std::string::npos)
+      << read_json(run / "report.json")["status"];
+
+  // A version-1 file (the replay era, no solver state): refused, saying so.
+  fs::path latest;
+  for (const auto& e : fs::directory_iterator(run / "checkpoints"))
+    if (e.path().filename() > latest.filename()) latest = e.path();
+  std::string bytes = read_text(latest);
+  ASSERT_EQ(bytes.substr(0, 8), "GFEMCKP2");
+  bytes[7] = '1';
+  { std::ofstream(latest, std::ios::binary) << bytes; }
+  r = granfem("run " + cfg.string() + " --out " + run.string() + " --steps 120 --resume --quiet", d.path / "log4");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(read_json(run / "report.json")["status"].get<std::string>().find("version-1 checkpoint"), std::string::npos)
+      << read_json(run / "report.json")["status"];
 }

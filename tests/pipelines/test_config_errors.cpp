@@ -29,9 +29,20 @@ std::string error_of(const json& doc) {
 TEST(ConfigErrors, UnknownKeyNamesPathAndAllowedKeys) {
   EXPECT_EQ(error_of(json::parse(R"({"solver": {"t_ned": 1}})")),
             "config error: /solver/t_ned = 1: unknown key (allowed: activity, damping_alpha, dt_fixed, dt_safety, "
-            "energy_alarm, energy_check_interval, hourglass_coefficient, mass_scaling_dt, t_end, threads)");
+            "energy_alarm, energy_check_interval, hourglass_coefficient, mass_scaling, mass_scaling_dt, t_end, threads)");
   EXPECT_EQ(error_of(json::parse(R"({"scnee": {}})")).substr(0, 47),
             "config error: /scnee = {}: unknown key (allowed");
+}
+
+TEST(ConfigErrors, MassScalingNeedsATargetAndOneForm) {
+  EXPECT_EQ(error_of(json::parse(R"({"solver": {"mass_scaling": {"kind": "selective"}}})")),
+            "config error: /solver/mass_scaling/dt_target = 0: must be > 0 [s] when /solver/mass_scaling/kind is "
+            "not none");
+  EXPECT_EQ(error_of(json::parse(
+                R"({"solver": {"mass_scaling_dt": 1e-7, "mass_scaling": {"kind": "uniform", "dt_target": 1e-7}}})")),
+            "config error: /solver/mass_scaling_dt = 1e-07: set either it or /solver/mass_scaling, not both");
+  EXPECT_EQ(error_of(json::parse(R"({"solver": {"mass_scaling": {"kind": "partial"}}})")),
+            "config error: /solver/mass_scaling/kind = \"partial\": must be one of none, uniform, selective");
 }
 
 TEST(ConfigErrors, WrongTypeNamesWhatIsAllowed) {
