@@ -115,7 +115,7 @@ class Plate {
     // The phase-split copy: same kernels, same data, driven here directly.
     ref_ = build_element_reference(model_.blocks[0], model_.nodes, LinearElastic{}, model_.plane,
                                    model_.thickness, s.hourglass_coefficient);
-    cfx_.assign(static_cast<size_t>(ref_.npe) * ref_.n, 0);
+    cfx_.assign(static_cast<size_t>(ref_.npe) * ref_.n + 1, 0);  // + the map's zero slot
     cfy_ = cfx_;
     map_ = build_node_corner_map(nd.n_nodes(), {&ref_.conn}, {0});
     inv_mass_.resize(nd.n_nodes());

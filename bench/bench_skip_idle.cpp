@@ -15,7 +15,7 @@
 // Granular flows are chaotic: once trajectories differ by round-off they
 // diverge over many collisions, so long windows compare statistics, not paths.
 //
-//   granfem-bench skip-idle [--window S] [--sample S] [--threads T] [--out DIR]
+//   granfem-bench skip-idle [--window S] [--sample S] [--threads T] [--out DIR] [--skipping-only]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -144,9 +144,11 @@ int bench_skip_idle(const std::vector<std::string>& args) {
   int threads = 1, bins = 10;
   Real energy_ratio = ActivitySettings{}.energy_ratio;
   std::string out;
+  bool skipping_only = false;
   for (size_t i = 0; i < args.size(); ++i) {
     auto next = [&]() -> std::string { return i + 1 < args.size() ? args[++i] : ""; };
     if (args[i] == "--window") window = std::stod(next());
+    else if (args[i] == "--skipping-only") skipping_only = true;
     else if (args[i] == "--sample") sample = std::stod(next());
     else if (args[i] == "--threads") threads = std::stoi(next());
     else if (args[i] == "--bins") bins = std::stoi(next());
@@ -156,6 +158,18 @@ int bench_skip_idle(const std::vector<std::string>& args) {
     else { std::fprintf(stderr, "skip-idle: unknown option %s\n", args[i].c_str()); return 2; }
   }
   Real dt = 0;
+  if (skipping_only) {
+    // Profiling aid: the skipping run alone, no reference and no errors.
+    const Histories skip = run(true, window, sample, threads, bins, energy_ratio, dt);
+    std::printf("{\"bench\":\"skip-idle\",\"skipping_only\":true,\"window_s\":%.6g,\"dt_s\":%.6e,"
+                "\"wall_s_skipping\":%.4f,\"wall_s_sampling_skipping\":%.4f,\"steps\":%lld,"
+                "\"us_per_step\":%.4f,\"element_updates\":%lld,\"wakes\":%d,\"deactivations\":%d}\n",
+                window, dt, skip.wall_solver, skip.wall_sampling, static_cast<long long>(skip.steps),
+                skip.wall_solver / std::max<Step>(1, skip.steps) * 1e6,
+                static_cast<long long>(skip.element_updates), static_cast<int>(skip.wakes),
+                static_cast<int>(skip.deactivations));
+    return 0;
+  }
   const Histories ref = run(false, window, sample, threads, bins, energy_ratio, dt);
   const Histories skip = run(true, window, sample, threads, bins, energy_ratio, dt);
   // The most loaded grain of the reference run.

@@ -50,19 +50,28 @@ ActivityManager::Circle ActivityManager::circle(const Model& model, Index b) con
   const Real cx = mx / m, cy = my / m;
   // A deformed grain's nodes may lie outside the reference circle: take the
   // actual largest arm (cheap: the body's nodes are being touched anyway).
-  Real r = 0;
-  for (Index i = body.node_begin; i < body.node_end; ++i)
-    r = std::max(r, std::hypot(n.x[i] - cx, n.y[i] - cy));
-  return {cx, cy, r, px / m, py / m};
+  Real r2 = 0;
+  for (Index i = body.node_begin; i < body.node_end; ++i) {
+    const Real dx = n.x[i] - cx, dy = n.y[i] - cy;
+    r2 = std::max(r2, dx * dx + dy * dy);
+  }
+  return {cx, cy, std::sqrt(r2), px / m, py / m};
 }
 
 Real ActivityManager::gap(const Circle& a, const Circle& b) const {
   Real dx = a.cx - b.cx;
   if (model_.periodic_x) {
     const Real len = model_.x_max - model_.x_min;
-    dx -= len * std::round(dx / len);  // nearest periodic image
+    // Nearest periodic image. Centres are kept inside the cell (wrap_periodic,
+    // advance), so |dx| < len and one shift suffices (a branch, not std::round:
+    // this runs for every pair at every check).
+    if (dx > 0.5 * len) dx -= len;
+    else if (dx < -0.5 * len) dx += len;
   }
-  return std::hypot(dx, a.cy - b.cy) - a.r - b.r;
+  // sqrt of the sum of squares, not hypot: no overflow is possible at cell
+  // scale, and glibc's correctly rounded hypot cost 10 % of a skipping step.
+  const Real dy = a.cy - b.cy;
+  return std::sqrt(dx * dx + dy * dy) - a.r - b.r;
 }
 
 Real ActivityManager::wall_gap(const Circle& c, const RigidWall& w) const {
@@ -72,20 +81,27 @@ Real ActivityManager::wall_gap(const Circle& c, const RigidWall& w) const {
   return d - c.r - w.asperity_radius;
 }
 
-void ActivityManager::recompute_safe_times(const Model& model, Real t, Real s_max) {
+void ActivityManager::recompute_safe_times(const Model& model, Real t, Real s_max,
+                                           const std::vector<Circle>* circles) {
   const Index nb = model.n_bodies();
-  std::vector<Circle> c(nb);
-  for (Index b = 0; b < nb; ++b) c[b] = circle(model, b);
+  if (!circles) {
+    circles_.resize(nb);
+    for (Index b = 0; b < nb; ++b) circles_[b] = circle(model, b);
+    circles = &circles_;
+  }
+  const std::vector<Circle>& c = *circles;
   for (Index b = 0; b < nb; ++b) {
     if (active_[b]) continue;
     Real ts = kInf;
+    const Real speed_b = std::sqrt(c[b].vx * c[b].vx + c[b].vy * c[b].vy);
     for (Index o = 0; o < nb; ++o) {
       if (o == b) continue;
       const Real g = gap(c[b], c[o]) - reach_;
       // Quiescent pair: constant velocities, exact bound |V_b - V_o| on the
       // closing speed. Active neighbour: its speed is bounded by s_max only.
-      const Real closing = active_[o] ? std::hypot(c[b].vx, c[b].vy) + s_max
-                                      : std::hypot(c[b].vx - c[o].vx, c[b].vy - c[o].vy);
+      const Real closing = active_[o] ? speed_b + s_max
+                                      : std::sqrt((c[b].vx - c[o].vx) * (c[b].vx - c[o].vx) +
+                                                  (c[b].vy - c[o].vy) * (c[b].vy - c[o].vy));
       if (g <= 0) { ts = t; break; }
       if (closing > 0) ts = std::min(ts, t + g / closing);
     }
@@ -104,7 +120,8 @@ Real ActivityManager::check(Model& model, Real t, Real dt,
   if (!settings_.enabled) return 0;
   s_max_ = std::sqrt(2 * std::max<Real>(cell_energy, 0) / m_min_) + wall_speed_;
   const Index nb = model.n_bodies();
-  std::vector<Circle> c(nb);
+  std::vector<Circle>& c = circles_;
+  c.resize(nb);
   for (Index b = 0; b < nb; ++b) c[b] = circle(model, b);
   Real dropped = 0;
   const Nodes& n = model.nodes;
@@ -139,8 +156,9 @@ Real ActivityManager::check(Model& model, Real t, Real dt,
     --n_active_;
     ++n_deactivations_;
     ++generation_;
+    c[b] = circle(model, b);  // now the sleeper's circle (the rest are unchanged)
   }
-  recompute_safe_times(model, t, s_max_);
+  recompute_safe_times(model, t, s_max_, &c);
   return dropped;
 }
 

@@ -76,7 +76,11 @@ class ActivityManager {
   Circle circle(const Model& model, Index b) const;
   Real gap(const Circle& a, const Circle& b) const;       // clearance, periodic images [m]
   Real wall_gap(const Circle& c, const RigidWall& w) const;
-  void recompute_safe_times(const Model& model, Real t, Real s_max);
+  // [in] circles: every body's bounding circle now, when the caller has them
+  // (nullptr: computed here).
+  void recompute_safe_times(const Model& model, Real t, Real s_max,
+                            const std::vector<Circle>* circles = nullptr);
+  std::vector<Circle> circles_;  // scratch of recompute_safe_times
 
   const Model& model_;
   ActivitySettings settings_;

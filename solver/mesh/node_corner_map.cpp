@@ -1,6 +1,7 @@
 // Node -> corner CSR (see node_corner_map.hpp): counting sort by node.
 #include "solver/mesh/node_corner_map.hpp"
 
+#include <algorithm>
 #include <cstddef>
 
 namespace granfem {
@@ -17,6 +18,16 @@ NodeCornerMap build_node_corner_map(Index n_nodes, const std::vector<const std::
   for (std::size_t b = 0; b < conn.size(); ++b) {
     const auto& c = *conn[b];
     for (std::size_t k = 0; k < c.size(); ++k) m.corner[fill[c[k]]++] = corner_base[b] + static_cast<Index>(k);
+  }
+  m.zero_slot = m.offset[n_nodes];
+  Index width = 0;
+  for (Index i = 0; i < n_nodes; ++i) width = std::max(width, m.offset[i + 1] - m.offset[i]);
+  if (width <= NodeCornerMap::kPaddedWidth) {
+    const std::size_t nn = static_cast<std::size_t>(n_nodes);
+    m.padded.assign(NodeCornerMap::kPaddedWidth * nn, m.zero_slot);
+    for (Index i = 0; i < n_nodes; ++i)
+      for (Index k = m.offset[i]; k < m.offset[i + 1]; ++k)
+        m.padded[static_cast<std::size_t>(k - m.offset[i]) * nn + i] = m.corner[k];
   }
   return m;
 }

@@ -101,6 +101,11 @@ struct ExplicitSolver::Impl {
   // Prescribed velocities, merged per node: fix flags and values.
   struct Fix { Index node; bool fx, fy; Real vx, vy; };
   std::vector<Fix> fixes;
+  // Per-step scratch of advance(), kept to avoid allocating every step.
+  struct Saved { Real x, y, vx, vy; };
+  std::vector<Saved> step_saved;
+  std::vector<int> step_bad;
+  std::vector<Real> step_mvv;
 
   Counters counters;
 
@@ -153,6 +158,15 @@ struct ExplicitSolver::Impl {
         node_ranges.back().end = body.node_end;
       else node_ranges.push_back({body.node_begin, body.node_end});
       n_active_elements += body.elem_end - body.elem_begin;
+    }
+    // Quiescent nodes carry no force (add_contact_forces clears only the
+    // active ranges; outputs may read nodes.fx/fy of every node).
+    Nodes& nd = model.nodes;
+    for (Index b = 0; b < model.n_bodies(); ++b) {
+      if (activity->active(b)) continue;
+      const Body& body = model.bodies[b];
+      std::fill(nd.fx.begin() + body.node_begin, nd.fx.begin() + body.node_end, 0.0);
+      std::fill(nd.fy.begin() + body.node_begin, nd.fy.begin() + body.node_end, 0.0);
     }
     activity_generation = activity->generation();
     if (contact) contact->set_active_bodies(&activity->active_mask());
@@ -294,8 +308,13 @@ struct ExplicitSolver::Impl {
   void add_contact_forces() {
     Nodes& nd = model.nodes;
     if (contact) {
-      std::fill(nd.fx.begin(), nd.fx.end(), 0.0);
-      std::fill(nd.fy.begin(), nd.fy.end(), 0.0);
+      // Only the active nodes: contact touches no quiescent grain, whose forces
+      // were zeroed when it went to sleep (rebuild_active_ranges), so the
+      // whole-array fill (8 % of a skipping step, perf) is not needed.
+      for (const IndexRange& r : node_ranges) {
+        std::fill(nd.fx.begin() + r.begin, nd.fx.begin() + r.end, 0.0);
+        std::fill(nd.fy.begin() + r.begin, nd.fy.begin() + r.end, 0.0);
+      }
       Real stored = 0, fric = 0, damp = 0, work = 0;
       contact->add_forces(model, dt, stored, fric, damp, work);
       contact_stored = stored;
@@ -481,8 +500,8 @@ struct ExplicitSolver::Impl {
     Nodes& nd = model.nodes;
     // Prescribed components: keep x^n and v^{n-1/2} for the reaction work
     // (f^n is in nodes.fx/fy after the update in every path).
-    struct Saved { Real x, y, vx, vy; };
-    std::vector<Saved> saved(fixes.size());
+    std::vector<Saved>& saved = step_saved;  // members: no allocation per step
+    saved.resize(fixes.size());
     for (size_t k = 0; k < fixes.size(); ++k) {
       const Index i = fixes[k].node;
       saved[k] = {nd.x[i], nd.y[i], nd.vx[i], nd.vy[i]};
@@ -490,8 +509,10 @@ struct ExplicitSolver::Impl {
 
     const int T = threads;
     const bool with_contact = contact != nullptr;
-    std::vector<int> bad(T, 0);
-    std::vector<Real> mvv(T, 0);
+    std::vector<int>& bad = step_bad;
+    std::vector<Real>& mvv = step_mvv;
+    bad.assign(T, 0);
+    mvv.assign(T, 0);
     for_each_thread(T, [&](const int t) {
       for (const IndexRange& r : node_ranges) {
         Index begin, end;
@@ -638,8 +659,8 @@ ExplicitSolver::ExplicitSolver(Model& model, const SolverSettings& settings,
     blk.sxy.assign(npts, 0);
     blk.szz.assign(npts, 0);
   }
-  s.cfx.assign(base, 0);
-  s.cfy.assign(base, 0);
+  s.cfx.assign(static_cast<size_t>(base) + 1, 0);  // + the map's zero slot (never written)
+  s.cfy.assign(static_cast<size_t>(base) + 1, 0);
   std::vector<const std::vector<Index>*> conns;
   for (const auto& r : s.refs) conns.push_back(&r.conn);
   s.map = build_node_corner_map(model.nodes.n_nodes(), conns, s.corner_base);

@@ -1,0 +1,121 @@
+// The node -> corner gather of the deterministic assembly (node_corner_map.hpp,
+// central_difference.hpp): the padded fixed-width form must sum exactly what the
+// CSR lists hold, in the same order (so the bits are the CSR loop's), and a mesh
+// with a node of more corners than the padded width must fall back to the CSR.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "solver/mesh/node_corner_map.hpp"
+#include "solver/scene/grain_mesh.hpp"
+#include "solver/time/central_difference.hpp"
+
+namespace granfem {
+namespace {
+
+// Component-major connectivity [a * n + e] of a mesh given element-major.
+std::vector<Index> component_major(const std::vector<Index>& em, int npe) {
+  const Index n = static_cast<Index>(em.size()) / npe;
+  std::vector<Index> cm(em.size());
+  for (Index e = 0; e < n; ++e)
+    for (int a = 0; a < npe; ++a) cm[a * n + e] = em[e * npe + a];
+  return cm;
+}
+
+// Random corner forces over several decades (so that any change of the
+// summation order would show in the bits); the zero slot stays 0.
+std::vector<Real> random_corners(std::size_t n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<Real> c(n + 1, 0.0);
+  for (std::size_t k = 0; k < n; ++k)
+    c[k] = (static_cast<Real>(rng() >> 11) * 0x1.0p-53 - 0.5) * std::ldexp(1.0, static_cast<int>(rng() % 40) - 20);
+  return c;
+}
+
+// The reference: the CSR lists summed in their stored order.
+void csr_sum(const NodeCornerMap& m, const std::vector<Real>& c, std::vector<Real>& f) {
+  f.assign(m.n_nodes(), 0.0);
+  for (Index i = 0; i < m.n_nodes(); ++i)
+    for (Index k = m.offset[i]; k < m.offset[i + 1]; ++k) f[i] += c[m.corner[k]];
+}
+
+bool same_bits(Real a, Real b) {
+  // +0 and -0 may differ (the padding adds +0.0 to a sum of -0): compare values
+  // for zeros, bits otherwise.
+  if (a == 0 && b == 0) return true;
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+TEST(NodeCornerMap, PaddedGatherOfAnOGridDiskHasTheCsrBits) {
+  // The O-grid disk mixes nodes of 2, 3 and 4 corners: the padded form exists
+  // and must reproduce the CSR sums bit for bit.
+  const GrainMesh g = mesh_round(4.5e-5, 2);
+  ASSERT_EQ(g.nodes_per_element, 4);
+  const std::vector<Index> conn = component_major(g.conn, 4);
+  const NodeCornerMap m = build_node_corner_map(static_cast<Index>(g.x.size()), {&conn}, {0});
+  ASSERT_FALSE(m.padded.empty());
+  int valence_seen[5] = {0, 0, 0, 0, 0};
+  for (Index i = 0; i < m.n_nodes(); ++i) ++valence_seen[m.offset[i + 1] - m.offset[i]];
+  EXPECT_GT(valence_seen[2], 0);  // the precondition of this test: mixed valences
+  EXPECT_GT(valence_seen[3], 0);
+  EXPECT_GT(valence_seen[4], 0);
+
+  const std::vector<Real> cx = random_corners(conn.size(), 1), cy = random_corners(conn.size(), 2);
+  std::vector<Real> rx, ry;
+  csr_sum(m, cx, rx);
+  csr_sum(m, cy, ry);
+  std::vector<Real> fx(m.n_nodes(), 0.0), fy(m.n_nodes(), 0.0);
+  gather_corner_forces(0, m.n_nodes(), m, cx.data(), cy.data(), false, fx.data(), fy.data());
+  for (Index i = 0; i < m.n_nodes(); ++i) {
+    EXPECT_TRUE(same_bits(fx[i], rx[i])) << "node " << i;
+    EXPECT_TRUE(same_bits(fy[i], ry[i])) << "node " << i;
+  }
+
+  // The fused pass (gather + undamped update) gives the bits of the two
+  // separate passes, with and without accumulated (contact) forces.
+  for (bool accumulate : {false, true}) {
+    const Index n = m.n_nodes();
+    std::vector<Real> ax(n), ay(n), vx(n), vy(n), x(n), y(n), im(n);
+    std::mt19937_64 rng(3);
+    for (Index i = 0; i < n; ++i) {
+      ax[i] = 1e-3 * static_cast<Real>(rng() % 1000);
+      ay[i] = -1e-3 * static_cast<Real>(rng() % 1000);
+      vx[i] = 1e-2 * static_cast<Real>(rng() % 100);
+      vy[i] = 1e-2 * static_cast<Real>(rng() % 100);
+      x[i] = g.x[i];
+      y[i] = g.y[i];
+      im[i] = 1e6 + static_cast<Real>(rng() % 1000);
+    }
+    const CentralDifferenceCoefficients k = central_difference_coefficients(7e-8, 0);
+    std::vector<Real> fx2 = ax, fy2 = ay, vx2 = vx, vy2 = vy, x2 = x, y2 = y;
+    gather_corner_forces(0, n, m, cx.data(), cy.data(), accumulate, ax.data(), ay.data());
+    central_difference_update(0, n, k, ax.data(), ay.data(), im.data(), vx.data(), vy.data(), x.data(), y.data());
+    gather_and_update(0, n, m, cx.data(), cy.data(), accumulate, k, fx2.data(), fy2.data(), im.data(),
+                      vx2.data(), vy2.data(), x2.data(), y2.data());
+    for (Index i = 0; i < n; ++i) {
+      EXPECT_TRUE(same_bits(vx2[i], vx[i]) && same_bits(vy2[i], vy[i])) << "node " << i;
+      EXPECT_TRUE(same_bits(x2[i], x[i]) && same_bits(y2[i], y[i])) << "node " << i;
+    }
+  }
+}
+
+TEST(NodeCornerMap, ANodeOfSixCornersFallsBackToTheCsr) {
+  // Six triangles around one centre node: valence 6 > the padded width, so no
+  // padded form; the gather (CSR path) still sums every corner.
+  std::vector<Index> em;
+  for (Index k = 0; k < 6; ++k) em.insert(em.end(), {0, 1 + k, 1 + (k + 1) % 6});
+  const std::vector<Index> conn = component_major(em, 3);
+  const NodeCornerMap m = build_node_corner_map(7, {&conn}, {0});
+  EXPECT_TRUE(m.padded.empty());
+  EXPECT_EQ(m.offset[1] - m.offset[0], 6);
+  const std::vector<Real> cx = random_corners(conn.size(), 4);
+  std::vector<Real> rx, fx(7, 0.0), fy(7, 0.0);
+  csr_sum(m, cx, rx);
+  gather_corner_forces(0, 7, m, cx.data(), cx.data(), false, fx.data(), fy.data());
+  for (Index i = 0; i < 7; ++i) EXPECT_TRUE(same_bits(fx[i], rx[i])) << "node " << i;
+}
+
+}  // namespace
+}  // namespace granfem
