@@ -15,7 +15,8 @@
 // Granular flows are chaotic: once trajectories differ by round-off they
 // diverge over many collisions, so long windows compare statistics, not paths.
 //
-//   granfem-bench skip-idle [--window S] [--sample S] [--threads T] [--out DIR] [--skipping-only]
+//   granfem-bench skip-idle [--window S] [--sample S] [--threads T] [--energy-ratio r]
+//                           [--vibration modal|drop] [--out DIR] [--skipping-only]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -65,7 +66,8 @@ struct Histories {
   Real balance = 0, deactivation = 0;
 };
 
-Histories run(bool skipping, Real window, Real sample, int threads, int bins, Real energy_ratio, Real& out_dt) {
+Histories run(bool skipping, Real window, Real sample, int threads, int bins, Real energy_ratio,
+              ActivitySettings::Vibration vibration, Real& out_dt) {
   Histories h;
   SceneReport rep;
   Model m = build_scene(paper_scene(), &rep);
@@ -74,6 +76,7 @@ Histories run(bool skipping, Real window, Real sample, int threads, int bins, Re
   ss.threads = threads;
   ss.activity.enabled = skipping;
   ss.activity.energy_ratio = energy_ratio;
+  ss.activity.vibration = vibration;
   ss.energy_check_interval = 1000;
   ExplicitSolver s(m, ss, paper_contact(0.25));
   out_dt = s.dt();
@@ -145,10 +148,19 @@ int bench_skip_idle(const std::vector<std::string>& args) {
   Real energy_ratio = ActivitySettings{}.energy_ratio;
   std::string out;
   bool skipping_only = false;
+  ActivitySettings::Vibration vibration = ActivitySettings{}.vibration;
   for (size_t i = 0; i < args.size(); ++i) {
     auto next = [&]() -> std::string { return i + 1 < args.size() ? args[++i] : ""; };
     if (args[i] == "--window") window = std::stod(next());
     else if (args[i] == "--skipping-only") skipping_only = true;
+    else if (args[i] == "--vibration") {
+      const std::string v = next();
+      if (v != "modal" && v != "drop") {
+        std::fprintf(stderr, "skip-idle: --vibration must be modal or drop, not '%s'\n", v.c_str());
+        return 2;
+      }
+      vibration = v == "modal" ? ActivitySettings::Vibration::modal : ActivitySettings::Vibration::drop;
+    }
     else if (args[i] == "--sample") sample = std::stod(next());
     else if (args[i] == "--threads") threads = std::stoi(next());
     else if (args[i] == "--bins") bins = std::stoi(next());
@@ -160,7 +172,7 @@ int bench_skip_idle(const std::vector<std::string>& args) {
   Real dt = 0;
   if (skipping_only) {
     // Profiling aid: the skipping run alone, no reference and no errors.
-    const Histories skip = run(true, window, sample, threads, bins, energy_ratio, dt);
+    const Histories skip = run(true, window, sample, threads, bins, energy_ratio, vibration, dt);
     std::printf("{\"bench\":\"skip-idle\",\"skipping_only\":true,\"window_s\":%.6g,\"dt_s\":%.6e,"
                 "\"wall_s_skipping\":%.4f,\"wall_s_sampling_skipping\":%.4f,\"steps\":%lld,"
                 "\"us_per_step\":%.4f,\"element_updates\":%lld,\"wakes\":%d,\"deactivations\":%d}\n",
@@ -170,8 +182,8 @@ int bench_skip_idle(const std::vector<std::string>& args) {
                 static_cast<int>(skip.deactivations));
     return 0;
   }
-  const Histories ref = run(false, window, sample, threads, bins, energy_ratio, dt);
-  const Histories skip = run(true, window, sample, threads, bins, energy_ratio, dt);
+  const Histories ref = run(false, window, sample, threads, bins, energy_ratio, vibration, dt);
+  const Histories skip = run(true, window, sample, threads, bins, energy_ratio, vibration, dt);
   // The most loaded grain of the reference run.
   const size_t nb = ref.grain_max.empty() ? 0 : ref.grain_max[0].size();
   size_t worst = 0;
@@ -190,7 +202,7 @@ int bench_skip_idle(const std::vector<std::string>& args) {
   char json[2048];
   std::snprintf(json, sizeof json,
                 "{\"bench\":\"skip-idle\",\"scene\":\"paper fig3a, 52 round grains, R=1, mu=0.25\","
-                "\"energy_ratio\":%.3g,\"window_s\":%.6g,\"sample_s\":%.6g,\"dt_s\":%.6e,\"threads\":%d,\"bins\":%d,"
+                "\"energy_ratio\":%.3g,\"vibration\":\"%s\",\"window_s\":%.6g,\"sample_s\":%.6g,\"dt_s\":%.6e,\"threads\":%d,\"bins\":%d,"
                 "\"wall_s_all_active\":%.4f,\"wall_s_skipping\":%.4f,\"speedup\":%.3f,"
                 "\"wall_s_sampling_all_active\":%.4f,\"wall_s_sampling_skipping\":%.4f,"
                 "\"steps_all_active\":%lld,\"steps_skipping\":%lld,"
@@ -199,7 +211,8 @@ int bench_skip_idle(const std::vector<std::string>& args) {
                 "\"balance_error_all_active\":%.3e,\"balance_error_skipping\":%.3e,"
                 "\"error_velocity_profile\":%.5f,\"error_kinetic_energy\":%.5f,\"error_stress_history\":%.5f,"
                 "\"stress_history_grain\":%zu,\"cpu\":\"%s\",\"date\":\"%s\",\"build\":\"%s\"}",
-                energy_ratio, window, sample, dt, threads, bins, ref.wall_solver, skip.wall_solver,
+                energy_ratio, vibration == ActivitySettings::Vibration::modal ? "modal" : "drop", window,
+                sample, dt, threads, bins, ref.wall_solver, skip.wall_solver,
                 skip.wall_solver > 0 ? ref.wall_solver / skip.wall_solver : 0.0, ref.wall_sampling,
                 skip.wall_sampling, static_cast<long long>(ref.steps), static_cast<long long>(skip.steps),
                 static_cast<long long>(ref.element_updates), static_cast<long long>(skip.element_updates),

@@ -276,8 +276,13 @@ void read_solver(const JsonReader& s, SolverSettings& st) {
            "uniform mass scaling to reach this step; 0 = off (the added mass is in report.json)");
   const JsonReader a = s.object("activity", "quiescent grains advanced as rigid bodies (issue 8)");
   a.boolean("enabled", st.activity.enabled, "skip the element update of grains that touch nothing and carry no stress");
+  std::string vibration = st.activity.vibration == ActivitySettings::Vibration::modal ? "modal" : "drop";
+  a.keyword("vibration", vibration, {"modal", "drop"},
+            "a sleeping grain's vibration: kept exactly in its normal modes (modal), or dropped into the "
+            "ledger's deactivation term (drop)");
+  st.activity.vibration = vibration == "modal" ? ActivitySettings::Vibration::modal : ActivitySettings::Vibration::drop;
   a.number("energy_ratio", st.activity.energy_ratio, Quantity::none, non_negative(),
-           "a grain sleeps when its elastic energy <= this x its rigid-body kinetic energy");
+           "vibration = drop: a grain sleeps when its elastic energy <= this x its rigid-body kinetic energy");
   a.number("reach", st.activity.reach, Quantity::length, non_negative(),
            "clearance below which grains are woken; 0 = 0.2 % of the grain radius");
   a.integer("check_interval", st.activity.check_interval, in_range(1, 1e9), "steps between sleep checks");

@@ -278,6 +278,8 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
     r.counters["element_updates_skipped"] = all - solver.counters().element_updates;
     r.counters["deactivations"] = a->n_deactivations();
     r.counters["wakes"] = a->n_wakes();
+    r.counters["vibrating_sleepers_at_end"] = a->n_vibrating();
+    r.counters["grain_mode_sets"] = a->n_mode_sets();
   }
 }
 

@@ -17,6 +17,9 @@ ActivityManager::ActivityManager(const Model& model, const ActivitySettings& set
   rigid_.resize(nb);
   t_safe_.assign(nb, kInf);
   radius_.assign(nb, 0);
+  mode_of_body_.assign(nb, -2);
+  vib_.resize(nb);
+  vibrating_.assign(nb, 0);
   n_active_ = nb;
   m_min_ = kInf;
   Real r_max = 0;
@@ -37,7 +40,8 @@ ActivityManager::ActivityManager(const Model& model, const ActivitySettings& set
 ActivityManager::Circle ActivityManager::circle(const Model& model, Index b) const {
   if (!active_[b]) {
     const RigidState& s = rigid_[b];
-    return {s.cx, s.cy, radius_[b], s.vx, s.vy};
+    const Real vib = vibrating_[b] ? vib_[b].displacement_bound : 0;
+    return {s.cx, s.cy, radius_[b] + vib, s.vx, s.vy};
   }
   const Nodes& n = model.nodes;
   const Body& body = model.bodies[b];
@@ -81,7 +85,7 @@ Real ActivityManager::wall_gap(const Circle& c, const RigidWall& w) const {
   return d - c.r - w.asperity_radius;
 }
 
-void ActivityManager::recompute_safe_times(const Model& model, Real t, Real s_max,
+void ActivityManager::recompute_safe_times(const Model& model, Real t, Real s_max, bool full,
                                            const std::vector<Circle>* circles) {
   const Index nb = model.n_bodies();
   if (!circles) {
@@ -90,27 +94,39 @@ void ActivityManager::recompute_safe_times(const Model& model, Real t, Real s_ma
     circles = &circles_;
   }
   const std::vector<Circle>& c = *circles;
-  for (Index b = 0; b < nb; ++b) {
-    if (active_[b]) continue;
-    Real ts = kInf;
-    const Real speed_b = std::sqrt(c[b].vx * c[b].vx + c[b].vy * c[b].vy);
-    for (Index o = 0; o < nb; ++o) {
-      if (o == b) continue;
-      const Real g = gap(c[b], c[o]) - reach_;
+  active_ids_.clear();
+  quiescent_ids_.clear();
+  for (Index b = 0; b < nb; ++b) (active_[b] ? active_ids_ : quiescent_ids_).push_back(b);
+  t_static_.resize(nb, kInf);
+  // A bound g / closing from the gap g now and an upper bound on the closing
+  // speed; t itself when the reach is already crossed.
+  const auto bound = [t](Real g, Real closing) {
+    if (g <= 0) return t;
+    return closing > 0 ? t + g / closing : kInf;
+  };
+  if (full) {
+    for (const Index b : quiescent_ids_) {
+      Real ts = kInf;
       // Quiescent pair: constant velocities, exact bound |V_b - V_o| on the
-      // closing speed. Active neighbour: its speed is bounded by s_max only.
-      const Real closing = active_[o] ? speed_b + s_max
-                                      : std::sqrt((c[b].vx - c[o].vx) * (c[b].vx - c[o].vx) +
-                                                  (c[b].vy - c[o].vy) * (c[b].vy - c[o].vy));
-      if (g <= 0) { ts = t; break; }
-      if (closing > 0) ts = std::min(ts, t + g / closing);
+      // closing speed (valid until either body wakes).
+      for (const Index o : quiescent_ids_) {
+        if (o == b) continue;
+        const Real dvx = c[b].vx - c[o].vx, dvy = c[b].vy - c[o].vy;
+        ts = std::min(ts, bound(gap(c[b], c[o]) - reach_, std::sqrt(dvx * dvx + dvy * dvy)));
+      }
+      for (const RigidWall& w : model.walls) {
+        const Real closing = std::abs((c[b].vx - w.vx) * w.nx + (c[b].vy - w.vy) * w.ny);
+        ts = std::min(ts, bound(wall_gap(c[b], w) - reach_, closing));
+      }
+      t_static_[b] = ts;
     }
-    for (const RigidWall& w : model.walls) {
-      const Real g = wall_gap(c[b], w) - reach_;
-      const Real closing = std::abs((c[b].vx - w.vx) * w.nx + (c[b].vy - w.vy) * w.ny);
-      if (g <= 0) { ts = t; break; }
-      if (closing > 0) ts = std::min(ts, t + g / closing);
-    }
+    checks_since_full_ = 0;
+  }
+  // Active neighbour: its speed is bounded by s_max only.
+  for (const Index b : quiescent_ids_) {
+    Real ts = t_static_[b];
+    const Real speed_b = std::sqrt(c[b].vx * c[b].vx + c[b].vy * c[b].vy);
+    for (const Index o : active_ids_) ts = std::min(ts, bound(gap(c[b], c[o]) - reach_, speed_b + s_max));
     t_safe_[b] = ts;
   }
 }
@@ -124,6 +140,7 @@ Real ActivityManager::check(Model& model, Real t, Real dt,
   c.resize(nb);
   for (Index b = 0; b < nb; ++b) c[b] = circle(model, b);
   Real dropped = 0;
+  const Index deactivations_before = n_deactivations_;
   const Nodes& n = model.nodes;
   for (Index b = 0; b < nb; ++b) {
     if (!active_[b] || pinned_[b]) continue;
@@ -136,6 +153,24 @@ Real ActivityManager::check(Model& model, Real t, Real dt,
       if (wall_gap(c[b], w) <= 2 * reach_) clear = false;
     if (!clear) continue;
     const RigidState s = fit_rigid_motion(model, b);
+    const Index mode_set = modal() ? modes_of(model, b) : -1;
+    if (mode_set >= 0) {
+      // Kept vibration: no energy test. Its energy leaves the ledger's active
+      // part now (the deactivation term holds it) and the same number comes
+      // back on waking (vibration_energy is invariant), so the term returns to
+      // zero; what the ledger sees is the linearisation's mismatch only.
+      vib_[b] = project_vibration(model, b, s, modes_[mode_set], dt);
+      dropped += vibration_energy(modes_[mode_set], vib_[b]);
+      vibrating_[b] = 1;
+      place_vibrating_body(model, b, s, modes_[mode_set], vib_[b], dt);
+      rigid_[b] = s;
+      active_[b] = 0;
+      --n_active_;
+      ++n_deactivations_;
+      ++generation_;
+      c[b] = circle(model, b);
+      continue;
+    }
     const Real strain = elastic_energy(b);
     Real ke = 0;
     const Body& body = model.bodies[b];
@@ -158,7 +193,8 @@ Real ActivityManager::check(Model& model, Real t, Real dt,
     ++generation_;
     c[b] = circle(model, b);  // now the sleeper's circle (the rest are unchanged)
   }
-  recompute_safe_times(model, t, s_max_, &c);
+  const bool full = n_deactivations_ != deactivations_before || ++checks_since_full_ >= kStaticRefreshChecks;
+  recompute_safe_times(model, t, s_max_, full, &c);
   return dropped;
 }
 
@@ -167,7 +203,14 @@ Index ActivityManager::wake_due(Model& model, Real t, Real dt) {
   Index woke = 0;
   for (Index b = 0; b < model.n_bodies(); ++b) {
     if (active_[b] || t_safe_[b] > t) continue;
-    place_rigid_body(model, b, rigid_[b], 0.5 * dt);
+    if (vibrating_[b]) {
+      const GrainModes& modes = modes_[mode_of_body_[b]];
+      place_vibrating_body(model, b, rigid_[b], modes, vib_[b], dt);
+      restored_energy_ += vibration_energy(modes, vib_[b]);
+      vibrating_[b] = 0;
+    } else {
+      place_rigid_body(model, b, rigid_[b], 0.5 * dt);
+    }
     active_[b] = 1;
     ++n_active_;
     ++woke;
@@ -177,7 +220,7 @@ Index ActivityManager::wake_due(Model& model, Real t, Real dt) {
     ++generation_;
     // A woken body's velocity may now change: the exact quiescent-pair bounds
     // that involved it no longer hold.
-    recompute_safe_times(model, t, s_max_);
+    recompute_safe_times(model, t, s_max_, true);
   }
   return woke;
 }
@@ -189,6 +232,7 @@ void ActivityManager::advance(Real dt) {
     if (active_[b]) continue;
     RigidState& s = rigid_[b];
     advance_free_flight(s, dt);
+    if (vibrating_[b]) vib_[b].tau += dt;
     if (model_.periodic_x) {
       if (s.cx >= model_.x_max) s.cx -= len;
       else if (s.cx < model_.x_min) s.cx += len;
@@ -205,7 +249,50 @@ Real ActivityManager::next_wake_time() const {
 
 void ActivityManager::place_all(Model& model, Real dt) const {
   for (Index b = 0; b < model.n_bodies(); ++b)
-    if (!active_[b]) place_rigid_body(model, b, rigid_[b], 0.5 * dt);
+    if (!active_[b]) {
+      if (vibrating_[b]) place_vibrating_body(model, b, rigid_[b], modes_[mode_of_body_[b]], vib_[b], dt);
+      else place_rigid_body(model, b, rigid_[b], 0.5 * dt);
+    }
+}
+
+Index ActivityManager::n_vibrating() const {
+  Index n = 0;
+  for (std::uint8_t v : vibrating_) n += v;
+  return n;
+}
+
+Index ActivityManager::modes_of(const Model& model, Index b) {
+  if (mode_of_body_[b] != -2) return mode_of_body_[b];
+  const Nodes& nd = model.nodes;
+  const Body& body = model.bodies[b];
+  const Index nn = body.node_end - body.node_begin;
+  if (2 * nn > kMaxModalDofs) return mode_of_body_[b] = -1;
+  // Key: element block (its kind and material decide the stiffness), then per node the arm from the mass
+  // centre and the mass. Equal keys (to 1e-12 of the size: the same mesh
+  // translated) share one mode set, as all round grains of a scene do.
+  const RigidState s = fit_rigid_motion(model, b);
+  std::vector<Real> key;
+  key.reserve(3 * nn + 1);
+  key.push_back(static_cast<Real>(body.block));
+  for (Index k = body.node_begin; k < body.node_end; ++k) {
+    key.push_back(nd.x0[k] - s.cx0);
+    key.push_back(nd.y0[k] - s.cy0);
+    key.push_back(nd.mass[k]);
+  }
+  const Real tol = 1e-12 * s.radius;
+  for (size_t m = 0; m < mode_keys_.size(); ++m) {
+    const std::vector<Real>& o = mode_keys_[m];
+    if (o.size() != key.size() || o[0] != key[0]) continue;
+    bool same = true;
+    for (size_t i = 1; i < key.size() && same; ++i) {
+      const bool is_mass = (i - 1) % 3 == 2;
+      same = std::abs(o[i] - key[i]) <= (is_mass ? 1e-12 * std::abs(key[i]) : tol);
+    }
+    if (same) return mode_of_body_[b] = static_cast<Index>(m);
+  }
+  modes_.push_back(build_grain_modes(model, b, force_));
+  mode_keys_.push_back(std::move(key));
+  return mode_of_body_[b] = static_cast<Index>(modes_.size()) - 1;
 }
 
 Real ActivityManager::quiescent_kinetic_energy() const {

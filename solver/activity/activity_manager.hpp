@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "solver/activity/activity_settings.hpp"
+#include "solver/activity/grain_modes.hpp"
 #include "solver/activity/rigid_motion.hpp"
 #include "solver/core/types.hpp"
 #include "solver/mesh/model.hpp"
@@ -46,9 +47,25 @@ class ActivityManager {
   Real check(Model& model, Real t, Real dt, const std::function<Real(Index)>& elastic_energy,
              Real cell_energy);
 
-  // Wakes the quiescent bodies whose t_safe <= t: places them (rigid field,
-  // velocities at t - dt/2) and marks them active. Returns how many woke.
+  // Wakes the quiescent bodies whose t_safe <= t: places them (rigid field plus
+  // their kept vibration, velocities at t - dt/2) and marks them active; the
+  // vibration energy they bring back is added to take_restored_energy().
+  // Returns how many woke.
   Index wake_due(Model& model, Real t, Real dt);
+  // Elastic energy that wakes gave back since the last call [J/m] (the
+  // ledger's deactivation term shrinks by it), and resets it.
+  Real take_restored_energy() {
+    const Real e = restored_energy_;
+    restored_energy_ = 0;
+    return e;
+  }
+  // Internal forces of one body's elements (the solver's kernels), needed to
+  // build a grain's normal modes for Vibration::modal. Without it, modal
+  // falls back to drop.
+  void set_force_function(BodyForceFunction f) { force_ = std::move(f); }
+  // Grains asleep with a kept vibration, and the mode sets built [-].
+  Index n_vibrating() const;
+  Index n_mode_sets() const { return static_cast<Index>(modes_.size()); }
 
   // Advances every quiescent body by dt as a free rigid body (and wraps it
   // across a periodic x boundary).
@@ -76,11 +93,39 @@ class ActivityManager {
   Circle circle(const Model& model, Index b) const;
   Real gap(const Circle& a, const Circle& b) const;       // clearance, periodic images [m]
   Real wall_gap(const Circle& c, const RigidWall& w) const;
+  // t_safe of every quiescent body: the earliest time a contact could start.
+  // Two parts: the bound against the other quiescent bodies and the walls
+  // (constant velocities: exact, valid until the active set changes), kept in
+  // t_static_, refreshed only when `full` (set changes, and every
+  // kStaticRefreshChecks checks to tighten it); and the bound against active
+  // bodies (speed <= s_max only), recomputed at every call. A full pass is
+  // O(N^2); the partial one O(quiescent x active) -- with 2 of 52 grains awake
+  // that was 10 % of a skipping step before (perf, issue 8).
   // [in] circles: every body's bounding circle now, when the caller has them
   // (nullptr: computed here).
-  void recompute_safe_times(const Model& model, Real t, Real s_max,
+  void recompute_safe_times(const Model& model, Real t, Real s_max, bool full,
                             const std::vector<Circle>* circles = nullptr);
+  static constexpr int kStaticRefreshChecks = 16;
   std::vector<Circle> circles_;  // scratch of recompute_safe_times
+  std::vector<Real> t_static_;   // [s] quiescent bodies: bound from quiescent bodies and walls
+  std::vector<Index> active_ids_, quiescent_ids_;  // scratch of recompute_safe_times
+  Step checks_since_full_ = 0;
+
+  // Modal vibration of sleepers (Vibration::modal).
+  bool modal() const { return settings_.vibration == ActivitySettings::Vibration::modal && force_ != nullptr; }
+  // The mode set of body b (built on first use, shared by bodies of the same
+  // reference shape, mass and stiffness); -1 when it has too many dofs.
+  Index modes_of(const Model& model, Index b);
+  // Largest dofs for which modes are built (a dense eigen-decomposition,
+  // O(n^3): 1,500 dofs take about a second).
+  static constexpr Index kMaxModalDofs = 1500;
+  BodyForceFunction force_;
+  std::vector<GrainModes> modes_;
+  std::vector<std::vector<Real>> mode_keys_;  // per mode set: arms and masses of its body
+  std::vector<Index> mode_of_body_;           // -2 not yet looked up, -1 none
+  std::vector<ModalState> vib_;               // per body, valid while vibrating_
+  std::vector<std::uint8_t> vibrating_;
+  Real restored_energy_ = 0;
 
   const Model& model_;
   ActivitySettings settings_;

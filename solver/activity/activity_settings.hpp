@@ -20,6 +20,20 @@ struct ActivitySettings {
   Step check_interval = 50;    // steps between deactivation checks of active grains
   Real max_jump = 0;           // largest step while no grain is active [s]; 0 = no limit
   bool jumps = true;           // false: keep the stable step even when no grain is active
+  // What happens to a grain's vibration when it falls asleep:
+  //  modal: it is kept, carried exactly by the grain's normal modes in closed
+  //         form (solver/activity/grain_modes.hpp), and given back on waking;
+  //         a ringing grain can sleep, and its stress is still output. The
+  //         energy test (energy_ratio) is then not needed and not applied.
+  //         (With drop, a grain that a collision left slow but ringing never
+  //         sleeps: undamped steel rings for ever, and its own kinetic energy
+  //         is the only yardstick. In the paper cell 4 of 6 awake grains were
+  //         such: measured at 0.3 s.)
+  //  drop:  the grain is projected onto its rigid motion; the elastic energy
+  //         removed is the ledger's deactivation term; it sleeps only when that
+  //         energy is small (energy_ratio).
+  enum class Vibration { modal, drop };
+  Vibration vibration = Vibration::modal;
 };
 
 }  // namespace granfem

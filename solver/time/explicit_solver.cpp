@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -188,7 +189,7 @@ struct ExplicitSolver::Impl {
   // and every check_interval steps put clear, calm grains to sleep.
   void activity_pre_step() {
     const Real t = time();
-    activity->wake_due(model, t, dt);
+    wake_grains(t);
     const Step interval = std::max<Step>(1, settings.activity.check_interval);
     if (step % interval == 0) {
       const Nodes& nd = model.nodes;
@@ -226,9 +227,28 @@ struct ExplicitSolver::Impl {
     forces_valid = false;
     forces_have_energy = false;
     quiescent_nodes_stale = true;
-    activity->wake_due(model, time(), dt);
+    wake_grains(time());
     if (activity->generation() != activity_generation) rebuild_active_ranges();
     return true;
+  }
+
+  // Wakes the grains due at t; the vibration energy they bring back leaves the
+  // ledger's deactivation term (it entered it when they fell asleep).
+  void wake_grains(Real t) {
+    activity->wake_due(model, t, dt);
+    deactivation_sum -= activity->take_restored_energy();
+  }
+
+  // Internal forces of body b's elements at positions x, y into fx, fy (global
+  // node arrays): the grain-mode builder's stiffness probe. Uses the corner
+  // arrays as scratch, so only between steps (forces are recomputed after).
+  void body_internal_forces(Index b, const Real* x, const Real* y, Real* fx, Real* fy) {
+    const Body& body = model.bodies[b];
+    element_forces(refs[body.block], x, y, body.elem_begin, body.elem_end,
+                   cfx.data() + corner_base[body.block], cfy.data() + corner_base[body.block], nullptr);
+    gather_corner_forces(body.node_begin, body.node_end, map, cfx.data(), cfy.data(), false, fx, fy);
+    forces_valid = false;
+    forces_have_energy = false;
   }
 
   void sync_quiescent_nodes() {
@@ -762,6 +782,9 @@ ExplicitSolver::ExplicitSolver(Model& model, const SolverSettings& settings,
     if (!ranges_ok)
       throw SceneError("solver settings: activity needs every body's node and element ranges");
     s.activity = std::make_unique<ActivityManager>(model, settings.activity);
+    s.activity->set_force_function([&s](Index b, const Real* x, const Real* y, Real* fx, Real* fy) {
+      s.body_internal_forces(b, x, y, fx, fy);
+    });
     for (const Impl::Fix& f : s.fixes) s.activity->pin(model.nodes.body[f.node]);
     s.rebuild_active_ranges();
   }

@@ -52,8 +52,13 @@ TEST(SkipIdle, FreeGrainRigidAdvanceMatchesElementUpdateOverManyTurns) {
     add_disk(*m, 0, 0, 0, 0);
     spin_disk(*m, 0, 0.01778, omega);
   }
+  // The rigid path (Vibration::drop): with modal, the centripetal breathing
+  // the element run has (it starts unstretched) is kept as vibration, so the
+  // sleeper is not stress-free (86 Pa here); test_modal_sleep covers that path.
+  SolverSettings rigid_settings = settings(true);
+  rigid_settings.activity.vibration = ActivitySettings::Vibration::drop;
   ExplicitSolver a(full, settings(false), ContactSettings{});
-  ExplicitSolver b(rigid, settings(true), ContactSettings{});
+  ExplicitSolver b(rigid, rigid_settings, ContactSettings{});
   const Real R = std::sqrt(grain_area / pi);
   // 10 full turns.
   const Real t_end = 10 * 2 * pi / omega;

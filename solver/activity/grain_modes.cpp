@@ -1,0 +1,257 @@
+// Normal modes of a grain and the closed-form central-difference vibration
+// (see grain_modes.hpp).
+#include "solver/activity/grain_modes.hpp"
+
+// Serial Eigen: the modes must have the same bits at every thread count (and
+// they are built between steps, once per grain shape).
+#define EIGEN_DONT_PARALLELIZE
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "solver/core/errors.hpp"
+
+namespace granfem {
+
+GrainModes build_grain_modes(const Model& model, Index b, const BodyForceFunction& force) {
+  const Nodes& nd = model.nodes;
+  const Body& body = model.bodies[b];
+  GrainModes g;
+  g.n_nodes = body.node_end - body.node_begin;
+  const Index n = g.n_dof();
+  g.sqrt_mass.resize(n);
+  Real cx = 0, cy = 0, m = 0;
+  for (Index i = 0; i < g.n_nodes; ++i) {
+    const Index k = body.node_begin + i;
+    g.sqrt_mass[2 * i] = g.sqrt_mass[2 * i + 1] = std::sqrt(nd.mass[k]);
+    m += nd.mass[k];
+    cx += nd.mass[k] * nd.x0[k];
+    cy += nd.mass[k] * nd.y0[k];
+  }
+  cx /= m;
+  cy /= m;
+  Real size = 0;
+  for (Index k = body.node_begin; k < body.node_end; ++k)
+    size = std::max(size, std::hypot(nd.x0[k] - cx, nd.y0[k] - cy));
+  const Real h = 1e-7 * size;
+
+  // K by central differences about the reference (stress-free) positions.
+  std::vector<Real> x = nd.x0, y = nd.y0, fxp(nd.n_nodes()), fyp(nd.n_nodes()), fxm(nd.n_nodes()),
+                    fym(nd.n_nodes());
+  Eigen::MatrixXd K(n, n);
+  for (Index j = 0; j < n; ++j) {
+    const Index node = body.node_begin + j / 2;
+    Real& coord = (j % 2 == 0) ? x[node] : y[node];
+    const Real c0 = coord;
+    coord = c0 + h;
+    force(b, x.data(), y.data(), fxp.data(), fyp.data());
+    coord = c0 - h;
+    force(b, x.data(), y.data(), fxm.data(), fym.data());
+    coord = c0;
+    for (Index i = 0; i < g.n_nodes; ++i) {
+      const Index k = body.node_begin + i;
+      K(2 * i, j) = -(fxp[k] - fxm[k]) / (2 * h);
+      K(2 * i + 1, j) = -(fyp[k] - fym[k]) / (2 * h);
+    }
+  }
+  // M^-1/2 K M^-1/2, symmetrised (the tangent of a hyperelastic element is
+  // symmetric; the difference quotient is so to O(h^2) and round-off).
+  Eigen::MatrixXd A(n, n);
+  for (Index j = 0; j < n; ++j)
+    for (Index i = 0; i < n; ++i)
+      A(i, j) = 0.5 * (K(i, j) + K(j, i)) / (g.sqrt_mass[i] * g.sqrt_mass[j]);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A);
+  if (es.info() != Eigen::Success)
+    throw Error("grain modes: eigen-decomposition of body " + std::to_string(b) + " failed");
+  const Eigen::VectorXd lam = es.eigenvalues();
+  const Real lam_max = lam.maxCoeff();
+  g.omega.resize(n);
+  g.omega_min = 0;
+  for (Index j = 0; j < n; ++j) {
+    // Rigid modes: eigenvalues at the difference quotient's noise, ~1e-9 of
+    // the largest; the lowest elastic mode of a disk sits near 1e-2 of it.
+    g.omega[j] = lam[j] > 1e-12 * lam_max ? std::sqrt(lam[j]) : 0;
+    if (g.omega[j] > 0 && (g.omega_min == 0 || g.omega[j] < g.omega_min)) g.omega_min = g.omega[j];
+  }
+  g.psi.assign(es.eigenvectors().data(), es.eigenvectors().data() + static_cast<size_t>(n) * n);
+  // Degenerate pairs: neighbours in the (ascending) spectrum equal to 1e-8
+  // (symmetric meshes give pairs equal to round-off, ~1e-12; a pair split by
+  // the mesh by more than the Coriolis coupling ~ Omega is not coupled to
+  // first order and is left alone).
+  g.partner.assign(n, -1);
+  g.gyro.assign(n, 0);
+  for (Index j = 0; j + 1 < n; ++j) {
+    if (g.omega[j] == 0 || g.partner[j] >= 0) continue;
+    if (std::abs(g.omega[j + 1] - g.omega[j]) > 1e-8 * g.omega[j]) continue;
+    const Real* a = g.psi.data() + static_cast<size_t>(j) * n;
+    const Real* b = g.psi.data() + static_cast<size_t>(j + 1) * n;
+    Real jab = 0;  // a^T J b, J (x, y) = (-y, x) per node
+    for (Index i = 0; i < g.n_nodes; ++i) jab += a[2 * i] * -b[2 * i + 1] + a[2 * i + 1] * b[2 * i];
+    g.partner[j] = j + 1;
+    g.partner[j + 1] = j;
+    g.gyro[j] = jab;
+    g.gyro[j + 1] = -jab;
+  }
+  return g;
+}
+
+namespace {
+
+// Modal amplitudes at time tau: each mode's central-difference solution, then
+// each degenerate pair (j, k = partner, j < k) turned by Omega gyro_j tau.
+void amplitudes_at(const GrainModes& modes, const ModalState& q, Real tau, std::vector<Real>& out) {
+  const Index n = modes.n_dof();
+  out.resize(n);
+  for (Index j = 0; j < n; ++j)
+    out[j] = q.w[j] == 0 ? q.a[j] : q.a[j] * std::cos(q.w[j] * tau) + q.c[j] * std::sin(q.w[j] * tau);
+  for (Index j = 0; j < n; ++j) {
+    const Index k = modes.partner[j];
+    if (k <= j) continue;
+    const Real phi = q.spin * modes.gyro[j] * tau, cp = std::cos(phi), sp = std::sin(phi);
+    const Real qj = out[j], qk = out[k];
+    out[j] = cp * qj - sp * qk;
+    out[k] = sp * qj + cp * qk;
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// Body-frame arm P_i = X_i - CX0 of node k.
+inline void arm(const Nodes& nd, const RigidState& s, Index k, Real& px, Real& py) {
+  px = nd.x0[k] - s.cx0;
+  py = nd.y0[k] - s.cy0;
+}
+
+}  // namespace
+
+ModalState project_vibration(const Model& model, Index b, const RigidState& s,
+                             const GrainModes& modes, Real dt) {
+  const Nodes& nd = model.nodes;
+  const Body& body = model.bodies[b];
+  const Index n = modes.n_dof();
+  // Body-frame displacement u = R(-theta)(x - c) - P at t, and velocity
+  // relative to the rigid field at t - dt/2, rotated back by theta - omega dt/2
+  // (the inverse of place_vibrating_body), both scaled by sqrt(m).
+  const Real c = std::cos(s.theta), sn = std::sin(s.theta);
+  const Real th_v = s.theta - 0.5 * s.omega * dt;
+  const Real cv = std::cos(th_v), sv = std::sin(th_v);
+  std::vector<Real> wd(n), wv(n);
+  for (Index i = 0; i < modes.n_nodes; ++i) {
+    const Index k = body.node_begin + i;
+    Real px, py;
+    arm(nd, s, k, px, py);
+    const Real rx = nd.x[k] - s.cx, ry = nd.y[k] - s.cy;
+    const Real ux = c * rx + sn * ry - px, uy = -sn * rx + c * ry - py;
+    const Real ax = cv * px - sv * py, ay = sv * px + cv * py;  // rotated arm at t - dt/2
+    const Real dvx = nd.vx[k] - (s.vx - s.omega * ay), dvy = nd.vy[k] - (s.vy + s.omega * ax);
+    const Real vbx = cv * dvx + sv * dvy, vby = -sv * dvx + cv * dvy;
+    wd[2 * i] = modes.sqrt_mass[2 * i] * ux;
+    wd[2 * i + 1] = modes.sqrt_mass[2 * i + 1] * uy;
+    wv[2 * i] = modes.sqrt_mass[2 * i] * vbx;
+    wv[2 * i + 1] = modes.sqrt_mass[2 * i + 1] * vby;
+  }
+  ModalState q;
+  q.a.resize(n);
+  q.c.resize(n);
+  q.w.resize(n);
+  q.dt = dt;
+  q.spin = s.omega;
+  // q at t and at t - dt (= q0 - dt p0), per mode.
+  std::vector<Real> qm(n);
+  for (Index j = 0; j < n; ++j) {
+    const Real* psi = modes.psi.data() + static_cast<size_t>(j) * n;
+    Real q0 = 0, p0 = 0;
+    for (Index i = 0; i < n; ++i) {
+      q0 += psi[i] * wd[i];
+      p0 += psi[i] * wv[i];
+    }
+    q.a[j] = q0;
+    qm[j] = q0 - dt * p0;
+  }
+  // The uncoupled solution's value at -dt: the pair's actual one turned back
+  // by -Omega gyro dt (amplitudes_at turns it forward).
+  for (Index j = 0; j < n; ++j) {
+    const Index k = modes.partner[j];
+    if (k <= j) continue;
+    const Real phi = s.omega * modes.gyro[j] * dt, cp = std::cos(phi), sp = std::sin(phi);
+    const Real qj = qm[j], qk = qm[k];
+    qm[j] = cp * qj - sp * qk;
+    qm[k] = sp * qj + cp * qk;
+  }
+  Real amp2 = 0;
+  for (Index j = 0; j < n; ++j) {
+    const Real q0 = q.a[j];
+    if (modes.omega[j] > 0) {
+      // Discrete frequency of central differences, and c from q(-dt) = qm.
+      const Real wdt = 2 * std::asin(std::min<Real>(1, 0.5 * modes.omega[j] * dt));
+      q.w[j] = wdt / dt;
+      q.c[j] = (q0 * std::cos(wdt) - qm[j]) / std::sin(wdt);
+    } else {
+      // Rigid mode: what the rigid fit left (round-off and second-order
+      // terms) stays put; its velocity, of the same order, is dropped.
+      q.w[j] = 0;
+      q.c[j] = 0;
+    }
+    amp2 += q.a[j] * q.a[j] + q.c[j] * q.c[j];
+  }
+  Real sm_min = modes.sqrt_mass.empty() ? 1 : modes.sqrt_mass[0];
+  for (Real v : modes.sqrt_mass) sm_min = std::min(sm_min, v);
+  // |u_node| <= |w| / sqrt(m_node) and |w|^2 = sum q_j^2 <= sum (a_j^2 + c_j^2).
+  q.displacement_bound = std::sqrt(amp2) / sm_min;
+  return q;
+}
+
+Real vibration_energy(const GrainModes& modes, const ModalState& q) {
+  const Real dt = q.dt;
+  std::vector<Real> before, now, after;
+  amplitudes_at(modes, q, q.tau - dt, before);
+  amplitudes_at(modes, q, q.tau, now);
+  amplitudes_at(modes, q, q.tau + dt, after);
+  Real e = 0;
+  for (Index j = 0; j < modes.n_dof(); ++j) {
+    if (q.w[j] == 0) continue;
+    const Real om = modes.omega[j];
+    e += 0.5 * ((now[j] - before[j]) / dt) * ((after[j] - now[j]) / dt) + 0.5 * om * om * now[j] * now[j];
+  }
+  return e;
+}
+
+void place_vibrating_body(Model& model, Index b, const RigidState& s, const GrainModes& modes,
+                          const ModalState& q, Real dt) {
+  Nodes& nd = model.nodes;
+  const Body& body = model.bodies[b];
+  const Index n = modes.n_dof();
+  std::vector<Real> qn, qb, pn(n);
+  amplitudes_at(modes, q, q.tau, qn);
+  amplitudes_at(modes, q, q.tau - dt, qb);
+  for (Index j = 0; j < n; ++j) pn[j] = q.w[j] == 0 ? 0 : (qn[j] - qb[j]) / dt;  // v^{n-1/2}
+  std::vector<Real> wd(n, 0.0), wv(n, 0.0);
+  for (Index j = 0; j < n; ++j) {
+    const Real* psi = modes.psi.data() + static_cast<size_t>(j) * n;
+    const Real qj = qn[j], pj = pn[j];
+    for (Index i = 0; i < n; ++i) {
+      wd[i] += psi[i] * qj;
+      wv[i] += psi[i] * pj;
+    }
+  }
+  const Real c = std::cos(s.theta), sn = std::sin(s.theta);
+  const Real th_v = s.theta - 0.5 * s.omega * dt;
+  const Real cv = std::cos(th_v), sv = std::sin(th_v);
+  for (Index i = 0; i < modes.n_nodes; ++i) {
+    const Index k = body.node_begin + i;
+    Real px, py;
+    arm(nd, s, k, px, py);
+    const Real ux = wd[2 * i] / modes.sqrt_mass[2 * i], uy = wd[2 * i + 1] / modes.sqrt_mass[2 * i + 1];
+    const Real vbx = wv[2 * i] / modes.sqrt_mass[2 * i], vby = wv[2 * i + 1] / modes.sqrt_mass[2 * i + 1];
+    const Real bx = px + ux, by = py + uy;
+    nd.x[k] = s.cx + c * bx - sn * by;
+    nd.y[k] = s.cy + sn * bx + c * by;
+    const Real ax = cv * px - sv * py, ay = sv * px + cv * py;
+    nd.vx[k] = s.vx - s.omega * ay + (cv * vbx - sv * vby);
+    nd.vy[k] = s.vy + s.omega * ax + (sv * vbx + cv * vby);
+  }
+}
+
+}  // namespace granfem
