@@ -17,6 +17,9 @@ ActivityManager::ActivityManager(const Model& model, const ActivitySettings& set
   rigid_.resize(nb);
   t_safe_.assign(nb, kInf);
   radius_.assign(nb, 0);
+  mode_of_body_.assign(nb, -2);
+  vib_.resize(nb);
+  vibrating_.assign(nb, 0);
   n_active_ = nb;
   m_min_ = kInf;
   Real r_max = 0;
@@ -37,7 +40,8 @@ ActivityManager::ActivityManager(const Model& model, const ActivitySettings& set
 ActivityManager::Circle ActivityManager::circle(const Model& model, Index b) const {
   if (!active_[b]) {
     const RigidState& s = rigid_[b];
-    return {s.cx, s.cy, radius_[b], s.vx, s.vy};
+    const Real vib = vibrating_[b] ? vib_[b].displacement_bound : 0;
+    return {s.cx, s.cy, radius_[b] + vib, s.vx, s.vy};
   }
   const Nodes& n = model.nodes;
   const Body& body = model.bodies[b];
@@ -50,19 +54,28 @@ ActivityManager::Circle ActivityManager::circle(const Model& model, Index b) con
   const Real cx = mx / m, cy = my / m;
   // A deformed grain's nodes may lie outside the reference circle: take the
   // actual largest arm (cheap: the body's nodes are being touched anyway).
-  Real r = 0;
-  for (Index i = body.node_begin; i < body.node_end; ++i)
-    r = std::max(r, std::hypot(n.x[i] - cx, n.y[i] - cy));
-  return {cx, cy, r, px / m, py / m};
+  Real r2 = 0;
+  for (Index i = body.node_begin; i < body.node_end; ++i) {
+    const Real dx = n.x[i] - cx, dy = n.y[i] - cy;
+    r2 = std::max(r2, dx * dx + dy * dy);
+  }
+  return {cx, cy, std::sqrt(r2), px / m, py / m};
 }
 
 Real ActivityManager::gap(const Circle& a, const Circle& b) const {
   Real dx = a.cx - b.cx;
   if (model_.periodic_x) {
     const Real len = model_.x_max - model_.x_min;
-    dx -= len * std::round(dx / len);  // nearest periodic image
+    // Nearest periodic image. Centres are kept inside the cell (wrap_periodic,
+    // advance), so |dx| < len and one shift suffices (a branch, not std::round:
+    // this runs for every pair at every check).
+    if (dx > 0.5 * len) dx -= len;
+    else if (dx < -0.5 * len) dx += len;
   }
-  return std::hypot(dx, a.cy - b.cy) - a.r - b.r;
+  // sqrt of the sum of squares, not hypot: no overflow is possible at cell
+  // scale, and glibc's correctly rounded hypot cost 10 % of a skipping step.
+  const Real dy = a.cy - b.cy;
+  return std::sqrt(dx * dx + dy * dy) - a.r - b.r;
 }
 
 Real ActivityManager::wall_gap(const Circle& c, const RigidWall& w) const {
@@ -72,29 +85,48 @@ Real ActivityManager::wall_gap(const Circle& c, const RigidWall& w) const {
   return d - c.r - w.asperity_radius;
 }
 
-void ActivityManager::recompute_safe_times(const Model& model, Real t, Real s_max) {
+void ActivityManager::recompute_safe_times(const Model& model, Real t, Real s_max, bool full,
+                                           const std::vector<Circle>* circles) {
   const Index nb = model.n_bodies();
-  std::vector<Circle> c(nb);
-  for (Index b = 0; b < nb; ++b) c[b] = circle(model, b);
-  for (Index b = 0; b < nb; ++b) {
-    if (active_[b]) continue;
-    Real ts = kInf;
-    for (Index o = 0; o < nb; ++o) {
-      if (o == b) continue;
-      const Real g = gap(c[b], c[o]) - reach_;
+  if (!circles) {
+    circles_.resize(nb);
+    for (Index b = 0; b < nb; ++b) circles_[b] = circle(model, b);
+    circles = &circles_;
+  }
+  const std::vector<Circle>& c = *circles;
+  active_ids_.clear();
+  quiescent_ids_.clear();
+  for (Index b = 0; b < nb; ++b) (active_[b] ? active_ids_ : quiescent_ids_).push_back(b);
+  t_static_.resize(nb, kInf);
+  // A bound g / closing from the gap g now and an upper bound on the closing
+  // speed; t itself when the reach is already crossed.
+  const auto bound = [t](Real g, Real closing) {
+    if (g <= 0) return t;
+    return closing > 0 ? t + g / closing : kInf;
+  };
+  if (full) {
+    for (const Index b : quiescent_ids_) {
+      Real ts = kInf;
       // Quiescent pair: constant velocities, exact bound |V_b - V_o| on the
-      // closing speed. Active neighbour: its speed is bounded by s_max only.
-      const Real closing = active_[o] ? std::hypot(c[b].vx, c[b].vy) + s_max
-                                      : std::hypot(c[b].vx - c[o].vx, c[b].vy - c[o].vy);
-      if (g <= 0) { ts = t; break; }
-      if (closing > 0) ts = std::min(ts, t + g / closing);
+      // closing speed (valid until either body wakes).
+      for (const Index o : quiescent_ids_) {
+        if (o == b) continue;
+        const Real dvx = c[b].vx - c[o].vx, dvy = c[b].vy - c[o].vy;
+        ts = std::min(ts, bound(gap(c[b], c[o]) - reach_, std::sqrt(dvx * dvx + dvy * dvy)));
+      }
+      for (const RigidWall& w : model.walls) {
+        const Real closing = std::abs((c[b].vx - w.vx) * w.nx + (c[b].vy - w.vy) * w.ny);
+        ts = std::min(ts, bound(wall_gap(c[b], w) - reach_, closing));
+      }
+      t_static_[b] = ts;
     }
-    for (const RigidWall& w : model.walls) {
-      const Real g = wall_gap(c[b], w) - reach_;
-      const Real closing = std::abs((c[b].vx - w.vx) * w.nx + (c[b].vy - w.vy) * w.ny);
-      if (g <= 0) { ts = t; break; }
-      if (closing > 0) ts = std::min(ts, t + g / closing);
-    }
+    checks_since_full_ = 0;
+  }
+  // Active neighbour: its speed is bounded by s_max only.
+  for (const Index b : quiescent_ids_) {
+    Real ts = t_static_[b];
+    const Real speed_b = std::sqrt(c[b].vx * c[b].vx + c[b].vy * c[b].vy);
+    for (const Index o : active_ids_) ts = std::min(ts, bound(gap(c[b], c[o]) - reach_, speed_b + s_max));
     t_safe_[b] = ts;
   }
 }
@@ -104,9 +136,11 @@ Real ActivityManager::check(Model& model, Real t, Real dt,
   if (!settings_.enabled) return 0;
   s_max_ = std::sqrt(2 * std::max<Real>(cell_energy, 0) / m_min_) + wall_speed_;
   const Index nb = model.n_bodies();
-  std::vector<Circle> c(nb);
+  std::vector<Circle>& c = circles_;
+  c.resize(nb);
   for (Index b = 0; b < nb; ++b) c[b] = circle(model, b);
   Real dropped = 0;
+  const Index deactivations_before = n_deactivations_;
   const Nodes& n = model.nodes;
   for (Index b = 0; b < nb; ++b) {
     if (!active_[b] || pinned_[b]) continue;
@@ -119,6 +153,24 @@ Real ActivityManager::check(Model& model, Real t, Real dt,
       if (wall_gap(c[b], w) <= 2 * reach_) clear = false;
     if (!clear) continue;
     const RigidState s = fit_rigid_motion(model, b);
+    const Index mode_set = modal() ? modes_of(model, b) : -1;
+    if (mode_set >= 0) {
+      // Kept vibration: no energy test. Its energy leaves the ledger's active
+      // part now (the deactivation term holds it) and the same number comes
+      // back on waking (vibration_energy is invariant), so the term returns to
+      // zero; what the ledger sees is the linearisation's mismatch only.
+      vib_[b] = project_vibration(model, b, s, modes_[mode_set], dt);
+      dropped += vibration_energy(modes_[mode_set], vib_[b]);
+      vibrating_[b] = 1;
+      place_vibrating_body(model, b, s, modes_[mode_set], vib_[b], dt);
+      rigid_[b] = s;
+      active_[b] = 0;
+      --n_active_;
+      ++n_deactivations_;
+      ++generation_;
+      c[b] = circle(model, b);
+      continue;
+    }
     const Real strain = elastic_energy(b);
     Real ke = 0;
     const Body& body = model.bodies[b];
@@ -139,8 +191,10 @@ Real ActivityManager::check(Model& model, Real t, Real dt,
     --n_active_;
     ++n_deactivations_;
     ++generation_;
+    c[b] = circle(model, b);  // now the sleeper's circle (the rest are unchanged)
   }
-  recompute_safe_times(model, t, s_max_);
+  const bool full = n_deactivations_ != deactivations_before || ++checks_since_full_ >= kStaticRefreshChecks;
+  recompute_safe_times(model, t, s_max_, full, &c);
   return dropped;
 }
 
@@ -149,7 +203,14 @@ Index ActivityManager::wake_due(Model& model, Real t, Real dt) {
   Index woke = 0;
   for (Index b = 0; b < model.n_bodies(); ++b) {
     if (active_[b] || t_safe_[b] > t) continue;
-    place_rigid_body(model, b, rigid_[b], 0.5 * dt);
+    if (vibrating_[b]) {
+      const GrainModes& modes = modes_[mode_of_body_[b]];
+      place_vibrating_body(model, b, rigid_[b], modes, vib_[b], dt);
+      restored_energy_ += vibration_energy(modes, vib_[b]);
+      vibrating_[b] = 0;
+    } else {
+      place_rigid_body(model, b, rigid_[b], 0.5 * dt);
+    }
     active_[b] = 1;
     ++n_active_;
     ++woke;
@@ -159,7 +220,7 @@ Index ActivityManager::wake_due(Model& model, Real t, Real dt) {
     ++generation_;
     // A woken body's velocity may now change: the exact quiescent-pair bounds
     // that involved it no longer hold.
-    recompute_safe_times(model, t, s_max_);
+    recompute_safe_times(model, t, s_max_, true);
   }
   return woke;
 }
@@ -171,6 +232,7 @@ void ActivityManager::advance(Real dt) {
     if (active_[b]) continue;
     RigidState& s = rigid_[b];
     advance_free_flight(s, dt);
+    if (vibrating_[b]) vib_[b].tau += dt;
     if (model_.periodic_x) {
       if (s.cx >= model_.x_max) s.cx -= len;
       else if (s.cx < model_.x_min) s.cx += len;
@@ -187,7 +249,50 @@ Real ActivityManager::next_wake_time() const {
 
 void ActivityManager::place_all(Model& model, Real dt) const {
   for (Index b = 0; b < model.n_bodies(); ++b)
-    if (!active_[b]) place_rigid_body(model, b, rigid_[b], 0.5 * dt);
+    if (!active_[b]) {
+      if (vibrating_[b]) place_vibrating_body(model, b, rigid_[b], modes_[mode_of_body_[b]], vib_[b], dt);
+      else place_rigid_body(model, b, rigid_[b], 0.5 * dt);
+    }
+}
+
+Index ActivityManager::n_vibrating() const {
+  Index n = 0;
+  for (std::uint8_t v : vibrating_) n += v;
+  return n;
+}
+
+Index ActivityManager::modes_of(const Model& model, Index b) {
+  if (mode_of_body_[b] != -2) return mode_of_body_[b];
+  const Nodes& nd = model.nodes;
+  const Body& body = model.bodies[b];
+  const Index nn = body.node_end - body.node_begin;
+  if (2 * nn > kMaxModalDofs) return mode_of_body_[b] = -1;
+  // Key: element block (its kind and material decide the stiffness), then per node the arm from the mass
+  // centre and the mass. Equal keys (to 1e-12 of the size: the same mesh
+  // translated) share one mode set, as all round grains of a scene do.
+  const RigidState s = fit_rigid_motion(model, b);
+  std::vector<Real> key;
+  key.reserve(3 * nn + 1);
+  key.push_back(static_cast<Real>(body.block));
+  for (Index k = body.node_begin; k < body.node_end; ++k) {
+    key.push_back(nd.x0[k] - s.cx0);
+    key.push_back(nd.y0[k] - s.cy0);
+    key.push_back(nd.mass[k]);
+  }
+  const Real tol = 1e-12 * s.radius;
+  for (size_t m = 0; m < mode_keys_.size(); ++m) {
+    const std::vector<Real>& o = mode_keys_[m];
+    if (o.size() != key.size() || o[0] != key[0]) continue;
+    bool same = true;
+    for (size_t i = 1; i < key.size() && same; ++i) {
+      const bool is_mass = (i - 1) % 3 == 2;
+      same = std::abs(o[i] - key[i]) <= (is_mass ? 1e-12 * std::abs(key[i]) : tol);
+    }
+    if (same) return mode_of_body_[b] = static_cast<Index>(m);
+  }
+  modes_.push_back(build_grain_modes(model, b, force_));
+  mode_keys_.push_back(std::move(key));
+  return mode_of_body_[b] = static_cast<Index>(modes_.size()) - 1;
 }
 
 Real ActivityManager::quiescent_kinetic_energy() const {
@@ -205,7 +310,7 @@ Real ActivityManager::quiescent_kinetic_energy() const {
 namespace granfem {
 namespace {
 constexpr char kActivityMagic[9] = "GFACTIV1";
-constexpr std::uint32_t kActivityVersion = 1;
+constexpr std::uint32_t kActivityVersion = 2;  // 2: kept vibrations, mode sets, static safe times
 }  // namespace
 
 void ActivityManager::save_state(std::vector<char>& out) const {
@@ -225,6 +330,34 @@ void ActivityManager::save_state(std::vector<char>& out) const {
   w.put(generation_);
   w.put(n_deactivations_);
   w.put(n_wakes_);
+  // Safe-time bookkeeping and kept vibrations (Vibration::modal). The mode
+  // sets are saved whole (rebuilding them would give the same bits, but only
+  // in the order they were first needed).
+  w.put_vector(t_static_);
+  w.put(checks_since_full_);
+  w.put_vector(mode_of_body_);
+  w.put(static_cast<std::int64_t>(modes_.size()));
+  for (size_t m = 0; m < modes_.size(); ++m) {
+    const GrainModes& g = modes_[m];
+    w.put(g.n_nodes);
+    w.put_vector(g.sqrt_mass);
+    w.put_vector(g.psi);
+    w.put_vector(g.omega);
+    w.put(g.omega_min);
+    w.put_vector(g.partner);
+    w.put_vector(g.gyro);
+    w.put_vector(mode_keys_[m]);
+  }
+  w.put_vector(vibrating_);
+  for (const ModalState& q : vib_) {
+    w.put_vector(q.a);
+    w.put_vector(q.c);
+    w.put_vector(q.w);
+    w.put(q.tau);
+    w.put(q.spin);
+    w.put(q.dt);
+    w.put(q.displacement_bound);
+  }
 }
 
 void ActivityManager::restore_state(const std::vector<char>& in) {
@@ -247,6 +380,38 @@ void ActivityManager::restore_state(const std::vector<char>& in) {
   r.get(generation_);
   r.get(n_deactivations_);
   r.get(n_wakes_);
+  r.get_vector(t_static_, "static safe times");
+  r.get(checks_since_full_);
+  r.get_vector(mode_of_body_, "mode set of each body", nb);
+  const auto n_sets = r.get<std::int64_t>();
+  if (n_sets < 0 || n_sets > nb) throw Error("activity state: " + std::to_string(n_sets) + " mode sets for " + std::to_string(nb) + " bodies");
+  modes_.assign(static_cast<size_t>(n_sets), GrainModes{});
+  mode_keys_.assign(static_cast<size_t>(n_sets), {});
+  for (std::int64_t m = 0; m < n_sets; ++m) {
+    GrainModes& g = modes_[m];
+    r.get(g.n_nodes);
+    r.get_vector(g.sqrt_mass, "mode set masses", 2 * static_cast<std::int64_t>(g.n_nodes));
+    r.get_vector(g.psi, "mode shapes", 4 * static_cast<std::int64_t>(g.n_nodes) * g.n_nodes);
+    r.get_vector(g.omega, "mode frequencies", 2 * static_cast<std::int64_t>(g.n_nodes));
+    r.get(g.omega_min);
+    r.get_vector(g.partner, "mode pairs", 2 * static_cast<std::int64_t>(g.n_nodes));
+    r.get_vector(g.gyro, "mode pair couplings", 2 * static_cast<std::int64_t>(g.n_nodes));
+    r.get_vector(mode_keys_[m], "mode set key");
+  }
+  for (Index b = 0; b < static_cast<Index>(nb); ++b)
+    if (mode_of_body_[b] >= n_sets) throw Error("activity state: body " + std::to_string(b) + " names a missing mode set");
+  r.get_vector(vibrating_, "vibrating flags", nb);
+  vib_.assign(static_cast<size_t>(nb), ModalState{});
+  for (ModalState& q : vib_) {
+    r.get_vector(q.a, "modal amplitudes");
+    r.get_vector(q.c, "modal amplitudes");
+    r.get_vector(q.w, "modal frequencies");
+    r.get(q.tau);
+    r.get(q.spin);
+    r.get(q.dt);
+    r.get(q.displacement_bound);
+  }
+  restored_energy_ = 0;
   r.finish();
 }
 

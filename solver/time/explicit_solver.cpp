@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -102,6 +103,11 @@ struct ExplicitSolver::Impl {
   // Prescribed velocities, merged per node: fix flags and values.
   struct Fix { Index node; bool fx, fy; Real vx, vy; };
   std::vector<Fix> fixes;
+  // Per-step scratch of advance(), kept to avoid allocating every step.
+  struct Saved { Real x, y, vx, vy; };
+  std::vector<Saved> step_saved;
+  std::vector<int> step_bad;
+  std::vector<Real> step_mvv;
 
   Counters counters;
 
@@ -186,6 +192,15 @@ struct ExplicitSolver::Impl {
       else node_ranges.push_back({body.node_begin, body.node_end});
       n_active_elements += body.elem_end - body.elem_begin;
     }
+    // Quiescent nodes carry no force (add_contact_forces clears only the
+    // active ranges; outputs may read nodes.fx/fy of every node).
+    Nodes& nd = model.nodes;
+    for (Index b = 0; b < model.n_bodies(); ++b) {
+      if (activity->active(b)) continue;
+      const Body& body = model.bodies[b];
+      std::fill(nd.fx.begin() + body.node_begin, nd.fx.begin() + body.node_end, 0.0);
+      std::fill(nd.fy.begin() + body.node_begin, nd.fy.begin() + body.node_end, 0.0);
+    }
     activity_generation = activity->generation();
     if (contact) contact->set_active_bodies(&activity->active_mask());
     forces_valid = false;
@@ -206,7 +221,7 @@ struct ExplicitSolver::Impl {
   // and every check_interval steps put clear, calm grains to sleep.
   void activity_pre_step() {
     const Real t = time();
-    activity->wake_due(model, t, dt);
+    wake_grains(t);
     const Step interval = std::max<Step>(1, settings.activity.check_interval);
     if (step % interval == 0) {
       const Nodes& nd = model.nodes;
@@ -244,9 +259,28 @@ struct ExplicitSolver::Impl {
     forces_valid = false;
     forces_have_energy = false;
     quiescent_nodes_stale = true;
-    activity->wake_due(model, time(), dt);
+    wake_grains(time());
     if (activity->generation() != activity_generation) rebuild_active_ranges();
     return true;
+  }
+
+  // Wakes the grains due at t; the vibration energy they bring back leaves the
+  // ledger's deactivation term (it entered it when they fell asleep).
+  void wake_grains(Real t) {
+    activity->wake_due(model, t, dt);
+    deactivation_sum -= activity->take_restored_energy();
+  }
+
+  // Internal forces of body b's elements at positions x, y into fx, fy (global
+  // node arrays): the grain-mode builder's stiffness probe. Uses the corner
+  // arrays as scratch, so only between steps (forces are recomputed after).
+  void body_internal_forces(Index b, const Real* x, const Real* y, Real* fx, Real* fy) {
+    const Body& body = model.bodies[b];
+    element_forces(refs[body.block], x, y, body.elem_begin, body.elem_end,
+                   cfx.data() + corner_base[body.block], cfy.data() + corner_base[body.block], nullptr);
+    gather_corner_forces(body.node_begin, body.node_end, map, cfx.data(), cfy.data(), false, fx, fy);
+    forces_valid = false;
+    forces_have_energy = false;
   }
 
   void sync_quiescent_nodes() {
@@ -326,8 +360,13 @@ struct ExplicitSolver::Impl {
   void add_contact_forces() {
     Nodes& nd = model.nodes;
     if (contact) {
-      std::fill(nd.fx.begin(), nd.fx.end(), 0.0);
-      std::fill(nd.fy.begin(), nd.fy.end(), 0.0);
+      // Only the active nodes: contact touches no quiescent grain, whose forces
+      // were zeroed when it went to sleep (rebuild_active_ranges), so the
+      // whole-array fill (8 % of a skipping step, perf) is not needed.
+      for (const IndexRange& r : node_ranges) {
+        std::fill(nd.fx.begin() + r.begin, nd.fx.begin() + r.end, 0.0);
+        std::fill(nd.fy.begin() + r.begin, nd.fy.begin() + r.end, 0.0);
+      }
       Real stored = 0, fric = 0, damp = 0, work = 0;
       contact->add_forces(model, dt, stored, fric, damp, work);
       contact_stored = stored;
@@ -516,8 +555,8 @@ struct ExplicitSolver::Impl {
     Nodes& nd = model.nodes;
     // Prescribed components: keep x^n and v^{n-1/2} for the reaction work
     // (f^n is in nodes.fx/fy after the update in every path).
-    struct Saved { Real x, y, vx, vy; };
-    std::vector<Saved> saved(fixes.size());
+    std::vector<Saved>& saved = step_saved;  // members: no allocation per step
+    saved.resize(fixes.size());
     for (size_t k = 0; k < fixes.size(); ++k) {
       const Index i = fixes[k].node;
       saved[k] = {nd.x[i], nd.y[i], nd.vx[i], nd.vy[i]};
@@ -525,8 +564,10 @@ struct ExplicitSolver::Impl {
 
     const int T = threads;
     const bool with_contact = contact != nullptr;
-    std::vector<int> bad(T, 0);
-    std::vector<Real> mvv(T, 0);
+    std::vector<int>& bad = step_bad;  // members: no allocation per step
+    std::vector<Real>& mvv = step_mvv;
+    bad.assign(T, 0);
+    mvv.assign(T, 0);
     const Real* ufx = fused ? nullptr : update_fx();
     const Real* ufy = sms ? sms_fy.data() : nd.fy.data();
     std::vector<Real> sms_v0x, sms_v0y;  // v^{n-1/2}: damping of the added mass
@@ -687,8 +728,8 @@ ExplicitSolver::ExplicitSolver(Model& model, const SolverSettings& settings,
     blk.sxy.assign(npts, 0);
     blk.szz.assign(npts, 0);
   }
-  s.cfx.assign(base, 0);
-  s.cfy.assign(base, 0);
+  s.cfx.assign(static_cast<size_t>(base) + 1, 0);  // + the map's zero slot (never written)
+  s.cfy.assign(static_cast<size_t>(base) + 1, 0);
   std::vector<const std::vector<Index>*> conns;
   for (const auto& r : s.refs) conns.push_back(&r.conn);
   s.map = build_node_corner_map(model.nodes.n_nodes(), conns, s.corner_base);
@@ -823,6 +864,9 @@ ExplicitSolver::ExplicitSolver(Model& model, const SolverSettings& settings,
     if (!ranges_ok)
       throw SceneError("solver settings: activity needs every body's node and element ranges");
     s.activity = std::make_unique<ActivityManager>(model, settings.activity);
+    s.activity->set_force_function([&s](Index b, const Real* x, const Real* y, Real* fx, Real* fy) {
+      s.body_internal_forces(b, x, y, fx, fy);
+    });
     for (const Impl::Fix& f : s.fixes) s.activity->pin(model.nodes.body[f.node]);
     s.rebuild_active_ranges();
   }
