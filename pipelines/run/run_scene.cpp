@@ -262,10 +262,16 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
         progress.update(solver.step_count());
         continue;
       }
-      solver.sync_quiescent_nodes();  // quiescent grains' nodes, for samplers and frames (cheap when none)
-      if (hist && plan.histories.due(k, last)) hist->sample(solver);
-      if (prof && plan.profiles.due(k, last)) prof->sample(solver);
-      if (plan.frame_due(k)) {
+      const bool hist_due = hist && plan.histories.due(k, last);
+      const bool prof_due = prof && plan.profiles.due(k, last);
+      const bool frame_due = plan.frame_due(k);
+      // Quiescent grains' nodes, only where a sampler or a frame reads them:
+      // placing every sleeper each step (rigid, or with its kept vibration,
+      // O(dofs^2) per grain) cost 97 % of a 52-grain run.
+      if (hist_due || prof_due || frame_due) solver.sync_quiescent_nodes();
+      if (hist_due) hist->sample(solver);
+      if (prof_due) prof->sample(solver);
+      if (frame_due) {
         FrameEntry e{k, solver.time(), frame_file(k), plan.fringes.due(k, last), plan.chains_due(k, c.outputs),
                      plan.movie.due(k, last), plan.vtu.due(k, last)};
         {

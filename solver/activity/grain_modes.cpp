@@ -97,21 +97,27 @@ GrainModes build_grain_modes(const Model& model, Index b, const BodyForceFunctio
 
 namespace {
 
+// Turns each degenerate pair (j, k = partner, j < k) of amplitudes q by the
+// angle spin gyro_j tau (Bryan precession, grain_modes.hpp).
+void precess_pairs(const GrainModes& modes, Real spin, Real tau, std::vector<Real>& q) {
+  for (Index j = 0; j < modes.n_dof(); ++j) {
+    const Index k = modes.partner[j];
+    if (k <= j) continue;
+    const Real phi = spin * modes.gyro[j] * tau, cp = std::cos(phi), sp = std::sin(phi);
+    const Real qj = q[j], qk = q[k];
+    q[j] = cp * qj - sp * qk;
+    q[k] = sp * qj + cp * qk;
+  }
+}
+
 // Modal amplitudes at time tau: each mode's central-difference solution, then
-// each degenerate pair (j, k = partner, j < k) turned by Omega gyro_j tau.
+// the pairs' precession.
 void amplitudes_at(const GrainModes& modes, const ModalState& q, Real tau, std::vector<Real>& out) {
   const Index n = modes.n_dof();
   out.resize(n);
   for (Index j = 0; j < n; ++j)
     out[j] = q.w[j] == 0 ? q.a[j] : q.a[j] * std::cos(q.w[j] * tau) + q.c[j] * std::sin(q.w[j] * tau);
-  for (Index j = 0; j < n; ++j) {
-    const Index k = modes.partner[j];
-    if (k <= j) continue;
-    const Real phi = q.spin * modes.gyro[j] * tau, cp = std::cos(phi), sp = std::sin(phi);
-    const Real qj = out[j], qk = out[k];
-    out[j] = cp * qj - sp * qk;
-    out[k] = sp * qj + cp * qk;
-  }
+  precess_pairs(modes, q.spin, tau, out);
 }
 
 }  // namespace
@@ -172,14 +178,7 @@ ModalState project_vibration(const Model& model, Index b, const RigidState& s,
   }
   // The uncoupled solution's value at -dt: the pair's actual one turned back
   // by -Omega gyro dt (amplitudes_at turns it forward).
-  for (Index j = 0; j < n; ++j) {
-    const Index k = modes.partner[j];
-    if (k <= j) continue;
-    const Real phi = s.omega * modes.gyro[j] * dt, cp = std::cos(phi), sp = std::sin(phi);
-    const Real qj = qm[j], qk = qm[k];
-    qm[j] = cp * qj - sp * qk;
-    qm[k] = sp * qj + cp * qk;
-  }
+  precess_pairs(modes, s.omega, dt, qm);
   Real amp2 = 0;
   for (Index j = 0; j < n; ++j) {
     const Real q0 = q.a[j];
