@@ -218,11 +218,16 @@ Outcome contrast_case() {
 }
 
 Outcome jammed_case() {
-  Outcome o = outcome("jammed_packing", "solid_fraction=0.8");
+  Outcome o = outcome("jammed_packing", "solid_fraction=0.8, grains shaken at sigma=0.5 m/s");
   SceneSpec sc;
   sc.packing.solid_fraction = 0.8;  // the paper's 12 x 1.7 in cell: ~233 grains
   // Smooth walls: a rough wall's asperities leave too little room for 0.8.
   sc.cell.bottom.vx = 0.01778;
+  // Shaken: a gaussian velocity per grain, so that the pack's ~0.1 mm gaps
+  // close within the run (at rest it would see no contact in 20,000 steps, and
+  // its "balance error" would be one of round-off against nothing).
+  sc.initial.mode = InitialVelocitySpec::Mode::gaussian;
+  sc.initial.sigma = 0.5;
   try {
     SceneReport rep;
     Model m = build_scene(sc, &rep);
@@ -234,7 +239,7 @@ Outcome jammed_case() {
     SolverSettings ss = base_settings();
     ss.threads = 2;  // ~15,000 elements: worth two threads
     ExplicitSolver s(m, ss, c);
-    drive(o, m, s, 1e30, 5000);
+    drive(o, m, s, 1e30, 20000);
   } catch (const SceneError& e) {
     o.stable = false;
     o.stopped_by = std::string("scene refused: ") + e.what();
