@@ -604,26 +604,13 @@ struct CellHistory {
   std::vector<Real> profile;   // mean grain x velocity per bin / U over the window [-]
 };
 
-SceneSpec paper_scene(const Choice& c) {
-  SceneSpec s;
-  s.packing.count = 52;
-  s.packing.seed = 1;
-  s.cell.bottom.roughness = 1.0;
-  s.cell.bottom.vx = kCellSpeed;
-  s.initial.mode = InitialVelocitySpec::Mode::k_grains;
-  s.initial.count = 16;
-  s.initial.vx = kCellSpeed;
-  (void)c;
-  return s;
-}
 
 // The cell built once at 64 quads per grain, then every grain re-meshed in
 // place with the choice's mesh and element (same centres and velocities): the
 // packing and the choice of moving grains draw from the seed in ways that
 // depend on the mesh, and the runs must start from the same state.
 Model shear_cell_model(const Choice& c) {
-  Choice base_choice;
-  const Model base = build_scene(paper_scene(base_choice), nullptr);
+  const Model base = build_scene(paper_cell_scene(kCellSpeed), nullptr);
   Model m = base;
   m.nodes = Nodes{};
   m.blocks.clear();

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <string>
 
+#include "solver/scene/scene_spec.hpp"
+
 namespace granfem::bench {
 
 using Clock = std::chrono::steady_clock;
@@ -36,6 +38,21 @@ inline std::string build_kind() {
 #else
   return "Debug";
 #endif
+}
+
+// The paper's 52-grain round shear cell (Kabir & Lovell 2008 Fig. 3a): the
+// default 12 x 1.7 in periodic cell, R = 1 rough bottom wall moving at
+// wall_speed [m/s], 16 grains (from seed 1) starting at that speed.
+inline SceneSpec paper_cell_scene(Real wall_speed) {
+  SceneSpec s;
+  s.packing.count = 52;
+  s.packing.seed = 1;
+  s.cell.bottom.roughness = 1.0;
+  s.cell.bottom.vx = wall_speed;
+  s.initial.mode = InitialVelocitySpec::Mode::k_grains;
+  s.initial.count = 16;
+  s.initial.vx = wall_speed;
+  return s;
 }
 
 }  // namespace granfem::bench

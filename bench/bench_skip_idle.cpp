@@ -37,18 +37,6 @@ namespace {
 constexpr Real kInch = 0.0254;
 constexpr Real kU = 0.7 * kInch;  // wall speed [m/s]
 
-SceneSpec paper_scene() {
-  SceneSpec s;
-  s.packing.count = 52;
-  s.packing.seed = 1;
-  s.cell.bottom.roughness = 1.0;
-  s.cell.bottom.vx = kU;
-  s.initial.mode = InitialVelocitySpec::Mode::k_grains;
-  s.initial.count = 16;
-  s.initial.vx = kU;
-  return s;
-}
-
 ContactSettings paper_contact(Real mu) {
   ContactSettings c;
   c.friction.push_back({0, 0, {mu, mu, 0}});
@@ -70,7 +58,7 @@ Histories run(bool skipping, Real window, Real sample, int threads, int bins, Re
               ActivitySettings::Vibration vibration, Real& out_dt) {
   Histories h;
   SceneReport rep;
-  Model m = build_scene(paper_scene(), &rep);
+  Model m = build_scene(paper_cell_scene(kU), &rep);
   SolverSettings ss;
   ss.dt_safety = 0.9;
   ss.threads = threads;
