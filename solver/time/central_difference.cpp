@@ -82,24 +82,31 @@ int central_difference_update(Index begin, Index end, const CentralDifferenceCoe
 
 namespace {
 
-// The fused pass over [begin, end): sum(i, sx, sy) gives node i's corner sums
-// (padded fixed-width form, or the CSR lists). Always inlined, so that each
-// target clone of gather_and_update compiles it for its own ISA (an
-// out-of-line template would be the baseline SSE2 copy), and the padded form's
-// fixed trip count vectorises with gathers.
-template <bool Accumulate, class CornerSum>
-[[gnu::always_inline]] inline int gather_and_update_nodes(Index begin, Index end, CornerSum sum,
-                                                          const CentralDifferenceCoefficients& k,
-                                                          Real* __restrict fx, Real* __restrict fy,
-                                                          const Real* __restrict inv_mass,
-                                                          Real* __restrict vx, Real* __restrict vy,
-                                                          Real* __restrict x, Real* __restrict y) {
+// The fused pass over [begin, end) with the padded map (fixed trip count:
+// vectorisable with gathers, no data-dependent branch).
+// Always inlined, so that each target clone of gather_and_update compiles it
+// for its own ISA (an out-of-line template would be the baseline SSE2 copy).
+// The update lines repeat the CSR loop's below on purpose: one loop taking
+// the corner sum as a lambda lost the __restrict guarantees and with them the
+// vectorisation (a skipping step of the paper cell went 2.96 -> 3.50 us, perf).
+template <bool Accumulate>
+[[gnu::always_inline]] inline int gather_and_update_padded(Index begin, Index end, const Index* __restrict pad, std::size_t nn,
+                             const Real* __restrict cfx, const Real* __restrict cfy,
+                             const CentralDifferenceCoefficients& k, Real* __restrict fx,
+                             Real* __restrict fy, const Real* __restrict inv_mass,
+                             Real* __restrict vx, Real* __restrict vy, Real* __restrict x,
+                             Real* __restrict y) {
   const Real dt = k.dt, c_old = k.c_old, c_force = k.c_force;
   constexpr Real inf = std::numeric_limits<Real>::infinity();
   int bad = 0;
   for (Index i = begin; i < end; ++i) {
     Real sx = 0, sy = 0;
-    sum(i, sx, sy);
+#pragma GCC unroll 4
+    for (int c = 0; c < NodeCornerMap::kPaddedWidth; ++c) {
+      const Index s = pad[c * nn + i];
+      sx += cfx[s];
+      sy += cfy[s];
+    }
     const Real f_x = Accumulate ? fx[i] + sx : sx;
     const Real f_y = Accumulate ? fy[i] + sy : sy;
     fx[i] = f_x;
@@ -115,36 +122,6 @@ template <bool Accumulate, class CornerSum>
   return bad;
 }
 
-template <bool Accumulate>
-[[gnu::always_inline]] inline int gather_and_update_map(Index begin, Index end, const NodeCornerMap& map,
-                                                        const Real* __restrict cfx, const Real* __restrict cfy,
-                                                        const CentralDifferenceCoefficients& k, Real* fx,
-                                                        Real* fy, const Real* inv_mass, Real* vx, Real* vy,
-                                                        Real* x, Real* y) {
-  if (!map.padded.empty()) {
-    const Index* __restrict pad = map.padded.data();
-    const std::size_t nn = static_cast<std::size_t>(map.n_nodes());
-    const auto padded = [=](Index i, Real& sx, Real& sy) {
-#pragma GCC unroll 4
-      for (int c = 0; c < NodeCornerMap::kPaddedWidth; ++c) {
-        const Index s = pad[c * nn + i];
-        sx += cfx[s];
-        sy += cfy[s];
-      }
-    };
-    return gather_and_update_nodes<Accumulate>(begin, end, padded, k, fx, fy, inv_mass, vx, vy, x, y);
-  }
-  const Index* __restrict off = map.offset.data();
-  const Index* __restrict cor = map.corner.data();
-  const auto csr = [=](Index i, Real& sx, Real& sy) {
-    for (Index c = off[i]; c < off[i + 1]; ++c) {
-      sx += cfx[cor[c]];
-      sy += cfy[cor[c]];
-    }
-  };
-  return gather_and_update_nodes<Accumulate>(begin, end, csr, k, fx, fy, inv_mass, vx, vy, x, y);
-}
-
 }  // namespace
 
 GRANFEM_KERNEL_CLONES
@@ -153,8 +130,35 @@ int gather_and_update(Index begin, Index end, const NodeCornerMap& map, const Re
                       Real* __restrict fx, Real* __restrict fy, const Real* __restrict inv_mass,
                       Real* __restrict vx, Real* __restrict vy, Real* __restrict x,
                       Real* __restrict y) {
-  return accumulate ? gather_and_update_map<true>(begin, end, map, cfx, cfy, k, fx, fy, inv_mass, vx, vy, x, y)
-                    : gather_and_update_map<false>(begin, end, map, cfx, cfy, k, fx, fy, inv_mass, vx, vy, x, y);
+  if (!map.padded.empty()) {
+    const std::size_t nn = static_cast<std::size_t>(map.n_nodes());
+    return accumulate ? gather_and_update_padded<true>(begin, end, map.padded.data(), nn, cfx, cfy,
+                                                       k, fx, fy, inv_mass, vx, vy, x, y)
+                      : gather_and_update_padded<false>(begin, end, map.padded.data(), nn, cfx,
+                                                        cfy, k, fx, fy, inv_mass, vx, vy, x, y);
+  }
+  const Index* __restrict off = map.offset.data();
+  const Index* __restrict cor = map.corner.data();
+  const Real dt = k.dt, c_old = k.c_old, c_force = k.c_force;
+  int bad = 0;
+  for (Index i = begin; i < end; ++i) {
+    Real sx = 0, sy = 0;
+    for (Index c = off[i]; c < off[i + 1]; ++c) {
+      sx += cfx[cor[c]];
+      sy += cfy[cor[c]];
+    }
+    const Real f_x = accumulate ? fx[i] + sx : sx;
+    const Real f_y = accumulate ? fy[i] + sy : sy;
+    fx[i] = f_x;
+    fy[i] = f_y;
+    const Real vxn = c_old * vx[i] + c_force * f_x * inv_mass[i];
+    const Real vyn = c_old * vy[i] + c_force * f_y * inv_mass[i];
+    const Real xn = x[i] + dt * vxn, yn = y[i] + dt * vyn;
+    bad |= !std::isfinite(xn) | !std::isfinite(yn) | !std::isfinite(vxn) | !std::isfinite(vyn);
+    vx[i] = vxn; vy[i] = vyn;
+    x[i] = xn; y[i] = yn;
+  }
+  return bad;
 }
 
 int central_difference_update_damped(Index begin, Index end, const CentralDifferenceCoefficients& k,
