@@ -848,8 +848,8 @@ void write_plot(const std::string& path, const std::vector<Result>& rs) {
   render::PlotSettings ps;
   ps.title = "Pareto fronts: error against CPU time (granfem-bench accuracy)";
   ps.x_label = "log10(CPU time [s])";
-  // log10 values on linear axes: render/plot's log_y drew these points at
-  // the wrong heights (its log axis is for positive spans of a few decades).
+  // log10 values on both (linear) axes: render/plot has a logarithmic y axis
+  // only, and the CPU times need one on x as well.
   ps.y_label = "log10(relative error [-])";
   ps.log_y = false;
   try {

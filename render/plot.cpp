@@ -4,7 +4,9 @@
 // apart; every text uses the one DejaVu Sans font.
 #include "render/plot.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <vtkAxis.h>
@@ -22,6 +24,7 @@
 #include <vtkRenderer.h>
 #include <vtkRendererCollection.h>
 #include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
 #include <vtkTable.h>
 #include <vtkTextProperty.h>
 
@@ -84,7 +87,10 @@ RgbImage render_plot(OffscreenContext& ctx, const std::vector<PlotSeries>& serie
     ys->SetNumberOfValues(static_cast<vtkIdType>(p.y.size()));
     for (std::size_t k = 0; k < p.x.size(); ++k) {
       xs->SetValue(static_cast<vtkIdType>(k), p.x[k]);
-      ys->SetValue(static_cast<vtkIdType>(k), p.y[k]);
+      // Logarithmic y: the chart gets log10(y) on a linear axis with decade
+      // ticks labelled 1e<k> (below). VTK 9.1's own log axis (vtkAxis::
+      // SetLogScale) drew the points of a many-decade series at wrong heights.
+      ys->SetValue(static_cast<vtkIdType>(k), s.log_y ? std::log10(p.y[k]) : p.y[k]);
     }
     table->AddColumn(xs);
     table->AddColumn(ys);
@@ -114,7 +120,25 @@ RgbImage render_plot(OffscreenContext& ctx, const std::vector<PlotSeries>& serie
   vtkAxis* ya = chart->GetAxis(vtkAxis::LEFT);
   xa->SetTitle(s.x_label);
   ya->SetTitle(s.y_label);
-  ya->SetLogScale(s.log_y);
+  if (s.log_y) {
+    // Decade ticks over the data's range, labelled as powers of ten.
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (const auto& p : series)
+      for (double y : p.y) {
+        lo = std::min(lo, std::log10(y));
+        hi = std::max(hi, std::log10(y));
+      }
+    const double k0 = std::floor(lo), k1 = std::max(std::ceil(hi), k0 + 1);
+    vtkNew<vtkDoubleArray> ticks;
+    vtkNew<vtkStringArray> labels;
+    for (double k = k0; k <= k1; k += 1) {
+      ticks->InsertNextValue(k);
+      labels->InsertNextValue("1e" + std::to_string(static_cast<int>(k)));
+    }
+    ya->SetCustomTickPositions(ticks, labels);
+    ya->SetBehavior(vtkAxis::FIXED);
+    ya->SetRange(k0, k1);
+  }
   for (vtkAxis* a : {xa, ya}) {
     use_font(a->GetTitleProperties(), s.font_size, ink);
     use_font(a->GetLabelProperties(), std::max(8, s.font_size * 5 / 6), ink);

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "reference_images.hpp"
 #include "render/plot.hpp"
@@ -97,4 +99,71 @@ TEST(Plot, WritesPng) {
   s.y_label = "kinetic energy [J/m]";
   write_plot_png(context(), {ke}, s, path);
   EXPECT_EQ(read_png(path).width, 320);
+}
+
+namespace {
+
+// Largest distance [px] of the series' pixels (tab10 blue, 31 119 180) from
+// the least-squares line through their per-column mean rows.
+double straightness_residual(const RgbImage& img) {
+  std::vector<double> xs, ys;
+  for (int x = 0; x < img.width; ++x) {
+    double sum = 0;
+    int n = 0;
+    for (int y = 0; y < img.height; ++y) {
+      const auto* p = img.pixel(x, y);
+      if (std::abs(p[0] - 31) <= 8 && std::abs(p[1] - 119) <= 8 && std::abs(p[2] - 180) <= 8) {
+        sum += y;
+        ++n;
+      }
+    }
+    if (n > 0) {
+      xs.push_back(x);
+      ys.push_back(sum / n);
+    }
+  }
+  if (xs.size() < 10) return 1e9;
+  double mx = 0, my = 0;
+  for (size_t i = 0; i < xs.size(); ++i) {
+    mx += xs[i];
+    my += ys[i];
+  }
+  mx /= xs.size();
+  my /= ys.size();
+  double sxy = 0, sxx = 0;
+  for (size_t i = 0; i < xs.size(); ++i) {
+    sxy += (xs[i] - mx) * (ys[i] - my);
+    sxx += (xs[i] - mx) * (xs[i] - mx);
+  }
+  const double slope = sxy / sxx;
+  double worst = 0;
+  for (size_t i = 0; i < xs.size(); ++i) worst = std::max(worst, std::abs(ys[i] - (my + slope * (xs[i] - mx))));
+  return worst;
+}
+
+}  // namespace
+
+TEST(Plot, LogAxisDrawsADecadeSeriesAsAStraightLine) {
+  // y = 10^x over four decades is a straight line on a logarithmic y axis.
+  PlotSeries p{"10^x", {}, {}, false};
+  for (int i = 0; i <= 60; ++i) {
+    p.x.push_back(i / 20.0);
+    p.y.push_back(std::pow(10.0, i / 20.0));
+  }
+  PlotSettings s = velocity_profile();
+  s.title = "log axis";
+  s.legend = false;
+  s.log_y = true;
+  const double log_residual = straightness_residual(render_plot(context(), {p}, s));
+  s.log_y = false;
+  const double linear_residual = straightness_residual(render_plot(context(), {p}, s));
+  // The line is 2 px wide and anti-aliased: its column means sit within ~1 px
+  // of the true line; 3 px allows for the pixel grid. On a linear axis the
+  // same series bends by tens of pixels (the precondition that makes the
+  // check meaningful).
+  EXPECT_LT(log_residual, 3.0);
+  EXPECT_GT(linear_residual, 20.0);
+  std::printf("straightness residual: log axis %.2f px, linear axis %.2f px\n", log_residual, linear_residual);
+  s.log_y = true;
+  write_plot_png(context(), {p}, s, std::string(GRANFEM_BINARY_DIR) + "/test_plot_log_axis.png");
 }
