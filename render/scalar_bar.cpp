@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <utility>
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -126,9 +128,9 @@ void ScalarBar::update(const std::vector<Rgb>& colors, double lo, double hi, con
   while (step < n && along * step / n < room) ++step;
   labels_.clear();
   std::size_t used = 0;
-  for (int k = 0; k <= n; k += step) {
-    const double v = lo + (hi - lo) * k / n;
-    labels_.push_back(format_bar_label(v));
+  // Label `text` at band boundary k of n (k = n: the top end).
+  const auto place_label = [&](std::string text, int k) {
+    labels_.push_back(std::move(text));
     vtkTextActor* a = label_actor(used++);
     a->SetVisibility(true);
     a->SetInput(labels_.back().c_str());
@@ -142,7 +144,8 @@ void ScalarBar::update(const std::vector<Rgb>& colors, double lo, double hi, con
       a->GetTextProperty()->SetVerticalJustificationToCentered();
       a->SetDisplayPosition(sx1 + label_font / 2, sy0 + (sy1 - sy0) * k / n);
     }
-  }
+  };
+  for (int k = 0; k <= n; k += step) place_label(format_bar_label(lo + (hi - lo) * k / n), k);
   // The top end always gets its label (the range maximum), replacing a
   // thinned-out neighbour that would collide with it.
   if ((n % step) != 0) {
@@ -150,20 +153,7 @@ void ScalarBar::update(const std::vector<Rgb>& colors, double lo, double hi, con
       --used;
       labels_.pop_back();
     }
-    labels_.push_back(format_bar_label(hi));
-    vtkTextActor* a = label_actor(used++);
-    a->SetVisibility(true);
-    a->SetInput(labels_.back().c_str());
-    use_font(a->GetTextProperty(), label_font, L.ink);
-    if (L.horizontal) {
-      a->GetTextProperty()->SetJustificationToCentered();
-      a->GetTextProperty()->SetVerticalJustificationToTop();
-      a->SetDisplayPosition(sx1, sy0 - label_font / 4);
-    } else {
-      a->GetTextProperty()->SetJustificationToLeft();
-      a->GetTextProperty()->SetVerticalJustificationToCentered();
-      a->SetDisplayPosition(sx1 + label_font / 2, sy1);
-    }
+    place_label(format_bar_label(hi), n);
   }
   for (std::size_t i = used; i < label_actors_.size(); ++i) label_actors_[i]->SetVisibility(false);
 

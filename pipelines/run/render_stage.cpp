@@ -244,24 +244,19 @@ std::vector<fs::path> render_sweep_figures(const fs::path& out_dir, const config
   if (profiles.empty() && energies.empty()) return out;
   const render::FringeSettings base = fringe_settings(c);
   LazyContext lc{render::parse_backend(c.render.backend), base.width, base.height, nullptr};
-  if (!profiles.empty()) {
+  const auto overlay = [&](const std::vector<render::PlotSeries>& series, const char* title,
+                           const char* x_label, const char* y_label, const char* file) {
+    if (series.empty()) return;
     render::PlotSettings ps;
-    ps.title = "velocity profiles";
-    ps.x_label = "u/U [-]";
-    ps.y_label = "y/H [-]";
-    const fs::path png = out_dir / "sweep_velocity_profile.png";
-    render::write_plot_png(lc.get(), profiles, ps, png.string());
+    ps.title = title;
+    ps.x_label = x_label;
+    ps.y_label = y_label;
+    const fs::path png = out_dir / file;
+    render::write_plot_png(lc.get(), series, ps, png.string());
     out.push_back(png);
-  }
-  if (!energies.empty()) {
-    render::PlotSettings ps;
-    ps.title = "kinetic energy of the cell";
-    ps.x_label = "time [s]";
-    ps.y_label = "kinetic energy [J/m]";
-    const fs::path png = out_dir / "sweep_kinetic_energy.png";
-    render::write_plot_png(lc.get(), energies, ps, png.string());
-    out.push_back(png);
-  }
+  };
+  overlay(profiles, "velocity profiles", "u/U [-]", "y/H [-]", "sweep_velocity_profile.png");
+  overlay(energies, "kinetic energy of the cell", "time [s]", "kinetic energy [J/m]", "sweep_kinetic_energy.png");
   return out;
 }
 

@@ -163,29 +163,23 @@ Real ActivityManager::check(Model& model, Real t, Real dt,
       dropped += vibration_energy(modes_[mode_set], vib_[b]);
       vibrating_[b] = 1;
       place_vibrating_body(model, b, s, modes_[mode_set], vib_[b], dt);
-      rigid_[b] = s;
-      active_[b] = 0;
-      --n_active_;
-      ++n_deactivations_;
-      ++generation_;
-      c[b] = circle(model, b);
-      continue;
+    } else {
+      const Real strain = elastic_energy(b);
+      Real ke = 0;
+      const Body& body = model.bodies[b];
+      for (Index i = body.node_begin; i < body.node_end; ++i)
+        ke += 0.5 * n.mass[i] * (n.vx[i] * n.vx[i] + n.vy[i] * n.vy[i]);
+      const Real rigid_ke = rigid_kinetic_energy(s);
+      const Real elastic = strain + std::max<Real>(ke - rigid_ke, 0);
+      // A grain at rest has rigid_ke = 0 and an elastic energy of round-off: the
+      // floor (1e-18 M c^2, the energy of a ~1e-9 strain) lets it sleep.
+      if (elastic > settings_.energy_ratio * rigid_ke + energy_floor_ * s.mass) continue;
+      // Project onto the rigid motion: positions exactly rigid (stress-free),
+      // velocities the rigid field. The energy that removes is the ledger's
+      // deactivation term: E_before - E_after.
+      place_rigid_body(model, b, s, 0.5 * dt);
+      dropped += strain + ke - rigid_ke;
     }
-    const Real strain = elastic_energy(b);
-    Real ke = 0;
-    const Body& body = model.bodies[b];
-    for (Index i = body.node_begin; i < body.node_end; ++i)
-      ke += 0.5 * n.mass[i] * (n.vx[i] * n.vx[i] + n.vy[i] * n.vy[i]);
-    const Real rigid_ke = rigid_kinetic_energy(s);
-    const Real elastic = strain + std::max<Real>(ke - rigid_ke, 0);
-    // A grain at rest has rigid_ke = 0 and an elastic energy of round-off: the
-    // floor (1e-18 M c^2, the energy of a ~1e-9 strain) lets it sleep.
-    if (elastic > settings_.energy_ratio * rigid_ke + energy_floor_ * s.mass) continue;
-    // Project onto the rigid motion: positions exactly rigid (stress-free),
-    // velocities the rigid field. The energy that removes is the ledger's
-    // deactivation term: E_before - E_after.
-    place_rigid_body(model, b, s, 0.5 * dt);
-    dropped += strain + ke - rigid_ke;
     rigid_[b] = s;
     active_[b] = 0;
     --n_active_;
