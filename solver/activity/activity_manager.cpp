@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "solver/contact/rigid_wall_contact.hpp"
+
 namespace granfem {
 namespace {
 constexpr Real kInf = std::numeric_limits<Real>::infinity();
@@ -85,6 +87,12 @@ Real ActivityManager::wall_gap(const Circle& c, const RigidWall& w) const {
   return d - c.r - w.asperity_radius;
 }
 
+Real ActivityManager::wall_clearance(const Circle& c, const RigidWall& w) const {
+  // Capped at the circle's radius: beyond that the exact value is not needed.
+  return circle_wall_clearance(w, wall_wraps(model_, w), model_.x_max - model_.x_min, c.cx, c.cy,
+                               c.r, c.r);
+}
+
 void ActivityManager::recompute_safe_times(const Model& model, Real t, Real s_max, bool full,
                                            const std::vector<Circle>* circles) {
   const Index nb = model.n_bodies();
@@ -115,8 +123,15 @@ void ActivityManager::recompute_safe_times(const Model& model, Real t, Real s_ma
         ts = std::min(ts, bound(gap(c[b], c[o]) - reach_, std::sqrt(dvx * dvx + dvy * dvy)));
       }
       for (const RigidWall& w : model.walls) {
-        const Real closing = std::abs((c[b].vx - w.vx) * w.nx + (c[b].vy - w.vy) * w.ny);
-        ts = std::min(ts, bound(wall_gap(c[b], w) - reach_, closing));
+        // Two valid bounds, the later one holds: the band (the height above
+        // the asperity tops, closed only by the normal relative speed) and
+        // the exact clearance to the line and asperities (closed at most at
+        // the full relative speed: the asperities pass tangentially).
+        const Real rvx = c[b].vx - w.vx, rvy = c[b].vy - w.vy;
+        const Real closing = std::abs(rvx * w.nx + rvy * w.ny);
+        const Real t_band = bound(wall_gap(c[b], w) - reach_, closing);
+        const Real t_exact = bound(wall_clearance(c[b], w) - reach_, std::sqrt(rvx * rvx + rvy * rvy));
+        ts = std::min(ts, std::max(t_band, t_exact));
       }
       t_static_[b] = ts;
     }
@@ -150,7 +165,7 @@ Real ActivityManager::check(Model& model, Real t, Real dt,
     for (Index o = 0; o < nb && clear; ++o)
       if (o != b && gap(c[b], c[o]) <= 2 * reach_) clear = false;
     for (const RigidWall& w : model.walls)
-      if (wall_gap(c[b], w) <= 2 * reach_) clear = false;
+      if (wall_clearance(c[b], w) <= 2 * reach_) clear = false;
     if (!clear) continue;
     const RigidState s = fit_rigid_motion(model, b);
     const Index mode_set = modal() ? modes_of(model, b) : -1;

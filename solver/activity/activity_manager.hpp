@@ -100,7 +100,9 @@ class ActivityManager {
   struct Circle { Real cx, cy, r, vx, vy; };
   Circle circle(const Model& model, Index b) const;
   Real gap(const Circle& a, const Circle& b) const;       // clearance, periodic images [m]
-  Real wall_gap(const Circle& c, const RigidWall& w) const;
+  Real wall_gap(const Circle& c, const RigidWall& w) const;  // above the asperity tops [m]
+  // Lower bound on the clearance to the wall's line and asperities [m].
+  Real wall_clearance(const Circle& c, const RigidWall& w) const;
   // t_safe of every quiescent body: the earliest time a contact could start.
   // Two parts: the bound against the other quiescent bodies and the walls
   // (constant velocities: exact, valid until the active set changes), kept in

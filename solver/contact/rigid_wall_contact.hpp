@@ -91,4 +91,31 @@ inline WallDistance wall_distance(const RigidWall& w, bool wraps, Real period, R
   return d;
 }
 
+// A lower bound on the clearance between a circle (centre cx, cy, radius rc)
+// and wall w's obstacle (line plus half-disk asperities) [m]: the smallest of
+// the centre's height above the line less rc, and each asperity's centre
+// distance less rc + r_a (exact circle geometry). Asperities farther along
+// the tangent than rc + r_a + cap are not examined, so the result is capped
+// at cap. Used to let a grain in a rough wall's valley, or above the row
+// between two passing asperities, be quiescent: the band gap (height above
+// the asperity tops) is negative there although nothing touches.
+inline Real circle_wall_clearance(const RigidWall& w, bool wraps, Real period, Real cx, Real cy,
+                                  Real rc, Real cap) {
+  const Real tx = -w.ny, ty = w.nx;
+  const Real rx = cx - (w.px + w.ux), ry = cy - (w.py + w.uy);
+  const Real h = rx * w.nx + ry * w.ny;
+  Real g = std::min(h - rc, cap);
+  const Real ra = w.asperity_radius;
+  if (ra <= 0) return g;
+  const Real s = rx * tx + ry * ty;
+  const Real window = rc + ra + cap;
+  for (const Real sa : w.asperity_s) {
+    Real ds = s - sa;
+    if (wraps) ds -= period * std::round(ds / period);
+    if (std::abs(ds) > window) continue;
+    g = std::min(g, std::sqrt(ds * ds + h * h) - rc - ra);
+  }
+  return g;
+}
+
 }  // namespace granfem

@@ -47,6 +47,29 @@ TEST(RigidWall, DistanceToLineAndAsperity) {
   EXPECT_NEAR(d.phi, 0.5e-3, 1e-15);
 }
 
+// The circle clearance used by the activity manager (issue 8): exact against
+// line and asperities, across the periodic seam, never above the cap.
+TEST(RigidWall, CircleClearanceIsExactAgainstLineAndAsperities) {
+  const RigidWall w = rough_bottom();  // r_a = 1 mm at x = 0, 5, 10, 15 mm
+  const Real rc = 1e-3;
+  // Centre (2.5, 1.5) mm, between asperities 0 and 1 and below their tops +
+  // rc: the band gap 1.5 - 1 - 1 = -0.5 mm, yet the clearance is the distance
+  // to either asperity, sqrt(2.5^2 + 1.5^2) - 2 = 0.9155 mm, or the line's 0.5.
+  EXPECT_NEAR(circle_wall_clearance(w, false, 0, 2.5e-3, 1.5e-3, rc, 1.0), 0.5e-3, 1e-15);
+  // Higher up (centre 3 mm above the line, 2 mm of line clearance): the
+  // asperities decide, hypot(2.5, 3) - 2 = 1.905 mm.
+  EXPECT_NEAR(circle_wall_clearance(w, false, 0, 2.5e-3, 3e-3, rc, 1.0),
+              std::hypot(2.5e-3, 3e-3) - 2e-3, 1e-15);
+  // Overlapping asperity 1: negative.
+  EXPECT_LT(circle_wall_clearance(w, false, 0, 5e-3, 1.5e-3, rc, 1.0), 0);
+  // Period 20 mm: at x = 19 mm the nearest asperity is the image of x = 0 at
+  // 20 mm (1 mm away), not x = 15 mm (4 mm away).
+  EXPECT_NEAR(circle_wall_clearance(w, true, 20e-3, 19e-3, 2.5e-3, rc, 1.0),
+              std::hypot(1e-3, 2.5e-3) - 2e-3, 1e-15);
+  // Capped: a circle far above returns the cap.
+  EXPECT_EQ(circle_wall_clearance(w, false, 0, 2.5e-3, 50e-3, rc, 1e-3), 1e-3);
+}
+
 TEST(RigidWall, AsperityImageAcrossPeriodicBoundary) {
   // Period 20 mm: asperity 0 at x = 0 is also at x = 20 mm.
   Model m;

@@ -171,5 +171,83 @@ TEST(SkipIdle, LedgerClosesWithDeactivationTerm) {
   EXPECT_LT(l.balance_error(), 1e-3) << "deactivation " << l.deactivation << " J, kinetic " << l.kinetic;
 }
 
+// A grain at rest inside a rough wall's asperity band (below the asperity
+// tops, between two asperities) while the wall carries an asperity towards it.
+// Its height above the asperity tops is negative, yet nothing touches it: the
+// exact clearance to the line and the asperities lets it sleep, and it must be
+// woken before the asperity arrives. Before the exact clearance the band test
+// kept it awake for the whole approach (element updates equal to the
+// all-active run's), as it kept grain 41 of the paper cell awake for 0.1 s.
+struct AsperityHit {
+  Real vx = 0, vy = 0, peak_force = 0, balance = 0;
+  Step element_updates = 0;
+  Index wakes = 0;
+};
+
+AsperityHit asperity_hit(bool skipping) {
+  Model m = steel_model();
+  const Real R = std::sqrt(grain_area / pi);
+  const Real v = 0.1;  // wall speed [m/s]
+  // Height 1.5 R: 0.5 R above the line, 0.5 R below the asperity tops (r_a = R).
+  add_disk(m, 0, 1.5 * R, 0, 0);
+  RigidWall w;
+  w.name = "bottom";
+  w.vx = v;
+  w.asperity_radius = R;
+  // Tangent t = (-ny, nx) = (-1, 0): s = -x. One asperity 1.8 R behind the
+  // grain (clearance 0.34 R; contact at 1.32 R, after ~18 ms) and one 2.5 R
+  // ahead, moving away.
+  w.asperity_s = {1.8 * R, -2.5 * R};
+  m.walls.push_back(w);
+  ExplicitSolver s(m, settings(skipping), ContactSettings{});
+  s.contact()->set_record_pair_forces(true);
+  AsperityHit r;
+  bool touched = false;
+  Step apart = 0;
+  while (s.time() < 0.05) {
+    s.step();
+    const bool touching = s.contact()->stats().active_contacts > 0;
+    if (touching) {
+      touched = true;
+      apart = 0;
+      Real fn = 0;
+      for (const PairResultant& p : s.contact()->pair_resultants()) fn += p.fn;
+      r.peak_force = std::max(r.peak_force, fn);
+    } else if (touched && ++apart > 2000) {
+      break;
+    }
+  }
+  s.sync_quiescent_nodes();
+  s.body_mean_velocity(0, r.vx, r.vy);
+  s.update_energy();
+  r.balance = s.energy().balance_error();
+  r.element_updates = s.counters().element_updates;
+  r.wakes = s.activity() ? s.activity()->n_wakes() : 0;
+  return r;
+}
+
+TEST(SkipIdle, GrainBetweenAsperitiesSleepsAndIsWokenBeforeTheAsperityArrives) {
+  const AsperityHit all = asperity_hit(false), skip = asperity_hit(true);
+  // Preconditions: the asperity hit the grain (it was pushed forward and up).
+  ASSERT_GT(all.peak_force, 0);
+  ASSERT_GT(all.vx, 0);
+  ASSERT_GE(skip.wakes, 1);
+  // It slept through most of the approach (~18 ms of the ~19 ms run):
+  // fewer than half the element updates. The band test gave equal counts.
+  EXPECT_LT(skip.element_updates, all.element_updates / 2);
+  // 0.5 %: the tolerance for a woken grain's collision (see the
+  // head-on test: a woken grain is the all-active grain before contact).
+  EXPECT_NEAR(skip.vx / all.vx, 1.0, 0.005);
+  EXPECT_NEAR(skip.vy / all.vy, 1.0, 0.005);
+  EXPECT_NEAR(skip.peak_force / all.peak_force, 1.0, 0.005);
+  // Balance: the impact tests' O(dt^2) bound on the penalty work.
+  EXPECT_LT(skip.balance, 1e-3);
+  std::printf("asperity hit: v (%.6f, %.6f) vs (%.6f, %.6f) m/s, peak %.6e vs %.6e N/m, "
+              "element updates %lld vs %lld, balance %.2e\n",
+              skip.vx, skip.vy, all.vx, all.vy, skip.peak_force, all.peak_force,
+              static_cast<long long>(skip.element_updates),
+              static_cast<long long>(all.element_updates), skip.balance);
+}
+
 }  // namespace
 }  // namespace granfem
