@@ -103,7 +103,7 @@ Histories run(bool skipping, Real window, Real sample, int threads, int bins, Re
     h.grain_max.push_back(std::move(gmax));
     h.wall_sampling += seconds_since(t1);
   }
-  h.steps = s.step_count();
+  h.steps = s.counters().steps;  // steps taken (a jump is one)
   h.element_updates = s.counters().element_updates;
   if (const ActivityManager* a = s.activity()) {
     h.wakes = a->n_wakes();

@@ -241,19 +241,34 @@ struct ExplicitSolver::Impl {
   // (or the next stop, the end, max_jump). Returns false when no jump is due.
   bool try_jump() {
     if (!settings.activity.jumps || activity->n_active() > 0 || !fixes.empty()) return false;
-    Real target = std::min(activity->next_wake_time(), next_stop);
-    if (settings.t_end > 0) target = std::min(target, settings.t_end);
-    if (settings.activity.max_jump > 0) target = std::min(target, time() + settings.activity.max_jump);
-    const Real h = target - time();
-    if (!(h > dt) || !std::isfinite(h)) return false;
+    // Whole steps only: the jump lands on the run's time grid, t_base + k dt,
+    // and the step index moves by k, so every later step, check and contact
+    // onset happens at the same time as in the run without jumps (and the
+    // all-active run). A jump to the exact wake or stop time shifted the grid
+    // by a fraction of a step; in the paper cell those shifts moved contact
+    // onsets, and over 0.5 s of collisions one grain's stress history drifted
+    // 4 % from the all-active run's (0.05 % on the grid; bench skip-idle).
+    // A wake is due at or after t_safe: land at the last grid time before it
+    // (floor, safe); a stop or the end is passed as a step passes it (ceil).
+    const Real now = time();
+    constexpr Real kMaxSteps = 1e15;  // an infinite wake time: bounded by the stops
+    const auto whole = [&](Real t, bool up) {
+      const Real n = (t - now) / dt;
+      if (!(n < kMaxSteps)) return kMaxSteps;
+      return up ? std::ceil(n * (1 - 1e-12)) : std::floor(n * (1 + 1e-12));
+    };
+    Real k = std::min(whole(activity->next_wake_time(), false), whole(next_stop, true));
+    if (settings.t_end > 0) k = std::min(k, whole(settings.t_end, true));
+    if (settings.activity.max_jump > 0) k = std::min(k, std::floor(settings.activity.max_jump / dt));
+    if (!(k >= 2) || !(k < kMaxSteps)) return false;  // a single step is a normal step
+    const Step n_steps = static_cast<Step>(k);
+    const Real h = static_cast<Real>(n_steps) * dt;
     activity->advance(h);
     for (RigidWall& w : model.walls) {
       w.ux += w.vx * h;
       w.uy += w.vy * h;
     }
-    t_base = target;
-    ++step;
-    step_base = step;
+    step += n_steps;
     ++counters.steps;
     ++counters.jumps;
     forces_valid = false;

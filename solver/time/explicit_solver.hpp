@@ -43,7 +43,8 @@ class ExplicitSolver {
   Real time() const;
 
   // Quiescent grains (SolverSettings::activity, issue 8). A jump between
-  // contacts never passes the next stop (an output's sample time) [s].
+  // contacts ends at the first step time at or after the next stop (an
+  // output's sample time), as a step would [s].
   void set_next_stop(Real t);
   // Places every quiescent grain's nodes at the current time; call before
   // reading Model::nodes directly (frames, profiles). The solver's own
@@ -52,6 +53,8 @@ class ExplicitSolver {
   // Mass scaling (SolverSettings::mass_scaling_dt): mass added / physical mass [-].
   Real added_mass_fraction() const;
   const ActivityManager* activity() const;  // nullptr when activity is off
+  // The step index n, time() = n dt: a jump between contacts advances it by
+  // the whole steps it covers (counters().steps counts the steps taken).
   Step step_count() const;
   Real dt() const;             // the step in use [s]
   Real stable_dt() const;      // elements' (and contact's) stable step, before the safety factor [s]
@@ -104,7 +107,8 @@ class ExplicitSolver {
     Step von_mises_evaluations = 0;
     Step steps = 0;            // steps taken
     Step ledger_passes = 0;    // energy ledger evaluations
-    Step jumps = 0;            // steps that jumped between contacts (no grain active)
+    Step jumps = 0;            // steps that jumped between contacts (no grain active),
+                               // each over a whole number of steps
   };
   const Counters& counters() const;
 
