@@ -15,6 +15,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -55,6 +56,11 @@ struct SlotResult {
 // default skin (half a boundary segment, 0.74 mm on a 64-quad grain) exceeds
 // this depth (0.42 mm there), so the crossed face stays a candidate.
 constexpr Real pass_through_depth = 0.5;
+
+// The flag byte of a slot's result: nonzero when the gather must read it.
+inline std::uint8_t slot_flag(const SlotResult& r) {
+  return static_cast<std::uint8_t>((r.active ? 1 : 0) | (r.deep ? 2 : 0));
+}
 // Tolerance on the projection coordinate so that a node exactly at a vertex
 // is seen by both segments (the nearer-face choice then picks one).
 constexpr Real xi_tolerance = 1e-9;
@@ -86,7 +92,13 @@ struct ContactSystem::Impl {
   WallCandidates wall_cand, wall_cand_old;
   std::vector<Real> seg_hist, seg_hist_old;    // elastic-slip force per body slot [N/m]
   std::vector<Real> wall_hist, wall_hist_old;  // per wall slot [N/m]
+  // Per slot of this step: a flag byte (kSlotActive | kSlotDeep), written for
+  // every slot, and the full result, written only where a flag is set. The
+  // full 144-byte result for every slot was 80 MB written and read back per
+  // step at 20,000 grains (558k slots, ~0.5 % of them touching): the
+  // superlinear part of the contact-scaling benchmark.
   std::vector<SlotResult> seg_out, wall_out;
+  std::vector<std::uint8_t> seg_flag, wall_flag;
   std::vector<Real> x_build, y_build;          // boundary node positions at the last build [m]
   std::vector<Real> wall_ux_build, wall_uy_build;
   std::vector<char> deep_prev, deep_now;       // per boundary node: beyond the pass-through depth
@@ -275,6 +287,8 @@ void ContactSystem::Impl::rebuild(const Model& model) {
   }
   seg_out.resize(seg_cand.n_slots());
   wall_out.resize(wall_cand.n_slots());
+  seg_flag.resize(seg_cand.n_slots());
+  wall_flag.resize(wall_cand.n_slots());
   built = true;
   ++stats.broad_phase_rebuilds;
   stats.candidate_pairs = static_cast<Index>(seg_cand.seg.size()) + wall_cand.n_slots();
@@ -390,6 +404,7 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
     const SegmentCandidates& C = I.seg_cand;
     const Index n = C.n_slots();
     SlotResult* out = I.seg_out.data();
+    std::uint8_t* flag = I.seg_flag.data();
     Real* hist = I.seg_hist.data();
     auto slot = [&](Index i) {
       SlotResult r;
@@ -508,8 +523,11 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
           r.penetration_rel = pen / S.seg_size[best_seg];
         }
       }
-      if (!r.active) hist[i] = 0;  // an open contact forgets its elastic slip
-      out[i] = r;
+      // An open contact forgets its elastic slip (tested first: most slots
+      // are open and already 0, and an unchanged line is not written back).
+      if (!r.active && hist[i] != 0) hist[i] = 0;
+      flag[i] = slot_flag(r);
+      if (flag[i]) out[i] = r;
     };
     for_each_slot(I.threads, n, slot);
   }
@@ -519,6 +537,7 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
     const WallCandidates& C = I.wall_cand;
     const Index n = C.n_slots();
     SlotResult* out = I.wall_out.data();
+    std::uint8_t* flag = I.wall_flag.data();
     Real* hist = I.wall_hist.data();
     auto slot = [&](Index i) {
       SlotResult r;
@@ -553,10 +572,11 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
         r.damping = cr.damping_dissipated;
         r.penetration = pen;
         r.penetration_rel = pen / S.node_size[bn];
-      } else {
+      } else if (hist[i] != 0) {
         hist[i] = 0;
       }
-      out[i] = r;
+      flag[i] = slot_flag(r);
+      if (flag[i]) out[i] = r;
     };
     for_each_slot(I.threads, n, slot);
   }
@@ -602,6 +622,7 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
   while (i < SC.n_slots() || j < WC.n_slots()) {
     const bool take_seg = j >= WC.n_slots() || (i < SC.n_slots() && SC.slot_node[i] <= WC.slot_node[j]);
     if (take_seg) {
+      if (!I.seg_flag[i]) { ++i; continue; }
       const SlotResult& r = I.seg_out[i];
       const Index bn = SC.slot_node[i];
       const Index ns = S.node[bn];
@@ -627,6 +648,7 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
       }
       ++i;
     } else {
+      if (!I.wall_flag[j]) { ++j; continue; }
       const SlotResult& r = I.wall_out[j];
       const Index bn = WC.slot_node[j];
       const Index ns = S.node[bn];
@@ -862,6 +884,8 @@ void ContactSystem::restore_state(const std::vector<char>& in) {
   // Per-slot scratch of this step (written before it is read).
   I.seg_out.assign(I.seg_cand.n_slots(), SlotResult{});
   I.wall_out.assign(I.wall_cand.n_slots(), SlotResult{});
+  I.seg_flag.assign(I.seg_cand.n_slots(), 0);
+  I.wall_flag.assign(I.wall_cand.n_slots(), 0);
   I.deep_now.assign(I.surf.n_nodes(), 0);
 }
 
