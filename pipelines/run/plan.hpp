@@ -10,6 +10,7 @@
 // Tests prove the skipping by counters (ExplicitSolver::counters(), the run's
 // own RunCounters), not by reading this struct.
 #pragma once
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,16 @@ struct Plan {
            (o.movie.force_chains && movie.due(s, last_step));
   }
   bool needs_gl() const { return render_images || render_plots; }
+  // The first step after s at which anything is recorded (a frame, a sample,
+  // a checkpoint), or the last step: a jump between contacts may not pass it.
+  Step next_event(Step s) const {
+    Step next = last_step;
+    for (const Schedule* sc : {&fringes, &force_chains, &movie, &vtu, &histories, &profiles, &checkpoints}) {
+      const Step k = sc->next_due(s, last_step);
+      if (k >= 0) next = std::min(next, k);
+    }
+    return next;
+  }
 };
 
 // [in] c: the run's config; dt: the solver's step [s]; max_steps: --steps (-1 none);

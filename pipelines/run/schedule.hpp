@@ -24,6 +24,23 @@ struct Schedule {
     const Step hi = to < 0 ? last : to;
     return interval > 0 && s >= from && s <= hi && (s - from) % interval == 0;
   }
+
+  // The first step after s at which due() holds, or -1 when none up to last.
+  Step next_due(Step s, Step last) const {
+    if (!active) return -1;
+    Step best = -1;
+    const auto take = [&](Step k) {
+      if (k > s && k <= last && (best < 0 || k < best)) best = k;
+    };
+    if (at_end) take(last);
+    if (const auto it = steps.upper_bound(s); it != steps.end()) take(*it);
+    const Step hi = to < 0 ? last : to;
+    if (interval > 0) {
+      const Step k = s < from ? from : from + ((s - from) / interval + 1) * interval;
+      if (k <= hi) take(k);
+    }
+    return best;
+  }
 };
 
 }  // namespace granfem::run

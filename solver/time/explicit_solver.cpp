@@ -237,45 +237,54 @@ struct ExplicitSolver::Impl {
   }
 
   // With no grain active (and nothing prescribed), every body flies free:
-  // advance all of them exactly to the earliest time a contact could start
-  // (or the next stop, the end, max_jump). Returns false when no jump is due.
+  // advance all of them over several steps at once, up to the earliest time a
+  // contact could start, the next stop, the end, max_jump, or the next sleep
+  // check, whichever comes first. Returns false when no jump is due. Called
+  // after activity_pre_step(), so the step it leaves from has had its wakes
+  // and check.
+  //
+  // A jump is exactly the steps it replaces: it covers whole steps (the run
+  // stays on the time grid t = n dt), it advances the free bodies and the
+  // walls step by step with the same additions (the same bits: a jump
+  // straight to the wake time shifted the grid, and over 0.5 s of the paper
+  // cell's collisions one grain's stress history drifted 4 % from the
+  // all-active run's), and it never passes a check step, where the safe times
+  // are refreshed (jumping past them woke grains at staler, earlier bounds:
+  // 205 sleeps against 119 in a 20 ms pipeline test). What it saves is the
+  // per-step overhead of the solver around an empty active set.
   bool try_jump() {
     if (!settings.activity.jumps || activity->n_active() > 0 || !fixes.empty()) return false;
-    // Whole steps only: the jump lands on the run's time grid, t_base + k dt,
-    // and the step index moves by k, so every later step, check and contact
-    // onset happens at the same time as in the run without jumps (and the
-    // all-active run). A jump to the exact wake or stop time shifted the grid
-    // by a fraction of a step; in the paper cell those shifts moved contact
-    // onsets, and over 0.5 s of collisions one grain's stress history drifted
-    // 4 % from the all-active run's (0.05 % on the grid; bench skip-idle).
-    // A wake is due at or after t_safe: land at the last grid time before it
-    // (floor, safe); a stop or the end is passed as a step passes it (ceil).
     const Real now = time();
-    constexpr Real kMaxSteps = 1e15;  // an infinite wake time: bounded by the stops
-    const auto whole = [&](Real t, bool up) {
-      const Real n = (t - now) / dt;
-      if (!(n < kMaxSteps)) return kMaxSteps;
-      return up ? std::ceil(n * (1 - 1e-12)) : std::floor(n * (1 + 1e-12));
+    // Whole steps to time t: down (last step at or before t) for a wake, up
+    // (first step at or after t) for a stop. The 1e-6 step allowance covers
+    // the round-off of t - now (1e-16 of t / dt ~ 1e-8 steps at t = 5 s);
+    // rounding up a stop one step too far would skip an output's step.
+    constexpr Real kSlack = 1e-6;
+    const Step interval = std::max<Step>(1, settings.activity.check_interval);
+    Step n = interval - step % interval;  // to the next check step
+    const auto limit = [&](Real t, bool up) {
+      const Real x = (t - now) / dt;
+      if (!(x < static_cast<Real>(n))) return;  // beyond the current limit (or infinite)
+      n = std::min<Step>(n, static_cast<Step>(up ? std::ceil(x - kSlack) : std::floor(x + kSlack)));
     };
-    Real k = std::min(whole(activity->next_wake_time(), false), whole(next_stop, true));
-    if (settings.t_end > 0) k = std::min(k, whole(settings.t_end, true));
-    if (settings.activity.max_jump > 0) k = std::min(k, std::floor(settings.activity.max_jump / dt));
-    if (!(k >= 2) || !(k < kMaxSteps)) return false;  // a single step is a normal step
-    const Step n_steps = static_cast<Step>(k);
-    const Real h = static_cast<Real>(n_steps) * dt;
-    activity->advance(h);
-    for (RigidWall& w : model.walls) {
-      w.ux += w.vx * h;
-      w.uy += w.vy * h;
+    limit(activity->next_wake_time(), false);
+    limit(next_stop, true);
+    if (settings.t_end > 0) limit(settings.t_end, true);
+    if (settings.activity.max_jump > 0) limit(now + settings.activity.max_jump, false);
+    if (n < 2) return false;  // one step is an ordinary step
+    for (Step j = 0; j < n; ++j) {
+      activity->advance(dt);
+      for (RigidWall& w : model.walls) {
+        w.ux += w.vx * dt;
+        w.uy += w.vy * dt;
+      }
     }
-    step += n_steps;
+    step += n;
     ++counters.steps;
     ++counters.jumps;
     forces_valid = false;
     forces_have_energy = false;
     quiescent_nodes_stale = true;
-    wake_grains(time());
-    if (activity->generation() != activity_generation) rebuild_active_ranges();
     return true;
   }
 
@@ -548,8 +557,8 @@ struct ExplicitSolver::Impl {
   // ---- step --------------------------------------------------------------
   void advance() {
     if (activity) {
-      if (try_jump()) return;
       activity_pre_step();
+      if (try_jump()) return;
     }
     const Step interval = std::max<Step>(1, settings.energy_check_interval);
     const bool ledger_due = step % interval == 0 && last_ledger_step != step;
@@ -905,7 +914,8 @@ void ExplicitSolver::run(Step max_steps) {
       timed ? static_cast<Step>(std::ceil(s.settings.t_end / s.dt * (1 - 1e-12))) : 0;
   if (!timed && max_steps < 0) return;
   Step done = 0;
-  // With activity, jumps between contacts make time no longer step * dt.
+  // Jumps between contacts move by whole steps, so time is still step * dt;
+  // the test on time also holds for a state restored with a moved time base.
   auto before_end = [&] {
     return s.activity ? s.time() < s.settings.t_end * (1 - 1e-12) : s.step < target;
   };

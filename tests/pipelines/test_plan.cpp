@@ -65,6 +65,29 @@ TEST(Plan, ProfilesOnlyInsideTheirWindow) {
   EXPECT_EQ(due, (std::vector<Step>{600, 700, 800}));
 }
 
+// next_due must agree with due(): the first step after s where due() holds
+// (jumps between contacts stop there, so a wrong answer skips an output).
+// Checked against a brute-force scan over every kind of rule.
+TEST(Plan, NextDueIsTheFirstDueStepAfter) {
+  run::Schedule a;
+  a.active = true;
+  a.interval = 7;
+  a.from = 10;
+  a.to = 60;
+  a.steps = {3, 12, 61, 95};
+  a.at_end = true;
+  run::Schedule off;  // inactive: never due
+  off.interval = 5;
+  const Step last = 100;
+  for (const run::Schedule* sc : {&a, &off})
+    for (Step s = -1; s <= last; ++s) {
+      Step expect = -1;
+      for (Step k = s + 1; k <= last && expect < 0; ++k)
+        if (sc->due(k, last)) expect = k;
+      EXPECT_EQ(sc->next_due(s, last), expect) << "after step " << s;
+    }
+}
+
 TEST(Plan, StepsLimitEndsTheRunAndKeepsEndOutputs) {
   config::RunConfig c = config::default_run_config();
   c.solver.t_end = 1e-3;

@@ -56,14 +56,19 @@ struct History {
   std::vector<Real> x, y;    // final node positions [m]
 };
 
+// Samples every `every` steps up to `steps`, driven by the step index: while
+// the grain sleeps a step() call may jump over several steps, never past the
+// next stop, set at the next sample's step.
 History run(Model& m, ExplicitSolver& s, Step steps, Step every) {
   History h;
   std::vector<Real> vm;
-  for (Step k = 0; k < steps; ++k) {
+  for (Step k = s.step_count(); k < steps; k = s.step_count()) {
     if (k % every == 0) {
       s.von_mises(vm);
       h.vm_max.push_back(*std::max_element(vm.begin(), vm.end()));
     }
+    const Step next = std::min(steps, (k / every + 1) * every);
+    s.set_next_stop(s.time() + static_cast<Real>(next - k) * s.dt());
     s.step();
   }
   s.sync_quiescent_nodes();
@@ -152,6 +157,7 @@ TEST(ModalSleep, DroppingTheVibrationLosesTheStressSignal) {
   ASSERT_EQ(s.activity()->n_active(), 0);
   EXPECT_EQ(s.activity()->n_vibrating(), 0);
   EXPECT_LT(h.vm_max.back(), 1.0);  // stress-free rigid sleeper (round-off ~1e-4 Pa)
+  s.update_energy();  // the ledger now (jumps pass the periodic ledger steps)
   EXPECT_GT(s.energy().deactivation, 0);
 }
 
