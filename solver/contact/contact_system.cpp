@@ -90,6 +90,8 @@ struct ContactSystem::Impl {
   BroadPhaseGrid grid;
   SegmentCandidates seg_cand, seg_cand_old;
   WallCandidates wall_cand, wall_cand_old;
+  AsperityCandidates asp_cand, asp_cand_old;   // rough walls: asperity against grain chords
+  std::vector<Real> asp_hist, asp_hist_old;    // per asperity slot [N/m]
   std::vector<Real> seg_hist, seg_hist_old;    // elastic-slip force per body slot [N/m]
   std::vector<Real> wall_hist, wall_hist_old;  // per wall slot [N/m]
   // Per slot of this step: a flag byte (kSlotActive | kSlotDeep), written for
@@ -97,13 +99,14 @@ struct ContactSystem::Impl {
   // full 144-byte result for every slot was 80 MB written and read back per
   // step at 20,000 grains (558k slots, ~0.5 % of them touching): the
   // superlinear part of the contact-scaling benchmark.
-  std::vector<SlotResult> seg_out, wall_out;
-  std::vector<std::uint8_t> seg_flag, wall_flag;
+  std::vector<SlotResult> seg_out, wall_out, asp_out;
+  std::vector<std::uint8_t> seg_flag, wall_flag, asp_flag;
   std::vector<Real> x_build, y_build;          // boundary node positions at the last build [m]
   std::vector<Real> wall_ux_build, wall_uy_build;
   std::vector<char> deep_prev, deep_now;       // per boundary node: beyond the pass-through depth
   bool built = false;
   Real skin = 0;
+  Real max_segment_length = 0;  // longest boundary segment (reference, x 1.25 for stretch) [m]
   // Smooth master surface (smooth_segment.hpp): per segment, whether its
   // start vertex a is a sharp corner (fixed from the reference geometry), and
   // the broad-phase padding and the rebuild travel that cover the curve's
@@ -155,6 +158,7 @@ ContactSystem::ContactSystem(const Model& model, const ContactSettings& settings
     for (Real l : I.surf.seg_length0) sum += l;
     I.skin = I.surf.n_segments() > 0 ? 0.5 * sum / I.surf.n_segments() : 1e-3;
   }
+  for (Real l : I.surf.seg_length0) I.max_segment_length = std::max(I.max_segment_length, 1.25 * l);
   // Group table.
   Index ng = static_cast<Index>(model.group_names.size());
   for (const Body& b : model.bodies) ng = std::max(ng, b.group + 1);
@@ -248,12 +252,18 @@ void ContactSystem::Impl::rebuild(const Model& model) {
   std::swap(wall_cand, wall_cand_old);
   std::swap(seg_hist, seg_hist_old);
   std::swap(wall_hist, wall_hist_old);
+  std::swap(asp_cand, asp_cand_old);
+  std::swap(asp_hist, asp_hist_old);
   // The candidate test measures the distance to the chord; the smooth curve
   // departs from it (update_curve_pad).
   update_curve_pad(model);
   grid.build(model, surf, skin + curve_pad, seg_cand);
-  build_wall_candidates(model, surf, skin, wall_cand);
+  // Asperities are found through the nodes near them; a tip between two
+  // nodes is within the sag (< one segment length) of them, so the reach adds
+  // the longest boundary segment to the skin.
+  build_wall_candidates(model, surf, skin, wall_cand, skin + max_segment_length);
   if (active) filter_inactive(model);
+  build_asperity_candidates(model, surf, wall_cand, asp_cand);
 
   auto carry = [](const std::vector<Index>& old_node, const std::vector<Index>& old_master,
                   const std::vector<Real>& old_hist, const std::vector<Index>& new_node,
@@ -271,6 +281,7 @@ void ContactSystem::Impl::rebuild(const Model& model) {
   carry(seg_cand_old.slot_node, seg_cand_old.slot_body, seg_hist_old, seg_cand.slot_node, seg_cand.slot_body, seg_hist);
   carry(wall_cand_old.slot_node, wall_cand_old.slot_wall, wall_hist_old, wall_cand.slot_node, wall_cand.slot_wall,
         wall_hist);
+  carry(asp_cand_old.slot_body, asp_cand_old.slot_gid, asp_hist_old, asp_cand.slot_body, asp_cand.slot_gid, asp_hist);
 
   const Index n = surf.n_nodes();
   x_build.resize(n);
@@ -289,9 +300,12 @@ void ContactSystem::Impl::rebuild(const Model& model) {
   wall_out.resize(wall_cand.n_slots());
   seg_flag.resize(seg_cand.n_slots());
   wall_flag.resize(wall_cand.n_slots());
+  asp_out.resize(asp_cand.n_slots());
+  asp_flag.resize(asp_cand.n_slots());
   built = true;
   ++stats.broad_phase_rebuilds;
-  stats.candidate_pairs = static_cast<Index>(seg_cand.seg.size()) + wall_cand.n_slots();
+  stats.candidate_pairs = static_cast<Index>(seg_cand.seg.size()) + wall_cand.n_slots() +
+                          static_cast<Index>(asp_cand.seg.size());
 }
 
 // Broad phase for the smooth surface (smooth_segment.hpp). A node that is no
@@ -544,8 +558,8 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
       const Index bn = C.slot_node[i];
       const Index ns = S.node[bn];
       const RigidWall& w = model.walls[C.slot_wall[i]];
-      const WallDistance d = wall_distance(w, wall_wraps(model, w), period, X[ns], Y[ns], C.asperity.data() + C.slot_begin[i],
-                                           C.slot_begin[i + 1] - C.slot_begin[i]);
+      // The line only: the asperities meet the grain's chords (below).
+      const WallDistance d = wall_distance(w, wall_wraps(model, w), period, X[ns], Y[ns], nullptr, 0);
       if (d.phi < 0) {
         const Real pen = -d.phi;
         const Real tx = -d.ny, ty = d.nx;
@@ -572,6 +586,59 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
         r.damping = cr.damping_dissipated;
         r.penetration = pen;
         r.penetration_rel = pen / S.node_size[bn];
+      } else if (hist[i] != 0) {
+        hist[i] = 0;
+      }
+      flag[i] = slot_flag(r);
+      if (flag[i]) out[i] = r;
+    };
+    for_each_slot(I.threads, n, slot);
+  }
+
+  // ---- Asperity-to-chord contacts (rough walls; the grain's boundary is the
+  // master, rigid_wall_contact.hpp: asperity_to_segments).
+  {
+    const AsperityCandidates& C = I.asp_cand;
+    const Index n = C.n_slots();
+    SlotResult* out = I.asp_out.data();
+    std::uint8_t* flag = I.asp_flag.data();
+    Real* hist = I.asp_hist.data();
+    auto slot = [&](Index i) {
+      SlotResult r;
+      const RigidWall& w = model.walls[C.slot_wall[i]];
+      const AsperityPoint q = asperity_to_segments(w, wall_wraps(model, w), period, C.slot_asperity[i], X, Y,
+                                                   S.seg_a.data(), S.seg_b.data(), C.seg.data() + C.slot_begin[i],
+                                                   C.slot_begin[i + 1] - C.slot_begin[i]);
+      if (q.seg >= 0 && q.phi < 0) {
+        const Real pen = -q.phi;
+        const Index a = S.seg_a[q.seg], b = S.seg_b[q.seg];
+        const Real xi = q.xi;
+        const Real tx = -q.ny, ty = q.nx;
+        // The chord's own penalty stiffness (constant along it: the force is
+        // the gradient of (1/2) k pen^2, test_asperity_tip.cpp).
+        const Real k = S.seg_stiffness[q.seg];
+        const Real vrx = (1 - xi) * VX[a] + xi * VX[b] - w.vx, vry = (1 - xi) * VY[a] + xi * VY[b] - w.vy;
+        const Real vn = vrx * q.nx + vry * q.ny, vt = vrx * tx + vry * ty;
+        const Real m_eff = (1 - xi) * M[a] + xi * M[b];  // against a rigid (infinitely heavy) wall
+        const Index gp = I.group_pair(model.bodies[C.slot_body[i]].group, w.group);
+        const ContactResponse cr =
+            contact_response(pen, k, tscale * k, vn, vt, m_eff, zeta, I.law[gp], I.has_law[gp], hist[i], dt);
+        hist[i] = cr.ft;
+        r.active = 1;
+        r.deep = pen > pass_through_depth * S.seg_size[q.seg];
+        r.master = q.seg;
+        r.xi = xi;
+        r.fn = cr.fn;
+        r.ft = cr.ft;
+        r.fx = cr.fn * q.nx + cr.ft * tx;
+        r.fy = cr.fn * q.ny + cr.ft * ty;
+        r.px = q.px;
+        r.py = q.py;
+        r.stored = cr.stored;
+        r.friction = cr.friction_dissipated;
+        r.damping = cr.damping_dissipated;
+        r.penetration = pen;
+        r.penetration_rel = pen / S.seg_size[q.seg];
       } else if (hist[i] != 0) {
         hist[i] = 0;
       }
@@ -618,9 +685,40 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
   // pairs arrive grouped by slave body.
   const SegmentCandidates& SC = I.seg_cand;
   const WallCandidates& WC = I.wall_cand;
-  Index i = 0, j = 0;
+  const AsperityCandidates& AC = I.asp_cand;
+  Index i = 0, j = 0, q = 0;
+  // An asperity slot's forces and pair, in body order with the node slots
+  // (the directed-pair count needs slave bodies in increasing order).
+  auto asperity_slot = [&](Index k) {
+    if (!I.asp_flag[k]) return;
+    const SlotResult& r = I.asp_out[k];
+    const Index body = AC.slot_body[k], w = AC.slot_wall[k];
+    const Index a = S.seg_a[r.master], b = S.seg_b[r.master];
+    if (r.deep) {
+      const Index bn = static_cast<Index>(std::lower_bound(S.node.begin(), S.node.end(), a) - S.node.begin());
+      note_deep(bn, a, r, "has asperity " + std::to_string(AC.slot_asperity[k]) + " of wall " + std::to_string(w) +
+                              " (" + model.walls[w].name + ") inside beyond segment " + std::to_string(r.master));
+    }
+    if (!r.active) return;
+    FX[a] += (1 - r.xi) * r.fx; FY[a] += (1 - r.xi) * r.fy;
+    FX[b] += r.xi * r.fx; FY[b] += r.xi * r.fy;
+    work += (r.fx * model.walls[w].vx + r.fy * model.walls[w].vy) * dt;
+    stored += r.stored; fric += r.friction; damp += r.damping;
+    pen_max = std::max(pen_max, r.penetration);
+    pen_rel_max = std::max(pen_rel_max, r.penetration_rel);
+    ++n_active;
+    note_directed(body, nb + w);
+    if (record)
+      entries.push_back({static_cast<std::int64_t>(body) * key_base + nb + w, r.fn, std::abs(r.ft), r.fn * r.px,
+                         r.fn * r.py});
+  };
   while (i < SC.n_slots() || j < WC.n_slots()) {
     const bool take_seg = j >= WC.n_slots() || (i < SC.n_slots() && SC.slot_node[i] <= WC.slot_node[j]);
+    if (q < AC.n_slots()) {
+      const Index bn_next = take_seg ? SC.slot_node[i] : WC.slot_node[j];
+      const Index body_next = model.nodes.body[S.node[bn_next]];
+      while (q < AC.n_slots() && AC.slot_body[q] <= body_next) asperity_slot(q++);
+    }
     if (take_seg) {
       if (!I.seg_flag[i]) { ++i; continue; }
       const SlotResult& r = I.seg_out[i];
@@ -672,6 +770,7 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
       ++j;
     }
   }
+  while (q < AC.n_slots()) asperity_slot(q++);
   while (cur_body < nb) I.dir_begin[++cur_body] = static_cast<Index>(I.dir_master.size());
 
   // Undirected active pairs: A-B counted once whether A's nodes touch B, B's
@@ -779,7 +878,7 @@ Index ContactSystem::n_boundary_nodes() const { return impl_->surf.n_nodes(); }
 namespace granfem {
 namespace {
 constexpr char kContactMagic[9] = "GFCONTC1";
-constexpr std::uint32_t kContactVersion = 2;  // 2: smooth-surface padding and rebuild travel
+constexpr std::uint32_t kContactVersion = 3;  // 2: smooth-surface padding and rebuild travel; 3: asperity slots
 }  // namespace
 
 void ContactSystem::save_state(std::vector<char>& out) const {
@@ -794,10 +893,12 @@ void ContactSystem::save_state(std::vector<char>& out) const {
   w.put(static_cast<std::uint8_t>(I.built));
   for (const auto* v : {&I.seg_cand.slot_node, &I.seg_cand.slot_body, &I.seg_cand.slot_begin, &I.seg_cand.seg,
                         &I.wall_cand.slot_node, &I.wall_cand.slot_wall, &I.wall_cand.slot_begin,
-                        &I.wall_cand.asperity})
+                        &I.wall_cand.asperity, &I.asp_cand.slot_body, &I.asp_cand.slot_wall,
+                        &I.asp_cand.slot_asperity, &I.asp_cand.slot_gid, &I.asp_cand.slot_begin, &I.asp_cand.seg})
     w.put_vector(*v);
   w.put_vector(I.seg_hist);
   w.put_vector(I.wall_hist);
+  w.put_vector(I.asp_hist);
   w.put_vector(I.x_build);
   w.put_vector(I.y_build);
   w.put_vector(I.wall_ux_build);
@@ -843,8 +944,15 @@ void ContactSystem::restore_state(const std::vector<char>& in) {
   r.get_vector(I.wall_cand.slot_wall, "wall slot walls", I.wall_cand.n_slots());
   r.get_vector(I.wall_cand.slot_begin, "wall slot offsets", I.wall_cand.n_slots() + 1);
   r.get_vector(I.wall_cand.asperity, "wall candidates");
+  r.get_vector(I.asp_cand.slot_body, "asperity slots");
+  r.get_vector(I.asp_cand.slot_wall, "asperity slot walls", I.asp_cand.n_slots());
+  r.get_vector(I.asp_cand.slot_asperity, "asperity slot asperities", I.asp_cand.n_slots());
+  r.get_vector(I.asp_cand.slot_gid, "asperity slot ids", I.asp_cand.n_slots());
+  r.get_vector(I.asp_cand.slot_begin, "asperity slot offsets", I.asp_cand.n_slots() + 1);
+  r.get_vector(I.asp_cand.seg, "asperity candidates");
   r.get_vector(I.seg_hist, "segment slip history", I.seg_cand.n_slots());
   r.get_vector(I.wall_hist, "wall slip history", I.wall_cand.n_slots());
+  r.get_vector(I.asp_hist, "asperity slip history", I.asp_cand.n_slots());
   const std::int64_t built_nodes = I.built ? I.surf.n_nodes() : -1;
   r.get_vector(I.x_build, "build positions x", built_nodes);
   r.get_vector(I.y_build, "build positions y", built_nodes);
@@ -878,14 +986,26 @@ void ContactSystem::restore_state(const std::vector<char>& in) {
     for (Index n : *v)
       if (n < 0 || n >= I.surf.n_nodes())
         throw Error("contact state: a candidate slot names boundary node " + std::to_string(n) + ", out of range");
-  for (Index s : I.seg_cand.seg)
-    if (s < 0 || s >= I.surf.n_segments())
-      throw Error("contact state: a candidate names segment " + std::to_string(s) + ", out of range");
+  for (const auto* v : {&I.seg_cand.seg, &I.asp_cand.seg})
+    for (Index s : *v)
+      if (s < 0 || s >= I.surf.n_segments())
+        throw Error("contact state: a candidate names segment " + std::to_string(s) + ", out of range");
+  for (Index k = 0; k < I.asp_cand.n_slots(); ++k) {
+    const Index wl = I.asp_cand.slot_wall[k];
+    if (wl < 0 || wl >= static_cast<Index>(I.wall_ux_build.size()) || I.asp_cand.slot_asperity[k] < 0 ||
+        I.asp_cand.slot_body[k] < 0 || I.asp_cand.slot_body[k] >= static_cast<Index>(I.surf.body_node_begin.size()))
+      throw Error("contact state: asperity slot " + std::to_string(k) + " names a wall, asperity or body out of range");
+  }
+  for (const auto* v : {&I.seg_cand.slot_begin, &I.wall_cand.slot_begin, &I.asp_cand.slot_begin})
+    for (std::size_t k = 1; k < v->size(); ++k)
+      if ((*v)[k] < (*v)[k - 1]) throw Error("contact state: candidate offsets out of order (corrupt)");
   // Per-slot scratch of this step (written before it is read).
   I.seg_out.assign(I.seg_cand.n_slots(), SlotResult{});
   I.wall_out.assign(I.wall_cand.n_slots(), SlotResult{});
   I.seg_flag.assign(I.seg_cand.n_slots(), 0);
   I.wall_flag.assign(I.wall_cand.n_slots(), 0);
+  I.asp_out.assign(I.asp_cand.n_slots(), SlotResult{});
+  I.asp_flag.assign(I.asp_cand.n_slots(), 0);
   I.deep_now.assign(I.surf.n_nodes(), 0);
 }
 

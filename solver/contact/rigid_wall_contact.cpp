@@ -6,7 +6,9 @@
 
 namespace granfem {
 
-void build_wall_candidates(const Model& model, const BoundarySurface& surf, Real skin, WallCandidates& out) {
+void build_wall_candidates(const Model& model, const BoundarySurface& surf, Real skin, WallCandidates& out,
+                           Real asperity_reach) {
+  if (!(asperity_reach > 0)) asperity_reach = skin;
   out.slot_node.clear();
   out.slot_wall.clear();
   out.slot_begin.assign(1, 0);
@@ -34,7 +36,7 @@ void build_wall_candidates(const Model& model, const BoundarySurface& surf, Real
       const Real h = rx * wall.nx + ry * wall.ny;
       const Real r = wall.asperity_radius;
       const bool has_asp = r > 0 && !wall.asperity_s.empty();
-      if (h > skin + (has_asp ? r : 0)) continue;  // out of reach of line and asperity tops
+      if (h > (has_asp ? std::max(skin, asperity_reach + r) : skin)) continue;  // out of reach of line and tops
       found.clear();
       if (has_asp) {
         const bool wraps = wall_wraps(model, wall);
@@ -45,14 +47,15 @@ void build_wall_candidates(const Model& model, const BoundarySurface& surf, Real
           const Real s_min = S[srt.front()];
           s -= period * std::floor((s - s_min) / period);
         }
-        const Real reach = r + skin;
+        const Real reach = r + asperity_reach;
         for (int k = wraps ? -1 : 0; k <= (wraps ? 1 : 0); ++k) {
           const Real lo = s + k * period - reach, hi = s + k * period + reach;
           auto it = std::lower_bound(srt.begin(), srt.end(), lo, [&](Index a, Real v) { return S[a] < v; });
           for (; it != srt.end() && S[*it] <= hi; ++it) {
             const Index a = *it;
             Real nx, ny;
-            if (asperity_distance(wall, wraps, period, h, rx * tx + ry * ty, a, nx, ny) <= skin) found.push_back(a);
+            if (asperity_distance(wall, wraps, period, h, rx * tx + ry * ty, a, nx, ny) <= asperity_reach)
+              found.push_back(a);
           }
         }
         std::sort(found.begin(), found.end());
@@ -65,6 +68,60 @@ void build_wall_candidates(const Model& model, const BoundarySurface& surf, Real
       out.slot_begin.push_back(static_cast<Index>(out.asperity.size()));
     }
   }
+}
+
+void build_asperity_candidates(const Model& model, const BoundarySurface& surf, const WallCandidates& nodes,
+                               AsperityCandidates& out) {
+  out.slot_body.clear();
+  out.slot_wall.clear();
+  out.slot_asperity.clear();
+  out.slot_gid.clear();
+  out.slot_begin.assign(1, 0);
+  out.seg.clear();
+  const Index nw = static_cast<Index>(model.walls.size());
+  std::vector<Index> gid0(nw + 1, 0);  // first global asperity id of each wall
+  for (Index w = 0; w < nw; ++w) gid0[w + 1] = gid0[w] + static_cast<Index>(model.walls[w].asperity_s.size());
+  // Per boundary node: the segments that start and end at it.
+  const Index nbn = surf.n_nodes();
+  std::vector<Index> seg_out(nbn, -1), seg_in(nbn, -1);
+  const auto bn_of = [&](Index node) {
+    const auto it = std::lower_bound(surf.node.begin(), surf.node.end(), node);
+    return static_cast<Index>(it - surf.node.begin());
+  };
+  for (Index sg = 0; sg < surf.n_segments(); ++sg) {
+    seg_out[bn_of(surf.seg_a[sg])] = sg;
+    seg_in[bn_of(surf.seg_b[sg])] = sg;
+  }
+  // (body, gid, segment) triples, then grouped.
+  struct Entry { Index body, gid, seg; };
+  std::vector<Entry> e;
+  for (Index i = 0; i < nodes.n_slots(); ++i) {
+    const Index bn = nodes.slot_node[i];
+    const Index body = model.nodes.body[surf.node[bn]];
+    const Index w = nodes.slot_wall[i];
+    for (Index c = nodes.slot_begin[i]; c < nodes.slot_begin[i + 1]; ++c) {
+      const Index g = gid0[w] + nodes.asperity[c];
+      for (const Index sg : {seg_in[bn], seg_out[bn]})
+        if (sg >= 0) e.push_back({body, g, sg});
+    }
+  }
+  std::sort(e.begin(), e.end(), [](const Entry& p, const Entry& q) {
+    return p.body != q.body ? p.body < q.body : p.gid != q.gid ? p.gid < q.gid : p.seg < q.seg;
+  });
+  for (std::size_t k = 0; k < e.size(); ++k) {
+    if (k > 0 && e[k].body == e[k - 1].body && e[k].gid == e[k - 1].gid) {
+      if (e[k].seg != e[k - 1].seg) out.seg.push_back(e[k].seg);
+      continue;
+    }
+    if (k > 0) out.slot_begin.push_back(static_cast<Index>(out.seg.size()));
+    const Index w = static_cast<Index>(std::upper_bound(gid0.begin(), gid0.end(), e[k].gid) - gid0.begin()) - 1;
+    out.slot_body.push_back(e[k].body);
+    out.slot_wall.push_back(w);
+    out.slot_asperity.push_back(e[k].gid - gid0[w]);
+    out.slot_gid.push_back(e[k].gid);
+    out.seg.push_back(e[k].seg);
+  }
+  if (!e.empty()) out.slot_begin.push_back(static_cast<Index>(out.seg.size()));
 }
 
 }  // namespace granfem

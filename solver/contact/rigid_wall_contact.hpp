@@ -1,20 +1,18 @@
-// Contact of grain boundary nodes with rigid walls: a straight wall line with a
-// prescribed velocity, optionally carrying a row of half-disk asperities of
-// radius r centred on the line (rough wall). The wall is the master, the
-// grain's boundary nodes are the slaves; the obstacle is the union of the
-// half-plane behind the line and the half-disks, so a node's signed distance
-// is the smallest of its distance to the line and to each asperity (exact
-// circle geometry, no faceting). x-periodic scenes use the nearest image of
-// each asperity along a wall parallel to x.
+// Contact of grains with rigid walls: a straight wall line with a prescribed
+// velocity, optionally carrying a row of half-disk asperities of radius r
+// centred on the line (rough wall). Against the line, the grain's boundary
+// nodes are the slaves (a line meets a polygon deepest at a vertex). Against
+// an asperity, the grain's boundary chords are the master and the asperity's
+// circle the slave: the contact point is the chord point closest to the
+// asperity's centre (asperity_to_segments), so a tip between two nodes is
+// seen at its real depth (a node-only test let it sink by the sag
+// L^2 / (8 r), 75 um on a 64-quad grain, 9 % of an element:
+// tests/verification/test_asperity_tip.cpp). Exact circle geometry, no
+// faceting; x-periodic scenes use the nearest image of each asperity along a
+// wall parallel to x.
 //
 // Roughness R (which asperity radius and pitch) is decided by the scene
 // builder (solver/scene/rough_wall.hpp); this file only needs the circles.
-// Limitation: only nodes are tested against asperities, so a circle of radius
-// r can sink between two slave nodes a distance L apart by at most the sag
-// r - sqrt(r^2 - L^2/4) ~ L^2 / (8 r) beyond the nodes' own penetration:
-// 0.075 mm (9 % of an element) for a 64-quad grain (L = 1.50 mm) against
-// r = the grain radius 3.79 mm, reached with the tip at mid-segment
-// (measured: tests/verification/test_asperity_tip.cpp).
 #pragma once
 #include <cmath>
 #include <vector>
@@ -42,10 +40,35 @@ inline bool wall_wraps(const Model& m, const RigidWall& w) {
   return m.periodic_x && std::abs(w.ny) > 1 - 1e-12;
 }
 
-// [in] model (current positions, walls with current ux, uy), surface, skin [m].
+// [in] model (current positions, walls with current ux, uy), surface, skin [m],
+// asperity_reach [m] (<= 0: skin).
 // [out] every (boundary node, wall) pair with the node within `skin` of the
-// wall obstacle, with the asperities within skin of the node.
-void build_wall_candidates(const Model& model, const BoundarySurface& surface, Real skin, WallCandidates& out);
+// wall line or within asperity_reach of an asperity, with those asperities.
+void build_wall_candidates(const Model& model, const BoundarySurface& surface, Real skin, WallCandidates& out,
+                           Real asperity_reach = 0);
+
+// Asperity-to-segment candidates. The asperities are tested against the
+// grains' boundary chords (the asperity is the slave, the grain's segments the
+// master), not against the grains' nodes: a node test lets a tip sink between
+// two nodes by the sag L^2 / (8 r) (75 um for a 64-quad grain on an asperity
+// of its own radius, 9 % of an element, against contact penetrations of
+// microns: tests/verification/test_asperity_tip.cpp). Slot s pairs asperity
+// slot_asperity[s] of wall slot_wall[s] with body slot_body[s]; its candidate
+// segments are seg[slot_begin[s] .. slot_begin[s+1]). Slots are sorted by
+// (body, wall, asperity); slot_gid is the asperity's id over all walls
+// (the key of the friction history across rebuilds).
+struct AsperityCandidates {
+  std::vector<Index> slot_body, slot_wall, slot_asperity, slot_gid;
+  std::vector<Index> slot_begin;  // n_slots + 1
+  std::vector<Index> seg;
+  Index n_slots() const { return static_cast<Index>(slot_body.size()); }
+};
+
+// From the node candidates (their asperity lists): one slot per (body, wall,
+// asperity) with the boundary segments at those nodes.
+// [in] model, surface, node candidates. [out] out.
+void build_asperity_candidates(const Model& model, const BoundarySurface& surface, const WallCandidates& nodes,
+                               AsperityCandidates& out);
 
 struct WallDistance {
   Real phi = 0;         // signed distance to the obstacle, > 0 outside [m]
@@ -89,6 +112,66 @@ inline WallDistance wall_distance(const RigidWall& w, bool wraps, Real period, R
     if (phi < d.phi) d = {phi, nx, ny, asp[i]};
   }
   return d;
+}
+
+// The deepest point of asperity a of wall w into a body's boundary polygon,
+// over candidate segments segs[0..n) (straight chords of the mesh).
+struct AsperityPoint {
+  Real phi = 1e300;        // signed clearance: centre-to-boundary distance (negative inside) - r_a [m]
+  Index seg = -1;          // the segment with the closest point (-1: none)
+  Real xi = 0;             // its parameter in [0, 1] (0 at seg_a) [-]
+  Real nx = 0, ny = 0;     // unit direction from the asperity into the grain (the push on the grain) [-]
+  Real px = 0, py = 0;     // the closest point on the grain's boundary [m]
+};
+
+// The closest boundary point P of the candidate chords to the asperity centre
+// C: the contact potential (1/2) k (r_a - |P - C|)^2 then has the gradient
+// k g n (1 - xi), k g n xi on the chord's two nodes (the closest point's own
+// motion along the chord is second order), continuous from a chord's interior
+// to its ends, where it is the node contact. The distance is signed by the
+// side of the chord's outward normal, so a centre that crossed into the
+// grain keeps pushing the same way (and is reported: phi < -r_a).
+inline AsperityPoint asperity_to_segments(const RigidWall& w, bool wraps, Real period, Index a,
+                                          const Real* X, const Real* Y, const Index* seg_a,
+                                          const Index* seg_b, const Index* segs, Index n) {
+  const Real tx = -w.ny, ty = w.nx;
+  const Real s = w.asperity_s[a];
+  const Real cx0 = w.px + w.ux + s * tx, cy = w.py + w.uy + s * ty;
+  AsperityPoint best;
+  Real best_abs = 1e300;
+  for (Index k = 0; k < n; ++k) {
+    const Index sg = segs[k];
+    const Real xa = X[seg_a[sg]], ya = Y[seg_a[sg]], xb = X[seg_b[sg]], yb = Y[seg_b[sg]];
+    // Nearest image of the centre relative to the chord (walls parallel to x).
+    const Real cx = wraps ? cx0 + period * std::round((xa - cx0) / period) : cx0;
+    const Real dx = xb - xa, dy = yb - ya;
+    const Real l2 = dx * dx + dy * dy;
+    if (!(l2 > 0)) continue;
+    Real xi = ((cx - xa) * dx + (cy - ya) * dy) / l2;
+    xi = xi < 0 ? 0 : (xi > 1 ? 1 : xi);
+    const Real qx = xa + xi * dx, qy = ya + xi * dy;
+    const Real ex = qx - cx, ey = qy - cy;
+    const Real d = std::sqrt(ex * ex + ey * ey);
+    if (!(d < best_abs)) continue;
+    // Side: outward normal (dy, -dx) / L (body to the left of a -> b).
+    const bool inside = (cx - xa) * dy - (cy - ya) * dx < 0;
+    const Real sd = inside ? -d : d;
+    best_abs = d;
+    best.seg = sg;
+    best.xi = xi;
+    best.px = qx;
+    best.py = qy;
+    best.phi = sd - w.asperity_radius;
+    if (d > 0) {
+      best.nx = ex / sd;
+      best.ny = ey / sd;
+    } else {  // on the chord: push along the inward normal
+      const Real inv = 1 / std::sqrt(l2);
+      best.nx = -dy * inv;
+      best.ny = dx * inv;
+    }
+  }
+  return best;
 }
 
 // A lower bound on the clearance between a circle (centre cx, cy, radius rc)

@@ -1,11 +1,14 @@
-// Rigid rough wall: only grain NODES are tested against the half-disk
-// asperities (rigid_wall_contact.hpp), so an asperity tip can sink between
-// two boundary nodes of a grain by the circle's sag over the segment,
-// r - sqrt(r^2 - L^2/4) ~ L^2 / (8 r). This test measures the worst depth of
-// the asperity circle into the grain's boundary polygon while a grain is
-// pressed onto an asperity with the tip at every position along a boundary
-// segment (the positions a grain sliding over the wall passes through), and
-// checks it against the reported node penetration plus that sag.
+// Rigid rough wall: the half-disk asperities meet the grains' boundary chords
+// (rigid_wall_contact.hpp: asperity_to_segments). Tested against the grain
+// NODES only, as before, an asperity tip could sink between two boundary
+// nodes by the circle's sag over the segment, r - sqrt(r^2 - L^2/4) ~
+// L^2 / (8 r) = 75 um here, unseen by the reported penetration. This test
+// measures the worst depth of the asperity circle into the grain's boundary
+// polygon while a grain is pressed onto an asperity with the tip at every
+// position along a boundary segment (the positions a grain sliding over the
+// wall passes through), and checks that the reported penetration is that
+// depth, wherever the tip is. Measured with the node-only test: at
+// mid-segment 8.1e-5 m of tip depth against 8.1e-6 m reported.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -69,9 +72,8 @@ TipRun press_on_asperity(Real angle, Real r) {
     const Index p = m.bodies[b].node_begin + loop[k], q = m.bodies[b].node_begin + loop[(k + 1) % loop.size()];
     run.segment_length = std::max(run.segment_length, std::hypot(m.nodes.x[q] - m.nodes.x[p], m.nodes.y[q] - m.nodes.y[p]));
   }
-  // Until 2000 steps after the first NODE contact with the asperity (~15 um
-  // of squeeze beyond it); a tip at mid-segment first sinks by the sag
-  // (0.075 mm, ~1e4 steps at 0.1 m/s) unseen.
+  // Until 2000 steps after the circle first reaches the polygon (~15 um of
+  // squeeze beyond it at 0.1 m/s).
   Step since_contact = -1;
   for (Step n = 0; n < 40000 && since_contact < 2000; ++n) {
     solver.step();
@@ -84,7 +86,7 @@ TipRun press_on_asperity(Real angle, Real r) {
     run.worst_tip_depth = std::max(run.worst_tip_depth, r - dmin);
     run.worst_node_depth = std::max(run.worst_node_depth, node_depth);
     if (since_contact >= 0) ++since_contact;
-    else if (node_depth > 0) since_contact = 0;
+    else if (r - dmin > 0) since_contact = 0;
   }
   Real vmax = 0;
   for (Index i = 0; i < m.nodes.n_nodes(); ++i) vmax = std::max(vmax, std::hypot(m.nodes.vx[i], m.nodes.vy[i]));
@@ -94,7 +96,7 @@ TipRun press_on_asperity(Real angle, Real r) {
   return run;
 }
 
-TEST(AsperityTip, DepthBetweenNodesWithinReportedPenetrationPlusSag) {
+TEST(AsperityTip, TipDepthBetweenNodesIsTheReportedPenetration) {
   // Asperities of the grain's equal-area radius (the scene default, r_a = d/2).
   const Real r = std::sqrt(grain_area / kPi);
   Real worst_excess = 0;
@@ -106,25 +108,76 @@ TEST(AsperityTip, DepthBetweenNodesWithinReportedPenetrationPlusSag) {
     std::printf("tip at %.2f of a half segment: worst tip depth %.3e m, deepest node %.3e m, reported penetration "
                 "%.3e m, sag %.3e m (L^2/8r %.3e m)\n",
                 j / 4.0, run.worst_tip_depth, run.worst_node_depth, run.max_penetration, sag, L * L / (8 * r));
-    // Validity: the grain's nodes were pressed onto the asperity, and the
-    // reported penetration covers them.
-    ASSERT_GT(run.worst_node_depth, 0) << "no node contact at angle " << angle;
-    ASSERT_LE(run.worst_node_depth, run.max_penetration + run.one_step);
+    // Validity: the circle was pressed into the grain (depth far above
+    // round-off, ~1e-16 m at these coordinates).
+    ASSERT_GT(run.worst_tip_depth, 1e-8) << "no contact at angle " << angle;
     EXPECT_EQ(run.pass_through, 0);
-    // The bound: the circle reaches at most its sag beyond the chord through
-    // two nodes that are themselves at most max_penetration inside it (plus
-    // one step of travel: positions are a step past the last evaluation).
-    EXPECT_LE(run.worst_tip_depth, run.max_penetration + sag + run.one_step) << "angle " << angle;
+    // The reported penetration is the tip's depth into the polygon (plus one
+    // step of travel: positions are a step past the last evaluation), at a
+    // vertex and between the nodes alike.
+    EXPECT_LE(run.worst_tip_depth, run.max_penetration + run.one_step) << "angle " << angle;
+    // ... and the depth stays at the contact's scale, not the sag's: measured
+    // 5.4e-6 m with the tip at a vertex, 2.7e-7 m at mid-segment (the grain
+    // rolls off the bump's top there), against 8.1e-5 m at mid-segment with
+    // the node-only test; 0.2 sag = 15 um separates the two.
+    EXPECT_LT(run.worst_tip_depth, 0.2 * sag) << "angle " << angle;
     worst_excess = std::max(worst_excess, run.worst_tip_depth - run.max_penetration);
-    if (j == 4) {
-      // Mid-segment: the node-only check really is blind there (the test
-      // would be vacuous otherwise), and the tip gets a good part of the way
-      // to the bound (a grain squeezed this hard pushes its nodes down onto
-      // the circle's flanks).
-      EXPECT_GT(run.worst_tip_depth, run.max_penetration + 0.5 * sag);
-    }
   }
   std::printf("worst tip depth beyond the reported penetration: %.3e m\n", worst_excess);
+}
+
+// The chord contact is the gradient of its booked energy (1/2) k pen^2 along
+// each chord, continuous at the vertices (where it is the node contact), so a
+// frictionless, undamped grain rattling in a rough wall's valley keeps its
+// energy: balance to the impact tests' O(dt^2) bound, 1e-3 (test_impact.cpp).
+// The grain's 16 vertices meet the asperities' flanks at every angle as it
+// spins, so chord interiors and vertices both carry the contact.
+TEST(AsperityTip, GrainRattlingBetweenAsperitiesConservesEnergy) {
+  Model m = steel_model();
+  const Real r = std::sqrt(grain_area / kPi);
+  const GrainMesh mesh = mesh_round(grain_area, 1);
+  const Index b = add_grain(m, mesh, -1.65 * r, 1.4 * r, 0.1, ElementKind::quad4_1pt, 0, 0, "round");
+  for (Index i = m.bodies[b].node_begin; i < m.bodies[b].node_end; ++i) {
+    m.nodes.vx[i] = 0.5;
+    m.nodes.vy[i] = -0.3;
+  }
+  RigidWall bottom;
+  bottom.name = "bottom";
+  bottom.asperity_radius = r;
+  // Tangent (-1, 0): s = -x. Asperities at x = -3.3 r, 0, 3.3 r (valleys 1.3 r
+  // wide at the line); the grain starts mid-valley, 0.16 r clear of both.
+  bottom.asperity_s = {3.3 * r, 0.0, -3.3 * r};
+  RigidWall top;  // a smooth lid 0.3 r above the grain keeps it rattling
+  top.name = "top";
+  top.py = 2.7 * r;
+  top.ny = -1;
+  m.walls = {bottom, top};
+  SolverSettings ss;
+  ss.threads = 1;
+  ExplicitSolver solver(m, ss, ContactSettings{});
+  Index touches = 0;
+  bool was = false;
+  Real balance = 0;
+  while (solver.time() < 1e-2) {
+    solver.step();
+    const bool now = solver.contact()->stats().active_contacts > 0;
+    touches += now && !was;
+    was = now;
+    if (solver.step_count() % 1000 == 0) {
+      solver.update_energy();
+      balance = std::max(balance, solver.energy().balance_error());
+    }
+  }
+  solver.update_energy();
+  balance = std::max(balance, solver.energy().balance_error());
+  const ContactStats& st = solver.contact()->stats();
+  std::printf("rattling grain: %d contacts, balance error %.3e, max penetration %.3e m, pass-through %d\n",
+              static_cast<int>(touches), balance, st.max_penetration, static_cast<int>(st.pass_through_events));
+  ASSERT_GE(touches, 3) << "precondition: several impacts (asperities and lid)";
+  EXPECT_LT(balance, 1e-3);
+  EXPECT_EQ(st.pass_through_events, 0);
+  // Penetration at 0.5 m/s: the impact tests' scale (~1e-3 of an element, 0.85 mm).
+  EXPECT_LT(st.max_penetration, 2e-3 * 0.85e-3);
 }
 
 }  // namespace
