@@ -100,6 +100,15 @@ ScalingResult scaling_case(int n_grains, int threads) {
   contact.add_forces(m, dt, e, f, d, w);
   const double first = seconds_since(t_first);
 
+  // Warm-up, untimed: one oscillation period (40 steps, two rebuilds), so the
+  // swapped candidate buffers have been allocated and touched. Without it the
+  // 20,000-grain case (40 timed steps) paid first-touch page faults of ~10 MB
+  // of new buffers inside the timed steps: kernel time ~20 % of the run (perf),
+  // a one-time cost that a 5e7-step run never sees again.
+  for (int k = 1; k <= 40; ++k) {
+    place(-k);
+    contact.add_forces(m, dt, e, f, d, w);
+  }
   // Steps: enough for ~0.5 s of contact work, at least 40 (one oscillation).
   ScalingResult r;
   r.grains = n_grains;
