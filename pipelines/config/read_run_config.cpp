@@ -81,8 +81,13 @@ std::vector<std::array<Real, 2>> read_outline_file(const JsonReader& r, const st
   return pts;
 }
 
-void read_wall(const JsonReader& w, WallSpec& s, std::vector<std::string>& groups,
-               std::string& group_name) {
+constexpr Keyword<WallKind> wall_kind_keywords[] = {{"rigid", WallKind::rigid},
+                                                     {"deformable", WallKind::deformable}};
+
+// [in] materials: the /materials names (a deformable wall names one);
+// periodic_x: the cell's (a deformable wall in a closed cell must not move along x).
+void read_wall(const JsonReader& w, WallSpec& s, std::vector<std::string>& groups, std::string& group_name,
+               const std::vector<std::string>& materials, bool periodic_x) {
   w.boolean("present", s.present, "false: no wall on this side");
   w.number("roughness", s.roughness, Quantity::none, in_range(0, 1),
            "roughness R: 0 smooth .. 1 a whole grain fits between asperities (solver/scene/rough_wall.hpp)");
@@ -92,7 +97,27 @@ void read_wall(const JsonReader& w, WallSpec& s, std::vector<std::string>& group
   w.number("vy", s.vy, Quantity::velocity, any_value(), "prescribed wall velocity, y");
   w.string("group", group_name, "contact group name (friction pairs name groups)");
   if (!w.documenting()) s.group = group_index(groups, group_name);
+  // Deformable walls (solver/scene/deformable_wall.hpp).
+  w.enum_of("kind", s.kind, wall_kind_keywords,
+            "rigid (a wall line) | deformable (a meshed elastic strip behind the wall line, outer face at (vx, vy); "
+            "with roughness > 0 its asperities are meshed into it)");
+  w.number("thickness", s.thickness, Quantity::length, non_negative(),
+           "deformable: strip thickness behind the wall line; 0 = half the grains' equal-area diameter");
+  w.integer("elements_through", s.elements_through, in_range(1, 1000),
+            "deformable, smooth: elements through the thickness (rough: Gmsh sets them from element_size)");
+  w.number("element_size", s.element_size, Quantity::length, non_negative(),
+           "deformable: element length along the wall (smooth: rounded to divide the cell length; rough: Gmsh's "
+           "target size); 0 = the first grain kind's mean boundary segment length");
+  std::string material;
+  if (w.keyword("material", material, materials,
+                "deformable: name of a /materials entry; absent = the first grain kind's material"))
+    s.material = static_cast<Index>(std::find(materials.begin(), materials.end(), material) - materials.begin());
+  read_element_kind(w, "element", s.element);
   w.reject_unknown_keys();
+  if (w.documenting() || s.kind != WallKind::deformable) return;
+  if (!periodic_x && s.vx != 0)
+    w.fail("vx", "a deformable wall in a closed cell (periodic_x false) must have vx = 0 (the strip would run "
+                 "into a side wall)");
 }
 
 void read_grain_kind(const JsonReader& g, GrainKindSpec& k, const std::vector<std::string>& materials,
@@ -162,8 +187,9 @@ void read_scene(const JsonReader& s, RunConfig& c, std::vector<std::string>& gro
   cell.number("gap", sc.cell.gap, Quantity::length, positive(), "wall-to-wall distance (the paper: 1.7 in)");
   cell.boolean("periodic_x", sc.cell.periodic_x, "x periodic; false: closed by side walls");
   std::string bottom_group = "wall", top_group = "wall";
-  read_wall(cell.object("bottom", "bottom wall"), sc.cell.bottom, groups, bottom_group);
-  read_wall(cell.object("top", "top wall"), sc.cell.top, groups, top_group);
+  read_wall(cell.object("bottom", "bottom wall"), sc.cell.bottom, groups, bottom_group, c.material_names,
+            sc.cell.periodic_x);
+  read_wall(cell.object("top", "top wall"), sc.cell.top, groups, top_group, c.material_names, sc.cell.periodic_x);
   cell.reject_unknown_keys();
 
   auto kinds = s.objects("grains", "the grain mix (one entry per kind)");
@@ -295,11 +321,10 @@ void read_solver(const JsonReader& s, SolverSettings& st) {
   a.number("reach", st.activity.reach, Quantity::length, non_negative(),
            "clearance below which grains are woken; 0 = 0.2 % of the grain radius");
   a.integer("check_interval", st.activity.check_interval, in_range(1, 1e9), "steps between sleep checks");
+  a.boolean("jumps", st.activity.jumps,
+            "while no grain is active, one jump over the whole steps up to the next possible contact or "
+            "recording (same step times as without); false: every step is taken");
   a.reject_unknown_keys();
-  // The pipeline's output schedule counts steps, so the step stays the stable
-  // one (no jumps between contacts); the solver API and `granfem-bench
-  // skip-idle` use jumps.
-  st.activity.jumps = false;
   s.reject_unknown_keys();
 }
 

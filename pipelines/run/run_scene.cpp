@@ -128,6 +128,17 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
              {"nodes", srep.nodes},                   {"solid_fraction", srep.solid_fraction},
              {"grain_diameter", srep.grain_diameter}, {"packing_method", srep.packing_method},
              {"notes", srep.notes}};
+  // Deformable (meshed) walls: which, and their mesh (empty for rigid walls).
+  r.scene["deformable_walls"] = json::array();
+  for (const SceneReport::DeformableWall& w : srep.deformable_walls)
+    r.scene["deformable_walls"].push_back({{"wall", w.name},
+                                           {"body", w.body},
+                                           {"elements", w.elements},
+                                           {"nodes", w.nodes},
+                                           {"prescribed_nodes", w.prescribed_nodes},
+                                           {"thickness", w.thickness},
+                                           {"element_size", w.element_size},
+                                           {"element", w.element}});
 
   t0 = Clock::now();
   SolverSettings ss = c.solver;
@@ -251,6 +262,14 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   // by construction (the report proves it; the replay era solved them all).
   Step steps_replayed = 0;
   bool restored_step = resume_step >= 0;  // its samples, frames, checkpoint are in the checkpoint
+  // A jump between contacts (no grain active) lands on the next step that
+  // records something, never past it (jumps cover whole steps: solver/time).
+  Step next_event = -1;
+  const auto limit_jump = [&](Step k) {
+    if (k < next_event) return;
+    next_event = plan.next_event(k);
+    solver.set_next_stop(solver.time() + static_cast<Real>(next_event - k) * solver.dt());
+  };
   try {
     for (;;) {
       const Step k = solver.step_count();
@@ -258,6 +277,7 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
         restored_step = false;
         if (k >= last) break;
         if (ContactSystem* cts = solver.contact()) cts->set_record_pair_forces(plan.chains_due(k + 1, c.outputs));
+        limit_jump(k);
         solver.step();
         progress.update(solver.step_count());
         continue;
@@ -303,6 +323,7 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
       if (k >= last) break;
       if (ContactSystem* cts = solver.contact()) cts->set_record_pair_forces(plan.chains_due(k + 1, c.outputs));
       if (solver.step_count() < resume_step) ++steps_replayed;
+      limit_jump(k);
       solver.step();
       progress.update(solver.step_count());
     }
@@ -359,6 +380,9 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
     // Issue 8: what the quiescent grains saved, and what they cost the ledger.
     const Step all = solver.step_count() * static_cast<Step>(solver.model().n_elements());
     r.counters["element_updates_skipped"] = all - solver.counters().element_updates;
+    // Steps taken: a jump between contacts is one step over many dt.
+    r.counters["steps_taken"] = solver.counters().steps;
+    r.counters["jumps"] = solver.counters().jumps;
     r.counters["deactivations"] = a->n_deactivations();
     r.counters["wakes"] = a->n_wakes();
     r.counters["vibrating_sleepers_at_end"] = a->n_vibrating();

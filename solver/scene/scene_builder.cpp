@@ -7,6 +7,7 @@
 #include <string>
 
 #include "solver/core/errors.hpp"
+#include "solver/scene/deformable_wall.hpp"
 #include "solver/scene/grain_mesh.hpp"
 #include "solver/scene/grain_shapes.hpp"
 #include "solver/scene/initial_velocity.hpp"
@@ -58,6 +59,10 @@ void validate(const SceneSpec& spec) {
     if (w->group < 0 || w->group >= n_groups)
       throw SceneError("scene: wall group " + std::to_string(w->group) + " not in the " +
                        std::to_string(n_groups) + " contact groups");
+  for (const auto* w : {&c.left, &c.right})
+    if (w->kind != WallKind::rigid)
+      throw SceneError("scene: side walls (left, right) must be rigid; only the top and bottom walls may be "
+                       "deformable");
   if (spec.packing.count < 0) throw SceneError("scene: packing count must be >= 0");
   if (spec.packing.min_gap < 0) throw SceneError("scene: packing min_gap must be >= 0 [m]");
   if (spec.packing.max_attempts < 1) throw SceneError("scene: packing max_attempts must be >= 1");
@@ -156,8 +161,31 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
   region.length = cell.length;
   region.gap = cell.gap;
   region.periodic_x = cell.periodic_x;
+  // Deformable walls: checked and laid out now (before any packing), added
+  // as bodies after the grains so that grain body ids stay 0 .. count - 1.
+  struct PendingStrip {
+    std::string name;
+    const WallSpec* spec;
+    DeformableWallLayout layout;
+  };
+  std::vector<PendingStrip> strips;
   const auto add_wall = [&](const std::string& name, const WallSpec& w, Real y, Real ny, Real& achieved) {
     if (!w.present) return;
+    if (w.kind == WallKind::deformable) {
+      strips.push_back({name, &w,
+                        layout_deformable_wall(w, name, y, cell.length, cell.periodic_x, d,
+                                               mean_boundary_segment(meshes.front()), spec.grains.front().material,
+                                               static_cast<Index>(spec.materials.size()), spec.mesh_quality)});
+      const RoughWallLayout& rough = strips.back().layout.rough;
+      achieved = rough.roughness;
+      for (Real x : rough.centres_x) region.obstacles.push_back({x, y, rough.asperity_radius});
+      if (rough.asperity_radius > 0)
+        report.notes.push_back(name + " wall (deformable) rough: " + std::to_string(rough.centres_x.size()) +
+                               " meshed half-disk asperities of radius " + fmt(rough.asperity_radius) +
+                               " m, pitch " + fmt(rough.pitch) + " m, achieved R = " + fmt(rough.roughness) +
+                               " (requested " + fmt(w.roughness) + ")");
+      return;
+    }
     RigidWall wall = make_wall(name, 0, y, 0, ny, w);
     const RoughWallLayout layout =
         layout_rough_wall(w.roughness, d, w.asperity_radius, cell.length, cell.periodic_x, name + " wall");
@@ -230,6 +258,18 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
     grain_area_total += model.bodies[b].area0;
   }
   report.moving_grains = apply_initial_velocities(model, grain_bodies, spec.initial, spec.packing.seed);
+  for (const PendingStrip& s : strips) {
+    report.deformable_walls.push_back(add_deformable_wall(model, *s.spec, s.name, s.layout, spec.mesh_quality));
+    const SceneReport::DeformableWall& r = report.deformable_walls.back();
+    report.notes.push_back(s.name + " wall deformable: body " + std::to_string(r.body) + ", " +
+                           std::to_string(r.elements) + " " + r.element + " elements (" +
+                           (s.layout.rough.asperity_radius > 0
+                                ? std::string("Gmsh, with the asperities")
+                                : std::to_string(s.layout.nx) + " x " + std::to_string(s.layout.ny)) +
+                           "), " + std::to_string(r.nodes) + " nodes, " +
+                           fmt(r.thickness) + " m thick, outer face at the wall velocity" +
+                           (cell.periodic_x ? "; cut at the periodic seam (solver/scene/deformable_wall.hpp)" : ""));
+  }
 
   report.particles = static_cast<Index>(grain_bodies.size());
   report.elements = model.n_elements();

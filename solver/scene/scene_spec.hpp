@@ -50,6 +50,10 @@ struct GrainKindSpec {
   Index group = 0;                       // contact group (index into SceneSpec::group_names), default 0 "grain"
 };
 
+// rigid: a RigidWall line (smooth or rough); deformable: a meshed elastic
+// strip behind the wall line (solver/scene/deformable_wall.hpp).
+enum class WallKind { rigid, deformable };
+
 // Roughness and motion of one wall.
 struct WallSpec {
   bool present = true;                   // false: no wall there (top/bottom only; grains are still placed
@@ -58,6 +62,17 @@ struct WallSpec {
   Real asperity_radius = 0;              // half-disk radius [m]; 0 = automatic: the grains' equal-area radius
   Real vx = 0, vy = 0;                   // prescribed velocity [m/s], default at rest
   Index group = 1;                       // contact group, default 1 "wall"
+  // Deformable walls (kind = deformable; top/bottom only; roughness > 0
+  // meshes the asperities into the strip; see solver/scene/deformable_wall.hpp).
+  // Ignored by rigid walls.
+  WallKind kind = WallKind::rigid;       // default rigid (today's wall, bit for bit)
+  Real thickness = 0;                    // strip thickness behind the wall line [m]; 0 = automatic: d / 2
+  int elements_through = 3;              // elements through the thickness [-] (>= 1), default 3 (smooth strips;
+                                         //   a rough strip's Gmsh mesh sets its own from element_size)
+  Real element_size = 0;                 // element length along the wall [m] (rough: Gmsh's target size);
+                                         //   0 = automatic: the first grain kind's mean boundary segment length
+  Index material = -1;                   // index into SceneSpec::materials; -1 = the first grain kind's material
+  ElementKind element = ElementKind::quad4_1pt;  // element kind of the strip, default quad4_1pt
 };
 
 struct CellSpec {
@@ -127,6 +142,17 @@ struct SceneReport {
   Real min_angle_deg = 180;              // worst element angle over all grain kinds [deg]
   Real max_aspect_ratio = 1;             // worst element aspect ratio over all grain kinds [-]
   std::vector<Index> moving_grains;      // bodies given an initial velocity (k_grains/all/gaussian)
+  // One entry per deformable (meshed) wall, in the order bottom, top.
+  struct DeformableWall {
+    std::string name;                    // "bottom" or "top"
+    Index body = -1;                     // its body id (after every grain)
+    Index elements = 0, nodes = 0;       // element and node counts of the strip
+    Index prescribed_nodes = 0;          // outer-face nodes carrying the wall velocity
+    Real thickness = 0;                  // [m]
+    Real element_size = 0;               // along the wall [m] (smooth: the length divided evenly; rough: Gmsh target)
+    std::string element;                 // element kind: "quad4_1pt", "quad4_full" or "tri3"
+  };
+  std::vector<DeformableWall> deformable_walls;
 };
 
 // Builds the model. Throws SceneError naming the grain or setting on failure

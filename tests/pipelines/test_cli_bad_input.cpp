@@ -120,3 +120,19 @@ TEST(CliBadInput, UnknownCommandLineOptionIsBadInput) {
   EXPECT_EQ(granfem("run " + cfg.string() + " --frobnicate", d.path / "log.txt").code, 2);
   EXPECT_EQ(granfem("--help", d.path / "log.txt").code, 0);
 }
+
+// Deformable walls (solver/scene/deformable_wall.hpp): a bad kind, a negative
+// thickness, an unknown material, and a closed cell's deformable wall moving
+// along x are refused naming the path.
+TEST(CliBadInput, DeformableWallBadValues) {
+  TempDir d;
+  expect_refused(d, tiny_with(R"({"scene": {"cell": {"bottom": {"roughness": 0, "kind": "soft"}}}})"),
+                 "config error: /scene/cell/bottom/kind = \"soft\": must be one of rigid, deformable", true);
+  expect_refused(d, tiny_with(R"({"scene": {"cell": {"bottom": {"roughness": 0, "kind": "deformable", "thickness": -1}}}})"),
+                 "config error: /scene/cell/bottom/thickness = -1: must be >= 0 [m]");
+  expect_refused(d, tiny_with(R"({"scene": {"cell": {"periodic_x": false, "bottom": {"kind": "deformable"}}}})"),
+                 "config error: /scene/cell/bottom/vx = \"0.7 in/s\": a deformable wall in a closed cell (periodic_x false) "
+                 "must have vx = 0 (the strip would run into a side wall)");
+  expect_refused(d, tiny_with(R"({"scene": {"cell": {"top": {"kind": "deformable", "material": "rubber"}}}})"),
+                 "config error: /scene/cell/top/material = \"rubber\": must be one of steel");
+}

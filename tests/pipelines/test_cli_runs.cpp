@@ -263,6 +263,35 @@ TEST(CliRuns, ResumeAfterAKilledRunMatchesTheUninterruptedRunBitForBit) {
   EXPECT_GE(compared, 10 + 2);  // 10 checkpoints (every 0.5 ms of 5 ms) and 2 VTU files at least
 }
 
+// Jumps between contacts (solver.activity.jumps, issue 8) skip the steps in
+// which no grain is active, and must change nothing else: the histories,
+// sampled on the same steps, are the same bytes as without jumps (17-digit
+// CSVs), in fewer steps taken. The tiny scene's two grains launched at 1 m/s
+// collide with each other and the walls ~100 times in 20 ms, sleeping between.
+TEST(CliRuns, JumpsBetweenContactsGiveTheSameHistoriesBitForBitInFewerSteps) {
+  TempDir d;
+  const std::string base = R"({"scene": {"initial_velocity": {"mode": "k_grains", "count": 2, "vx": "1 m/s", "vy": "0.3 m/s"}},
+      "outputs": {"plots": false, "histories": {"every": "0.05 ms", "grains": [0], "von_mises": [{"grain_max": 0}]}},
+      "solver": {"t_end": "20 ms", "threads": 1, "activity": {"enabled": true, "jumps": )";
+  const fs::path with = d.write("with.json", tiny_with(base + "true}}}"));
+  const fs::path without = d.write("without.json", tiny_with(base + "false}}}"));
+  ASSERT_EQ(granfem("run " + with.string() + " --out " + (d.path / "with").string() + " --quiet", d.path / "l1").code, 0);
+  ASSERT_EQ(granfem("run " + without.string() + " --out " + (d.path / "without").string() + " --quiet", d.path / "l2").code, 0);
+  const json a = read_json(d.path / "with" / "report.json"), b = read_json(d.path / "without" / "report.json");
+  // Preconditions: grains slept and woke (collisions happened), and jumps happened.
+  ASSERT_GT(b["counters"]["wakes"].get<int>(), 10);
+  ASSERT_GT(a["counters"]["jumps"].get<int>(), 0);
+  EXPECT_EQ(b["counters"]["jumps"], 0);
+  EXPECT_EQ(a["solver"]["steps"], b["solver"]["steps"]);
+  // Fewer steps taken: the grains sleep most of the time (measured 68,223 of 260,873).
+  EXPECT_LT(a["counters"]["steps_taken"].get<std::int64_t>(), b["solver"]["steps"].get<std::int64_t>() / 2);
+  EXPECT_EQ(a["counters"]["wakes"], b["counters"]["wakes"]);
+  for (const char* f : {"histories/energy.csv", "histories/von_mises.csv", "histories/grain_kinetic_energy.csv"})
+    EXPECT_TRUE(!read_text(d.path / "without" / f).empty() &&
+                read_text(d.path / "with" / f) == read_text(d.path / "without" / f)) << f;
+  EXPECT_EQ(a["energy"], b["energy"]);
+}
+
 TEST(CliRuns, MassScalingKindAndAddedMassAreInTheReport) {
   // Selective and uniform scaling to 2e-7 s (the tiny scene's natural step is
   // ~7.7e-8 s): the step is the target (the contact bound uses the scaled
