@@ -139,6 +139,62 @@ template <int NPE, int NPT, bool Hourglass, bool Energy>
   return bad;
 }
 
+// quad4_1pt specialisation of element_forces_one<4, 1, true, Energy>. At the
+// centre the gradients of opposite corners are opposite, grad N_2 = -grad N_0
+// and grad N_3 = -grad N_1 (dN/dxi = (-1, 1, 1, -1)/4, dN/deta = (-1, -1, 1, 1)/4),
+// and the hourglass vectors satisfy gamma_2 = 1/2 - gamma_0, gamma_3 = -1/2 -
+// gamma_1 (gamma_a = (h_a - (h.X) b_xa - (h.Y) b_ya) / 4, h = (1, -1, 1, -1));
+// the reference builder stores them so. Written with the diagonals x_0 - x_2,
+// x_1 - x_3 as Flanagan & Belytschko (1981) eq. (16) do, F takes 8 products
+// instead of 16 and the stress part of the corner forces 8 instead of 16
+// (f_2 = -f_0, f_3 = -f_1), and only the a = 0, 1 slices of gx, gy, gamma are
+// read (48 bytes less per element). Same mathematics as the generic loop;
+// the sums are ordered differently, so the bits differ at round-off.
+template <bool Energy>
+[[gnu::always_inline]] inline int quad4_1pt_forces_one(const KernelView v, const Real* __restrict x,
+                                                       const Real* __restrict y, Index e,
+                                                       Real* __restrict cfx, Real* __restrict cfy,
+                                                       Real& w_int, Real& w_hg) {
+  const Index n = v.n;
+  const Index* __restrict conn = v.conn;
+  const Real x0 = x[conn[e]], x1 = x[conn[n + e]], x2 = x[conn[2 * n + e]], x3 = x[conn[3 * n + e]];
+  const Real y0 = y[conn[e]], y1 = y[conn[n + e]], y2 = y[conn[2 * n + e]], y3 = y[conn[3 * n + e]];
+  const Real x02 = x0 - x2, x13 = x1 - x3, y02 = y0 - y2, y13 = y1 - y3;
+  const Real bx0 = v.gx[e], bx1 = v.gx[n + e], by0 = v.gy[e], by1 = v.gy[n + e];
+  const Real f11 = x02 * bx0 + x13 * bx1, f12 = x02 * by0 + x13 * by1;
+  const Real f21 = y02 * bx0 + y13 * bx1, f22 = y02 * by0 + y13 * by1;
+  const int bad = !(f11 * f22 - f12 * f21 > 0);  // inverted, degenerate or NaN
+  Real c, s, e11, e22, e12;
+  polar_strain(f11, f12, f21, f22, c, s, e11, e22, e12);
+  const Real tr = e11 + e22;
+  const Real s11 = v.lambda * tr + v.two_mu * e11;
+  const Real s22 = v.lambda * tr + v.two_mu * e22;
+  const Real s12 = v.two_mu * e12;
+  const Real w = v.wt[e];
+  if constexpr (Energy) w_int += 0.5 * w * (s11 * e11 + s22 * e22 + 2 * s12 * e12);
+  const Real p11 = -w * (c * s11 - s * s12), p12 = -w * (c * s12 - s * s22);
+  const Real p21 = -w * (s * s11 + c * s12), p22 = -w * (s * s12 + c * s22);
+  const Real fx0 = p11 * bx0 + p12 * by0, fx1 = p11 * bx1 + p12 * by1;
+  const Real fy0 = p21 * bx0 + p22 * by0, fy1 = p21 * bx1 + p22 * by1;
+  // Hourglass: H = sum_a gamma_a x_a = gamma_0 x02 + gamma_1 x13 + (x_2 - x_3) / 2.
+  const Real g0 = v.gamma[e], g1 = v.gamma[n + e];
+  const Real g2 = 0.5 - g0, g3 = -0.5 - g1;
+  const Real hx = g0 * x02 + g1 * x13 + 0.5 * (x2 - x3);
+  const Real hy = g0 * y02 + g1 * y13 + 0.5 * (y2 - y3);
+  const Real k = v.k_hg[e];
+  if constexpr (Energy) w_hg += 0.5 * k * (hx * hx + hy * hy);
+  const Real khx = k * hx, khy = k * hy;
+  cfx[e] = fx0 - khx * g0;
+  cfx[n + e] = fx1 - khx * g1;
+  cfx[2 * n + e] = -fx0 - khx * g2;
+  cfx[3 * n + e] = -fx1 - khx * g3;
+  cfy[e] = fy0 - khy * g0;
+  cfy[n + e] = fy1 - khy * g1;
+  cfy[2 * n + e] = -fy0 - khy * g2;
+  cfy[3 * n + e] = -fy1 - khy * g3;
+  return bad;
+}
+
 // Internal forces of elements [begin, end) into the corner arrays (fast path).
 // Iterations are independent (each writes only its own corner slots), which
 // `omp simd` asserts so that the compiler vectorises across elements.
@@ -151,8 +207,11 @@ template <int NPE, int NPT, bool Hourglass>
 #pragma omp simd reduction(| : bad)
   for (Index e = begin; e < end; ++e) {
     Real unused_int = 0, unused_hg = 0;
-    bad |= element_forces_one<NPE, NPT, Hourglass, false>(v, x, y, e, cfx, cfy, unused_int,
-                                                           unused_hg);
+    if constexpr (NPE == 4 && NPT == 1 && Hourglass)
+      bad |= quad4_1pt_forces_one<false>(v, x, y, e, cfx, cfy, unused_int, unused_hg);
+    else
+      bad |= element_forces_one<NPE, NPT, Hourglass, false>(v, x, y, e, cfx, cfy, unused_int,
+                                                             unused_hg);
   }
   return bad;
 }
@@ -165,8 +224,12 @@ inline int forces_with_energy(const ElementReference& r, const Real* x, const Re
   const KernelView v = view_of(r);
   int bad = 0;
   Real w_int = 0, w_hg = 0;
-  for (Index e = begin; e < end; ++e)
-    bad |= element_forces_one<NPE, NPT, Hourglass, true>(v, x, y, e, cfx, cfy, w_int, w_hg);
+  for (Index e = begin; e < end; ++e) {
+    if constexpr (NPE == 4 && NPT == 1 && Hourglass)
+      bad |= quad4_1pt_forces_one<true>(v, x, y, e, cfx, cfy, w_int, w_hg);
+    else
+      bad |= element_forces_one<NPE, NPT, Hourglass, true>(v, x, y, e, cfx, cfy, w_int, w_hg);
+  }
   en->internal += w_int;
   en->hourglass += w_hg;
   return bad;

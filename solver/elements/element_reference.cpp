@@ -111,6 +111,12 @@ ElementReference build_element_reference(const ElementBlock& block, const Nodes&
       if (!(det > 0))
         throw SceneError(element_name(block, e) + ": degenerate or clockwise quad, det J = " +
                          std::to_string(det));
+      // Opposite corners' centre gradients are opposite (the fast kernel
+      // relies on it): store them exactly so.
+      for (int d = 0; d < 2; ++d) {
+        g[0][d][2] = -g[0][d][0];
+        g[0][d][3] = -g[0][d][1];
+      }
       w[0] = 4 * det * thickness;  // det J is linear in (xi, eta): 4 det J(0) is the exact area
     } else {
       for (int p = 0; p < 4; ++p) {
@@ -141,10 +147,16 @@ ElementReference build_element_reference(const ElementBlock& block, const Nodes&
         hy += quad4::h_a[a] * Y[a];
         gg += g[0][0][a] * g[0][0][a] + g[0][1][a] * g[0][1][a];
       }
+      // Opposite corners from the first two (gamma_0 + gamma_2 = 1/2,
+      // gamma_1 + gamma_3 = -1/2 exactly), as the fast kernel derives them
+      // (corotational_kernel.hpp: quad4_1pt_forces_one).
+      Real ga[4];
+      for (int a = 0; a < 2; ++a) ga[a] = 0.25 * (quad4::h_a[a] - hx * g[0][0][a] - hy * g[0][1][a]);
+      ga[2] = 0.5 - ga[0];
+      ga[3] = -0.5 - ga[1];
       for (int a = 0; a < 4; ++a) {
-        const Real ga = 0.25 * (quad4::h_a[a] - hx * g[0][0][a] - hy * g[0][1][a]);
-        r.gamma[a * n + e] = ga;
-        gamma2 += ga * ga;
+        r.gamma[a * n + e] = ga[a];
+        gamma2 += ga[a] * ga[a];
       }
       // Stiffness-type control, FB eq. (4.12) form: k = c_hg (lambda + 2 mu) A t (b.b),
       // b.b = sum_a |grad N_a|^2; energy (1/2) k |sum_a gamma_a x_a|^2.
