@@ -130,6 +130,9 @@ class Plate {
     const double ne = ref_.n, nn = model_.nodes.n_nodes();
     double elem = ref_.npe * sizeof(Index) + (ref_.gx.size() + ref_.gy.size() + ref_.wt.size() +
                                              ref_.gamma.size() + ref_.k_hg.size()) * 8.0 / ne;
+    // quad4_1pt reads only the a = 0, 1 slices of gx, gy and gamma (the other
+    // two corners are derived: corotational_kernel.hpp, quad4_1pt_forces_one).
+    if (ref_.kind == ElementKind::quad4_1pt) elem -= 6 * 8.0;
     elem += 2.0 * ref_.npe * 8;                  // corner fx, fy written
     elem += 2.0 * ref_.npe * 8 + ref_.npe * 4;   // read back by the gather + CSR corner ids
     // per node: x, y read by the elements (16), CSR offset (4), f written (16) and
