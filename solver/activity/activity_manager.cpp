@@ -32,6 +32,10 @@ ActivityManager::ActivityManager(const Model& model, const ActivitySettings& set
     if (s.mass > 0) m_min_ = std::min(m_min_, s.mass);
   }
   for (const RigidWall& w : model.walls) wall_speed_ = std::max(wall_speed_, std::hypot(w.vx, w.vy));
+  // Prescribed nodes (a deformable wall's outer face) drive their body like a
+  // wall: their speed is a source the cell energy does not bound.
+  for (const PrescribedVelocity& p : model.prescribed)
+    wall_speed_ = std::max(wall_speed_, std::hypot(p.fix_x ? p.vx : 0.0, p.fix_y ? p.vy : 0.0));
   reach_ = settings.reach > 0 ? settings.reach : 0.002 * r_max;
   Real c_max = 0;
   for (const Material& mat : model.materials)
@@ -61,10 +65,37 @@ ActivityManager::Circle ActivityManager::circle(const Model& model, Index b) con
     const Real dx = n.x[i] - cx, dy = n.y[i] - cy;
     r2 = std::max(r2, dx * dx + dy * dy);
   }
-  return {cx, cy, std::sqrt(r2), px / m, py / m};
+  Circle c{cx, cy, std::sqrt(r2), px / m, py / m};
+  if (pinned_[b]) {
+    c.box = true;
+    c.x0 = c.x1 = n.x[body.node_begin];
+    c.y0 = c.y1 = n.y[body.node_begin];
+    for (Index i = body.node_begin; i < body.node_end; ++i) {
+      c.x0 = std::min(c.x0, n.x[i]); c.x1 = std::max(c.x1, n.x[i]);
+      c.y0 = std::min(c.y0, n.y[i]); c.y1 = std::max(c.y1, n.y[i]);
+    }
+  }
+  return c;
 }
 
 Real ActivityManager::gap(const Circle& a, const Circle& b) const {
+  if (a.box != b.box) {
+    // Circle against a pinned body's box: the distance from the centre to the
+    // box (nearest periodic image; a box spanning the period covers every x)
+    // less the radius. A strip behind the wall line thus bounds like the
+    // rigid wall it replaces: by the height above its top face.
+    const Circle& c = a.box ? b : a;
+    const Circle& q = a.box ? a : b;
+    Real x = c.cx;
+    Real dx = 0;
+    const Real len = model_.x_max - model_.x_min;
+    if (!(model_.periodic_x && q.x1 - q.x0 >= len)) {
+      if (model_.periodic_x) x -= len * std::round((x - 0.5 * (q.x0 + q.x1)) / len);
+      dx = std::max({q.x0 - x, Real(0), x - q.x1});
+    }
+    const Real dy = std::max({q.y0 - c.cy, Real(0), c.cy - q.y1});
+    return std::sqrt(dx * dx + dy * dy) - c.r;
+  }
   Real dx = a.cx - b.cx;
   if (model_.periodic_x) {
     const Real len = model_.x_max - model_.x_min;

@@ -97,7 +97,13 @@ class ActivityManager {
 
  private:
   // Bounding circle of body b now: centre, radius, velocity.
-  struct Circle { Real cx, cy, r, vx, vy; };
+  // A pinned body (prescribed nodes: a deformable wall's strip, whose circle
+  // would span the cell) is bounded by its box [x0, x1] x [y0, y1] instead.
+  struct Circle {
+    Real cx, cy, r, vx, vy;
+    bool box = false;
+    Real x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  };
   Circle circle(const Model& model, Index b) const;
   Real gap(const Circle& a, const Circle& b) const;       // clearance, periodic images [m]
   Real wall_gap(const Circle& c, const RigidWall& w) const;  // above the asperity tops [m]

@@ -10,6 +10,7 @@
 
 #include "solver/activity/activity_manager.hpp"
 #include "solver/materials/von_mises.hpp"
+#include "solver/mesh/structured_mesh.hpp"
 #include "tests/verification/contact_test_support.hpp"
 
 namespace granfem {
@@ -247,6 +248,75 @@ TEST(SkipIdle, GrainBetweenAsperitiesSleepsAndIsWokenBeforeTheAsperityArrives) {
               skip.vx, skip.vy, all.vx, all.vy, skip.peak_force, all.peak_force,
               static_cast<long long>(skip.element_updates),
               static_cast<long long>(all.element_updates), skip.balance);
+}
+
+// A grain falling onto a meshed deformable strip (a deformable wall: its
+// outer face is prescribed, so the strip is pinned awake). The strip is
+// bounded by its box, not by a bounding circle spanning it (which kept every
+// grain of a deformable-wall scene awake), so the grain sleeps during the
+// fall, is woken before the impact, and bounces as in the all-active run.
+struct StripDrop {
+  Real vy = 0, balance = 0;
+  Step element_updates = 0;
+  Index wakes = 0, deactivations = 0;
+};
+
+StripDrop drop_on_strip(bool skipping) {
+  Model m = steel_model();
+  const Real R = std::sqrt(grain_area / pi);
+  const Real v = 0.1;
+  add_disk(m, 0, 2 * R, 0, -v);  // bottom R above the strip: ~38 ms of fall
+  RectangleMeshSpec rs;
+  rs.x0 = -10e-3; rs.y0 = -2e-3; rs.lx = 20e-3; rs.ly = 2e-3;
+  rs.nx = 24; rs.ny = 3;
+  rs.group = 1;
+  const Index strip = add_rectangle_body(m, rs);
+  for (Index i = 0; i <= rs.nx; ++i) {  // bottom row fixed: the strip's outer face
+    PrescribedVelocity p;
+    p.node = m.bodies[strip].node_begin + i;
+    p.fix_x = p.fix_y = true;
+    m.prescribed.push_back(p);
+  }
+  ExplicitSolver s(m, settings(skipping), ContactSettings{});
+  bool touched = false;
+  Step apart = 0;
+  while (s.time() < 0.1) {
+    s.step();
+    if (s.contact()->stats().active_contacts > 0) {
+      touched = true;
+      apart = 0;
+    } else if (touched && ++apart > 2000) {
+      break;
+    }
+  }
+  s.sync_quiescent_nodes();
+  StripDrop r;
+  Real vx;
+  s.body_mean_velocity(0, vx, r.vy);
+  s.update_energy();
+  r.balance = s.energy().balance_error();
+  r.element_updates = s.counters().element_updates;
+  if (const ActivityManager* a = s.activity()) {
+    r.wakes = a->n_wakes();
+    r.deactivations = a->n_deactivations();
+  }
+  return r;
+}
+
+TEST(SkipIdle, GrainFallingOnADeformableStripSleepsUntilItsImpact) {
+  const StripDrop all = drop_on_strip(false), skip = drop_on_strip(true);
+  ASSERT_GT(all.vy, 0) << "precondition: the grain bounced";
+  ASSERT_GE(skip.deactivations, 1);
+  ASSERT_GE(skip.wakes, 1);
+  // The strip (72 quads) stays awake; the grain (64 quads) slept through most
+  // of the ~38 ms fall: well under the all-active count.
+  EXPECT_LT(skip.element_updates, 0.75 * all.element_updates);
+  // 0.5 %: the tolerance for a woken grain's collision.
+  EXPECT_NEAR(skip.vy / all.vy, 1.0, 0.005);
+  EXPECT_LT(skip.balance, 1e-3);
+  std::printf("drop on a strip: vy %.6f vs %.6f m/s, element updates %lld vs %lld, balance %.2e\n", skip.vy,
+              all.vy, static_cast<long long>(skip.element_updates), static_cast<long long>(all.element_updates),
+              skip.balance);
 }
 
 }  // namespace
