@@ -322,8 +322,8 @@ void read_solver(const JsonReader& s, SolverSettings& st) {
            "clearance below which grains are woken; 0 = 0.2 % of the grain radius");
   a.integer("check_interval", st.activity.check_interval, in_range(1, 1e9), "steps between sleep checks");
   a.boolean("jumps", st.activity.jumps,
-            "while no grain is active, one jump over the whole steps up to the next possible contact or "
-            "recording (same step times as without); false: every step is taken");
+            "while no grain is active, one jump over the whole steps up to the next possible wake, sleep "
+            "check or recording (the same results as without); false: every step is taken");
   a.reject_unknown_keys();
   s.reject_unknown_keys();
 }
