@@ -17,6 +17,37 @@ ProfileSampler::ProfileSampler(const config::ProfilesSpec& spec, const Model& m)
     yhi = std::max(yhi, w.py);
     speed = std::max(speed, std::hypot(w.vx, w.vy));
   }
+  // Deformable walls: the strip's inner face (its reference extent's side
+  // facing the grains) is the wall line; its outer face's prescribed speed a
+  // wall speed.
+  wall_body_.assign(m.n_bodies(), 0);
+  Real grain_y = 0, grain_mass = 0;
+  for (Index b = 0; b < m.n_bodies(); ++b) {
+    if (m.bodies[b].shape == "deformable_wall") {
+      wall_body_[b] = 1;
+      any_wall_body_ = true;
+      continue;
+    }
+    for (Index i = m.bodies[b].node_begin; i < m.bodies[b].node_end; ++i) {
+      grain_y += m.nodes.mass[i] * m.nodes.y0[i];
+      grain_mass += m.nodes.mass[i];
+    }
+  }
+  if (grain_mass > 0) grain_y /= grain_mass;
+  for (Index b = 0; b < m.n_bodies(); ++b) {
+    if (!wall_body_[b]) continue;
+    Real lo = 1e300, hi = -1e300;
+    for (Index i = m.bodies[b].node_begin; i < m.bodies[b].node_end; ++i) {
+      lo = std::min(lo, m.nodes.y0[i]);
+      hi = std::max(hi, m.nodes.y0[i]);
+    }
+    const Real line = 0.5 * (lo + hi) < grain_y ? hi : lo;
+    ylo = std::min(ylo, line);
+    yhi = std::max(yhi, line);
+  }
+  for (const PrescribedVelocity& p : m.prescribed)
+    if (wall_body_[m.nodes.body[p.node]])
+      speed = std::max(speed, std::hypot(p.fix_x ? p.vx : 0.0, p.fix_y ? p.vy : 0.0));
   if (!(yhi > ylo)) {
     for (Real y : m.nodes.y0) {
       ylo = std::min(ylo, y);
@@ -47,6 +78,7 @@ void ProfileSampler::sample(const ExplicitSolver& s) {
   };
   const Nodes& n = m.nodes;
   for (Index i = 0; i < n.n_nodes(); ++i) {
+    if (any_wall_body_ && wall_body_[n.body[i]]) continue;
     const int b = bin_of(n.y[i]);
     momentum_[b] += n.mass[i] * n.vx[i];
     mass_[b] += n.mass[i];
@@ -55,6 +87,7 @@ void ProfileSampler::sample(const ExplicitSolver& s) {
     const int npe = nodes_per_element(blk.kind);
     for (Index e = 0; e < blk.n_elements(); ++e) {
       const Index* c = &blk.conn[static_cast<std::size_t>(npe) * e];
+      if (any_wall_body_ && wall_body_[n.body[c[0]]]) continue;
       Real a2 = 0, cy = 0;  // shoelace: twice the signed area
       for (int k = 0; k < npe; ++k) {
         const Index p = c[k], q = c[(k + 1) % npe];

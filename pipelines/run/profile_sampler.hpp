@@ -7,7 +7,10 @@
 //    the bin over the bin's area (length x H / bins). Binning by centroid is
 //    exact on average for elements much smaller than a bin (0.6 mm elements,
 //    2 mm bins at 20 bins in 1.7 in).
-// y is measured from the bottom wall line, H is the wall-to-wall gap.
+// y is measured from the bottom wall line, H is the wall-to-wall gap. A
+// deformable wall's strip (body shape "deformable_wall") is a wall here: its
+// inner face is the wall line, its prescribed speed a wall speed, and its
+// nodes and elements are not binned (the profiles are of the grains).
 #pragma once
 #include <filesystem>
 #include <vector>
@@ -38,6 +41,8 @@ class ProfileSampler {
   config::ProfilesSpec spec_;
   Real y0_ = 0, H_ = 1, length_ = 1, U_ = 1;
   std::vector<Real> momentum_, mass_, area_;  // sums over samples per bin
+  std::vector<char> wall_body_;               // per body: a deformable wall's strip (not binned)
+  bool any_wall_body_ = false;
   std::size_t samples_ = 0;
 };
 

@@ -67,3 +67,40 @@ TEST(CliDeformableWall, TinyRunWithADeformableBottomWallReportsTheStrip) {
   EXPECT_TRUE(rep2["scene"]["deformable_walls"].empty());
   EXPECT_EQ(rep2["scene"]["elements"], 4 * 64);
 }
+
+// Profiles with a deformable bottom wall: the strip's inner face is the
+// bottom wall line (the gap is the cell's, 0 .. 0.6 in), its speed is U, and
+// only the grains are binned. The strip (d/2 thick, the whole cell long)
+// binned into the lowest bin would add its own area there (solid fraction
+// > 1) and its mass moving at U to the lowest velocity bin.
+TEST(CliDeformableWall, ProfilesBinTheGrainsBetweenTheStripFaceAndTheTopWall) {
+  TempDir d;
+  const fs::path cfg = d.write("p.json", tiny_with(R"({"scene": {"cell": {"bottom": {"roughness": 0,
+      "kind": "deformable"}}}, "outputs": {"plots": false, "histories": {"enabled": false},
+      "profiles": {"every": "0.002 ms", "bins": 6}}})"));
+  const fs::path out = d.path / "out";
+  const Result r = granfem("run " + cfg.string() + " --out " + out.string() + " --steps 200 --quiet", d.path / "log");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(out / "profiles" / "profiles.csv");
+  std::string line;
+  std::getline(in, line);  // header
+  double area_fraction = 0, y_last = 0;
+  int rows = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream ls(line);
+    std::string f[5];
+    for (auto& v : f) std::getline(ls, v, ',');
+    y_last = std::stod(f[1]);
+    area_fraction += std::stod(f[4]);
+    EXPECT_LE(std::stod(f[4]), 1.0) << line;  // never more than full (the strip is not binned)
+    ++rows;
+  }
+  ASSERT_EQ(rows, 6);
+  // Bin centres span the gap: the last at (5.5 / 6) x 0.6 in.
+  EXPECT_NEAR(y_last, 5.5 / 6 * 0.6 * 0.0254, 1e-9);
+  // Mean solid fraction over the bins = the grains' area fraction,
+  // 4 x 0.07 in^2 / (1.2 x 0.6 in^2) = 0.389 (binning by element centroid
+  // is exact in the sum; 1 % covers the grains' elastic area change).
+  EXPECT_NEAR(area_fraction / rows, 4 * 0.07 / (1.2 * 0.6), 0.01 * 0.389);
+}
