@@ -57,6 +57,25 @@ struct SlotResult {
 // this depth (0.42 mm there), so the crossed face stays a candidate.
 constexpr Real pass_through_depth = 0.5;
 
+// What every kind of touching slot records alike: the response resolved along
+// the contact normal n and tangent t = (-ny, nx), the contact point, the
+// energies and the penetration (absolute, and relative to the local size).
+inline void set_touching(SlotResult& r, const ContactResponse& cr, Real nx, Real ny, Real px, Real py, Real pen,
+                         Real size) {
+  r.active = 1;
+  r.fn = cr.fn;
+  r.ft = cr.ft;
+  r.fx = cr.fn * nx + cr.ft * -ny;
+  r.fy = cr.fn * ny + cr.ft * nx;
+  r.px = px;
+  r.py = py;
+  r.stored = cr.stored;
+  r.friction = cr.friction_dissipated;
+  r.damping = cr.damping_dissipated;
+  r.penetration = pen;
+  r.penetration_rel = pen / size;
+}
+
 // The flag byte of a slot's result: nonzero when the gather must read it.
 inline std::uint8_t slot_flag(const SlotResult& r) {
   return static_cast<std::uint8_t>((r.active ? 1 : 0) | (r.deep ? 2 : 0));
@@ -520,21 +539,11 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
           const ContactResponse cr =
               contact_response(pen, k, tscale * k, vn, vt, m_eff, zeta, I.law[gp], I.has_law[gp], hist[i], dt);
           hist[i] = cr.ft;
-          r.active = 1;
           r.master = best_seg;
           r.xi = xi;
           for (int j = 0; j < 4; ++j) r.w[j] = w[j];
-          r.fn = cr.fn;
-          r.ft = cr.ft;
-          r.fx = cr.fn * nx + cr.ft * tx;
-          r.fy = cr.fn * ny + cr.ft * ty;
-          r.px = best.cx - best_shift;  // on the master surface, in the slave's image
-          r.py = best.cy;
-          r.stored = cr.stored;
-          r.friction = cr.friction_dissipated;
-          r.damping = cr.damping_dissipated;
-          r.penetration = pen;
-          r.penetration_rel = pen / S.seg_size[best_seg];
+          // The point on the master surface, in the slave's image.
+          set_touching(r, cr, nx, ny, best.cx - best_shift, best.cy, pen, S.seg_size[best_seg]);
         }
       }
       // An open contact forgets its elastic slip (tested first: most slots
@@ -570,22 +579,11 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
         const ContactResponse cr =
             contact_response(pen, k, tscale * k, vn, vt, M[ns], zeta, I.law[gp], I.has_law[gp], hist[i], dt);
         hist[i] = cr.ft;
-        r.active = 1;
         // A half-plane has no wrong side to push towards, so a deep node is
         // still pushed out, and reported.
         r.deep = pen > pass_through_depth * S.node_size[bn];
         r.master = d.asperity;
-        r.fn = cr.fn;
-        r.ft = cr.ft;
-        r.fx = cr.fn * d.nx + cr.ft * tx;
-        r.fy = cr.fn * d.ny + cr.ft * ty;
-        r.px = X[ns] + pen * d.nx;
-        r.py = Y[ns] + pen * d.ny;
-        r.stored = cr.stored;
-        r.friction = cr.friction_dissipated;
-        r.damping = cr.damping_dissipated;
-        r.penetration = pen;
-        r.penetration_rel = pen / S.node_size[bn];
+        set_touching(r, cr, d.nx, d.ny, X[ns] + pen * d.nx, Y[ns] + pen * d.ny, pen, S.node_size[bn]);
       } else if (hist[i] != 0) {
         hist[i] = 0;
       }
@@ -624,21 +622,10 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
         const ContactResponse cr =
             contact_response(pen, k, tscale * k, vn, vt, m_eff, zeta, I.law[gp], I.has_law[gp], hist[i], dt);
         hist[i] = cr.ft;
-        r.active = 1;
         r.deep = pen > pass_through_depth * S.seg_size[q.seg];
         r.master = q.seg;
         r.xi = xi;
-        r.fn = cr.fn;
-        r.ft = cr.ft;
-        r.fx = cr.fn * q.nx + cr.ft * tx;
-        r.fy = cr.fn * q.ny + cr.ft * ty;
-        r.px = q.px;
-        r.py = q.py;
-        r.stored = cr.stored;
-        r.friction = cr.friction_dissipated;
-        r.damping = cr.damping_dissipated;
-        r.penetration = pen;
-        r.penetration_rel = pen / S.seg_size[q.seg];
+        set_touching(r, cr, q.nx, q.ny, q.px, q.py, pen, S.seg_size[q.seg]);
       } else if (hist[i] != 0) {
         hist[i] = 0;
       }

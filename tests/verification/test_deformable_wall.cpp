@@ -115,19 +115,15 @@ Bounce drop(Real stiffness_factor, Real v) {
   return bounce(m, g, strip);
 }
 
-TEST(DeformableWall, StiffStripLimitMatchesRigidWallAndMomentumReachesTheFixedFace) {
-  const Real v = 0.1;
-  const Bounce rigid = drop(0, v);
-  const Bounce steel = drop(1, v);
-  const Bounce stiff = drop(100, v);
-  for (const auto& [name, b] : {std::pair{"rigid", rigid}, std::pair{"steel strip", steel}, std::pair{"100x strip", stiff}})
-    std::printf("%-11s: restitution %.4f, duration %.3e s, grain impulse %.4e, strip momentum %.3e, max penetration "
-                "%.3e m, balance error %.2e\n",
-                name, b.restitution, b.duration, b.grain_impulse, b.strip_momentum, b.max_penetration, b.balance);
+// The checks of a strip against the rigid wall (every strip test uses them,
+// with these tolerances and reasons). [in] the rigid wall's, the steel
+// strip's and the 100x strip's bounces; the strip's element size [m].
+void expect_strip_bounces_like_the_rigid_wall(const Bounce& rigid, const Bounce& steel, const Bounce& stiff,
+                                              Real element_size) {
   // Validity: every drop bounced (touched and separated).
   for (const Bounce* b : {&rigid, &steel, &stiff}) {
-    ASSERT_GT(b->duration, 0);
-    ASSERT_GT(b->restitution, 0.5);
+    EXPECT_GT(b->duration, 0);
+    EXPECT_GT(b->restitution, 0.5);
     EXPECT_EQ(b->pass_through, 0);
   }
   // (1) Stiff limit: a strip 100x stiffer than steel adds ~1/100 of the
@@ -153,9 +149,21 @@ TEST(DeformableWall, StiffStripLimitMatchesRigidWallAndMomentumReachesTheFixedFa
   // error at contact onset and release (the head-on impact's 1e-3 bound,
   // test_impact.cpp), with the strip's elastic energy booked like a grain's.
   for (const Bounce* b : {&rigid, &steel, &stiff}) EXPECT_LT(b->balance, 1e-3);
-  // Penetration: far below the strip's element size (0.67 mm): the default
+  // Penetration: far below the strip's element size: the default
   // penalty keeps it ~1e-3 of an element at 0.1 m/s (head-on impact figures).
-  for (const Bounce* b : {&steel, &stiff}) EXPECT_LT(b->max_penetration, 1e-3 * 0.67e-3);
+  for (const Bounce* b : {&steel, &stiff}) EXPECT_LT(b->max_penetration, 1e-3 * element_size);
+}
+
+TEST(DeformableWall, StiffStripLimitMatchesRigidWallAndMomentumReachesTheFixedFace) {
+  const Real v = 0.1;
+  const Bounce rigid = drop(0, v);
+  const Bounce steel = drop(1, v);
+  const Bounce stiff = drop(100, v);
+  for (const auto& [name, b] : {std::pair{"rigid", rigid}, std::pair{"steel strip", steel}, std::pair{"100x strip", stiff}})
+    std::printf("%-11s: restitution %.4f, duration %.3e s, grain impulse %.4e, strip momentum %.3e, max penetration "
+                "%.3e m, balance error %.2e\n",
+                name, b.restitution, b.duration, b.grain_impulse, b.strip_momentum, b.max_penetration, b.balance);
+  expect_strip_bounces_like_the_rigid_wall(rigid, steel, stiff, 0.67e-3);
 }
 
 
@@ -232,26 +240,9 @@ TEST(DeformableWallSceneBounce, SceneBuiltStripBouncesLikeTheSolverLevelStrip) {
   print("rigid wall", rigid);
   print("scene steel strip", steel);
   print("scene 100x strip", stiff);
-  for (const Bounce* b : {&steel, &stiff}) {  // validity: each touched and separated
-    ASSERT_GT(b->duration, 0);
-    ASSERT_GT(b->restitution, 0.5);
-    EXPECT_EQ(b->pass_through, 0);
-  }
-  // The solver-level test's checks, same tolerances and reasons (see
-  // StiffStripLimitMatchesRigidWallAndMomentumReachesTheFixedFace): stiff
-  // limit within 3 % of the rigid wall; a steel strip never shortens the
-  // contact; reaction impulse = contact impulse within 1 %; strip momentum
-  // residue < 1 %; energy balance < 1e-3; penetration < 1e-3 of the strip's
-  // element size (here 1.26 mm through the thickness, 1.5 mm along).
-  EXPECT_NEAR(stiff.restitution / rigid.restitution, 1.0, 0.03);
-  EXPECT_NEAR(stiff.duration / rigid.duration, 1.0, 0.03);
-  EXPECT_GT(steel.duration, rigid.duration * (1 - 0.01));
-  for (const Bounce* b : {&steel, &stiff}) {
-    EXPECT_NEAR(b->total_change / b->grain_impulse, 1.0, 0.01);
-    EXPECT_LT(std::abs(b->strip_momentum), 0.01 * std::abs(b->grain_impulse));
-    EXPECT_LT(b->balance, 1e-3);
-    EXPECT_LT(b->max_penetration, 1e-3 * 1.26e-3);
-  }
+  // The solver-level test's checks (expect_strip_bounces_like_the_rigid_wall),
+  // with the strip's element size here (1.26 mm through the thickness, 1.5 mm along).
+  expect_strip_bounces_like_the_rigid_wall(rigid, steel, stiff, 1.26e-3);
 }
 
 
