@@ -60,6 +60,21 @@ Outline rough_strip_outline(const DeformableWallLayout& l) {
   return q;
 }
 
+// The report entry of a strip body b.
+SceneReport::DeformableWall strip_report(const std::string& name, Index b, const Body& body, Index prescribed,
+                                         Real thickness, Real element_size, ElementKind element) {
+  SceneReport::DeformableWall r;
+  r.name = name;
+  r.body = b;
+  r.elements = body.elem_end - body.elem_begin;
+  r.nodes = body.node_end - body.node_begin;
+  r.prescribed_nodes = prescribed;
+  r.thickness = thickness;
+  r.element_size = element_size;
+  r.element = element_name(element);
+  return r;
+}
+
 }  // namespace
 
 Real mean_boundary_segment(const GrainMesh& mesh) {
@@ -145,16 +160,7 @@ SceneReport::DeformableWall add_deformable_wall(Model& model, const WallSpec& w,
       ++n_outer;
     }
     if (n_outer < 2) throw SceneError(who + ": Gmsh put fewer than two nodes on the outer face");
-    SceneReport::DeformableWall r;
-    r.name = name;
-    r.body = b;
-    r.elements = body.elem_end - body.elem_begin;
-    r.nodes = body.node_end - body.node_begin;
-    r.prescribed_nodes = n_outer;
-    r.thickness = l.thickness;
-    r.element_size = l.element_size;
-    r.element = element_name(w.element);
-    return r;
+    return strip_report(name, b, body, n_outer, l.thickness, l.element_size, w.element);
   }
   RectangleMeshSpec rs;
   rs.x0 = 0;
@@ -198,16 +204,7 @@ SceneReport::DeformableWall add_deformable_wall(Model& model, const WallSpec& w,
     nd.vy[i] = w.vy;
   }
 
-  SceneReport::DeformableWall r;
-  r.name = name;
-  r.body = b;
-  r.elements = body.elem_end - body.elem_begin;
-  r.nodes = body.node_end - body.node_begin;
-  r.prescribed_nodes = row;
-  r.thickness = l.thickness;
-  r.element_size = l.length / l.nx;
-  r.element = element_name(w.element);
-  return r;
+  return strip_report(name, b, body, row, l.thickness, l.length / l.nx, w.element);
 }
 
 }  // namespace granfem
