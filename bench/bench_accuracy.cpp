@@ -689,16 +689,21 @@ Real l2_relative(const std::vector<Real>& a, const std::vector<Real>& ref) {
 
 // ---- the grid -----------------------------------------------------------------
 // One axis at a time around the defaults, plus combinations.
-std::vector<Choice> grain_grid(bool quick, bool with_refine4) {
-  std::vector<Choice> g;
-  Choice d;
-  g.push_back(d);
-  auto add = [&](const std::string& axis, auto&& set) {
-    Choice c = d;
+// The defaults first, then variants of them, each named by its axis.
+struct ChoiceGrid {
+  std::vector<Choice> choices{Choice{}};
+  template <class Set>
+  void vary(const std::string& axis, Set&& set) {
+    Choice c;
     c.axis = axis;
     set(c);
-    g.push_back(c);
-  };
+    choices.push_back(c);
+  }
+};
+
+std::vector<Choice> grain_grid(bool quick, bool with_refine4) {
+  ChoiceGrid grid;
+  const auto add = [&](const std::string& axis, auto&& set) { grid.vary(axis, set); };
   std::vector<int> refines = quick ? std::vector<int>{0, 2} : std::vector<int>{0, 2};
   if (with_refine4 && !quick) refines.push_back(4);
   for (int rf : refines) add("elements", [&](Choice& c) { c.refine = rf; });
@@ -717,7 +722,7 @@ std::vector<Choice> grain_grid(bool quick, bool with_refine4) {
     add("combination", [&](Choice& c) { c.refine = 2; c.penalty = 0.3; });
     add("combination", [&](Choice& c) { c.kind = ElementKind::quad4_full; c.penalty = 0.3; });
   }
-  return g;
+  return grid.choices;
 }
 
 // Pareto front per problem over (cpu_s, error): not dominated by a point at
@@ -967,15 +972,8 @@ int run_accuracy(const std::vector<std::string>& args) {
       rref.ok = false;
       rref.failure = e.what();
     }
-    std::vector<Choice> grid;
-    Choice d;
-    grid.push_back(d);
-    auto var = [&](const std::string& axis, auto&& set) {
-      Choice c = d;
-      c.axis = axis;
-      set(c);
-      grid.push_back(c);
-    };
+    ChoiceGrid cell_grid;
+    const auto var = [&](const std::string& axis, auto&& set) { cell_grid.vary(axis, set); };
     if (!quick) {
       var("elements", [](Choice& c) { c.refine = 2; });
       var("safety", [](Choice& c) { c.safety = 1.0; });
@@ -988,7 +986,7 @@ int run_accuracy(const std::vector<std::string>& args) {
         var("mass_scaling", [&](Choice& c) { c.mass = k; c.mass_factor = fct; });
     if (!quick)  // a finer mesh bought back with selective mass scaling
       var("combination", [](Choice& c) { c.refine = 2; c.mass = MassScalingKind::selective; c.mass_factor = 2; });
-    for (const Choice& c : grid) {
+    for (const Choice& c : cell_grid.choices) {
       guarded("shear_cell", c, [&] {
         if (!rref.ok) throw Error("reference run failed: " + rref.failure);
         CellHistory h;
