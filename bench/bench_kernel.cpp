@@ -115,8 +115,7 @@ class Plate {
     // The phase-split copy: same kernels, same data, driven here directly.
     ref_ = build_element_reference(model_.blocks[0], model_.nodes, LinearElastic{}, model_.plane,
                                    model_.thickness, s.hourglass_coefficient);
-    cfx_.assign(static_cast<size_t>(ref_.npe) * ref_.n + 1, 0);  // + the map's zero slot
-    cfy_ = cfx_;
+    cf_.assign(2 * (static_cast<size_t>(ref_.npe) * ref_.n + 1), 0);  // + the map's zero slot
     map_ = build_node_corner_map(nd.n_nodes(), {&ref_.conn}, {0});
     inv_mass_.resize(nd.n_nodes());
     for (Index i = 0; i < nd.n_nodes(); ++i) inv_mass_[i] = 1.0 / nd.mass[i];
@@ -180,14 +179,14 @@ class Plate {
       {
         Index b, e;
         chunk(ref_.n, omp_get_thread_num(), threads, b, e);
-        element_forces(ref_, x.data(), y.data(), b, e, cfx_.data(), cfy_.data(), nullptr);
+        element_forces(ref_, x.data(), y.data(), b, e, cf_.data(), nullptr);
       }
       auto tb = Clock::now();
 #pragma omp parallel num_threads(threads)
       {
         Index b, e;
         chunk(nn, omp_get_thread_num(), threads, b, e);
-        gather_corner_forces(b, e, map_, cfx_.data(), cfy_.data(), false, fx.data(), fy.data());
+        gather_corner_forces(b, e, map_, cf_.data(), false, fx.data(), fy.data());
       }
       auto tc = Clock::now();
 #pragma omp parallel num_threads(threads)
@@ -240,7 +239,7 @@ class Plate {
   Model model_;
   std::unique_ptr<ExplicitSolver> solver_;
   ElementReference ref_;
-  std::vector<Real> cfx_, cfy_, inv_mass_;
+  std::vector<Real> cf_, inv_mass_;
   NodeCornerMap map_;
 };
 

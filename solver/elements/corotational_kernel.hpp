@@ -47,7 +47,8 @@ struct Energies {
 
 // Internal forces of one element e into the corner arrays (the loop body).
 // [in] r: reference data; x, y: current node coordinates [m].
-// [out] cfx, cfy: corner forces, slot a * r.n + e [N]; w_int, w_hg: energies
+// [out] cf: corner forces as (fx, fy) pairs, slot s = a * r.n + e at
+// cf[2 s], cf[2 s + 1] [N]; w_int, w_hg: energies
 // added when Energy [J]. Returns 1 when det F <= 0 (or non-finite) at a point.
 // The reference arrays as plain pointers, loaded once before the element loop
 // (read through `const ElementReference&` inside the loop, the vectors' data
@@ -69,8 +70,8 @@ template <int NPE, int NPT, bool Hourglass, bool Energy>
 [[gnu::always_inline]] inline int element_forces_one(const KernelView v,
                                                      const Real* __restrict x,
                                                      const Real* __restrict y, Index e,
-                                                     Real* __restrict cfx, Real* __restrict cfy,
-                                                     Real& w_int, Real& w_hg) {
+                                                     Real* __restrict cf, Real& w_int,
+                                                     Real& w_hg) {
   const Index n = v.n;
   const Index* __restrict conn = v.conn;
   const Real* __restrict gx = v.gx;
@@ -133,8 +134,8 @@ template <int NPE, int NPT, bool Hourglass, bool Energy>
   }
 #pragma GCC unroll 4
   for (int a = 0; a < NPE; ++a) {
-    cfx[a * n + e] = fxa[a];
-    cfy[a * n + e] = fya[a];
+    cf[2 * (a * n + e)] = fxa[a];
+    cf[2 * (a * n + e) + 1] = fya[a];
   }
   return bad;
 }
@@ -153,8 +154,8 @@ template <int NPE, int NPT, bool Hourglass, bool Energy>
 template <bool Energy>
 [[gnu::always_inline]] inline int quad4_1pt_forces_one(const KernelView v, const Real* __restrict x,
                                                        const Real* __restrict y, Index e,
-                                                       Real* __restrict cfx, Real* __restrict cfy,
-                                                       Real& w_int, Real& w_hg) {
+                                                       Real* __restrict cf, Real& w_int,
+                                                       Real& w_hg) {
   const Index n = v.n;
   const Index* __restrict conn = v.conn;
   const Real x0 = x[conn[e]], x1 = x[conn[n + e]], x2 = x[conn[2 * n + e]], x3 = x[conn[3 * n + e]];
@@ -184,14 +185,14 @@ template <bool Energy>
   const Real k = v.k_hg[e];
   if constexpr (Energy) w_hg += 0.5 * k * (hx * hx + hy * hy);
   const Real khx = k * hx, khy = k * hy;
-  cfx[e] = fx0 - khx * g0;
-  cfx[n + e] = fx1 - khx * g1;
-  cfx[2 * n + e] = -fx0 - khx * g2;
-  cfx[3 * n + e] = -fx1 - khx * g3;
-  cfy[e] = fy0 - khy * g0;
-  cfy[n + e] = fy1 - khy * g1;
-  cfy[2 * n + e] = -fy0 - khy * g2;
-  cfy[3 * n + e] = -fy1 - khy * g3;
+  cf[2 * e] = fx0 - khx * g0;
+  cf[2 * e + 1] = fy0 - khy * g0;
+  cf[2 * (n + e)] = fx1 - khx * g1;
+  cf[2 * (n + e) + 1] = fy1 - khy * g1;
+  cf[2 * (2 * n + e)] = -fx0 - khx * g2;
+  cf[2 * (2 * n + e) + 1] = -fy0 - khy * g2;
+  cf[2 * (3 * n + e)] = -fx1 - khx * g3;
+  cf[2 * (3 * n + e) + 1] = -fy1 - khy * g3;
   return bad;
 }
 
@@ -201,17 +202,16 @@ template <bool Energy>
 // Returns the count of elements with det F <= 0 (or non-finite) at some point.
 template <int NPE, int NPT, bool Hourglass>
 [[gnu::always_inline]] inline int forces(const ElementReference& r, const Real* x, const Real* y,
-                                         Index begin, Index end, Real* cfx, Real* cfy) {
+                                         Index begin, Index end, Real* cf) {
   const KernelView v = view_of(r);
   int bad = 0;
 #pragma omp simd reduction(| : bad)
   for (Index e = begin; e < end; ++e) {
     Real unused_int = 0, unused_hg = 0;
     if constexpr (NPE == 4 && NPT == 1 && Hourglass)
-      bad |= quad4_1pt_forces_one<false>(v, x, y, e, cfx, cfy, unused_int, unused_hg);
+      bad |= quad4_1pt_forces_one<false>(v, x, y, e, cf, unused_int, unused_hg);
     else
-      bad |= element_forces_one<NPE, NPT, Hourglass, false>(v, x, y, e, cfx, cfy, unused_int,
-                                                             unused_hg);
+      bad |= element_forces_one<NPE, NPT, Hourglass, false>(v, x, y, e, cf, unused_int, unused_hg);
   }
   return bad;
 }
@@ -220,15 +220,15 @@ template <int NPE, int NPT, bool Hourglass>
 // *en, summed serially in element order (deterministic; ledger steps only).
 template <int NPE, int NPT, bool Hourglass>
 inline int forces_with_energy(const ElementReference& r, const Real* x, const Real* y,
-                              Index begin, Index end, Real* cfx, Real* cfy, Energies* en) {
+                              Index begin, Index end, Real* cf, Energies* en) {
   const KernelView v = view_of(r);
   int bad = 0;
   Real w_int = 0, w_hg = 0;
   for (Index e = begin; e < end; ++e) {
     if constexpr (NPE == 4 && NPT == 1 && Hourglass)
-      bad |= quad4_1pt_forces_one<true>(v, x, y, e, cfx, cfy, w_int, w_hg);
+      bad |= quad4_1pt_forces_one<true>(v, x, y, e, cf, w_int, w_hg);
     else
-      bad |= element_forces_one<NPE, NPT, Hourglass, true>(v, x, y, e, cfx, cfy, w_int, w_hg);
+      bad |= element_forces_one<NPE, NPT, Hourglass, true>(v, x, y, e, cf, w_int, w_hg);
   }
   en->internal += w_int;
   en->hourglass += w_hg;

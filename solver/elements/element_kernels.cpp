@@ -4,11 +4,11 @@
 namespace granfem {
 
 int element_forces(const ElementReference& r, const Real* x, const Real* y, Index begin,
-                   Index end, Real* cfx, Real* cfy, corotational::Energies* en) {
+                   Index end, Real* cf, corotational::Energies* en) {
   switch (r.kind) {
-    case ElementKind::quad4_1pt: return quad4_1pt_forces(r, x, y, begin, end, cfx, cfy, en);
-    case ElementKind::quad4_full: return quad4_full_forces(r, x, y, begin, end, cfx, cfy, en);
-    case ElementKind::tri3: return tri3_forces(r, x, y, begin, end, cfx, cfy, en);
+    case ElementKind::quad4_1pt: return quad4_1pt_forces(r, x, y, begin, end, cf, en);
+    case ElementKind::quad4_full: return quad4_full_forces(r, x, y, begin, end, cf, en);
+    case ElementKind::tri3: return tri3_forces(r, x, y, begin, end, cf, en);
   }
   return 0;
 }

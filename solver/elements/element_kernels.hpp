@@ -9,19 +9,19 @@
 namespace granfem {
 
 // Internal forces of elements [begin, end) of one block into its corner arrays.
-// [in] r, x, y (current coordinates [m]); [out] cfx, cfy (slot a * r.n + e) [N];
+// [in] r, x, y (current coordinates [m]); [out] cf (slot a * r.n + e) [N];
 // en: nullptr skips the energy sums (the fast path), else energies are added to it.
 // Returns the count of elements with det F <= 0 or non-finite at some point.
 int quad4_1pt_forces(const ElementReference& r, const Real* x, const Real* y, Index begin,
-                     Index end, Real* cfx, Real* cfy, corotational::Energies* en);
+                     Index end, Real* cf, corotational::Energies* en);
 int quad4_full_forces(const ElementReference& r, const Real* x, const Real* y, Index begin,
-                      Index end, Real* cfx, Real* cfy, corotational::Energies* en);
+                      Index end, Real* cf, corotational::Energies* en);
 int tri3_forces(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end,
-                Real* cfx, Real* cfy, corotational::Energies* en);
+                Real* cf, corotational::Energies* en);
 
 // Dispatch on r.kind (once per call).
 int element_forces(const ElementReference& r, const Real* x, const Real* y, Index begin,
-                   Index end, Real* cfx, Real* cfy, corotational::Energies* en);
+                   Index end, Real* cf, corotational::Energies* en);
 
 // Co-rotated stresses [Pa] of elements [begin, end) into block.sxx/syy/sxy/szz
 // (sized points_per_element * n by the caller).

@@ -9,23 +9,23 @@ namespace {
 
 GRANFEM_KERNEL_CLONES
 int quad4_full_fast(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end,
-               Real* cfx, Real* cfy) {
-  return corotational::forces<4, 4, false>(r, x, y, begin, end, cfx, cfy);
+               Real* cf) {
+  return corotational::forces<4, 4, false>(r, x, y, begin, end, cf);
 }
 
 // Energy sums are a serial reduction in element order (deterministic); this
 // variant runs only on ledger steps.
 int quad4_full_energy(const ElementReference& r, const Real* x, const Real* y, Index begin,
-                 Index end, Real* cfx, Real* cfy, corotational::Energies* en) {
-  return corotational::forces_with_energy<4, 4, false>(r, x, y, begin, end, cfx, cfy, en);
+                 Index end, Real* cf, corotational::Energies* en) {
+  return corotational::forces_with_energy<4, 4, false>(r, x, y, begin, end, cf, en);
 }
 
 }  // namespace
 
 int quad4_full_forces(const ElementReference& r, const Real* x, const Real* y, Index begin,
-                 Index end, Real* cfx, Real* cfy, corotational::Energies* en) {
-  return en ? quad4_full_energy(r, x, y, begin, end, cfx, cfy, en)
-            : quad4_full_fast(r, x, y, begin, end, cfx, cfy);
+                 Index end, Real* cf, corotational::Energies* en) {
+  return en ? quad4_full_energy(r, x, y, begin, end, cf, en)
+            : quad4_full_fast(r, x, y, begin, end, cf);
 }
 
 }  // namespace granfem

@@ -19,9 +19,11 @@ struct CentralDifferenceCoefficients {
 CentralDifferenceCoefficients central_difference_coefficients(Real dt, Real alpha);
 
 // Nodes [begin, end): f_i (+)= sum of the node's corner forces in map order.
-// [in] map, cfx, cfy [N]; [in,out] fx, fy [N] (overwritten unless accumulate).
-void gather_corner_forces(Index begin, Index end, const NodeCornerMap& map, const Real* cfx,
-                          const Real* cfy, bool accumulate, Real* fx, Real* fy);
+// [in] map, cf: corner forces as (fx, fy) pairs, slot s at cf[2 s], cf[2 s + 1]
+// [N] (one 16-byte load per corner in the gather); [in,out] fx, fy [N]
+// (overwritten unless accumulate).
+void gather_corner_forces(Index begin, Index end, const NodeCornerMap& map, const Real* cf,
+                          bool accumulate, Real* fx, Real* fy);
 
 // Nodes [begin, end): v <- c_old v + c_force f / m;  x <- x + dt v.
 // [in] fx, fy [N], inv_mass [1/kg]; [in,out] vx, vy [m/s], x, y [m].
@@ -35,10 +37,27 @@ int central_difference_update(Index begin, Index end, const CentralDifferenceCoe
 // stored in fx, fy (for outputs and reactions), then the update as above.
 // Same arithmetic in the same order as gather_corner_forces followed by
 // central_difference_update, hence the same bits.
-int gather_and_update(Index begin, Index end, const NodeCornerMap& map, const Real* cfx,
-                      const Real* cfy, bool accumulate, const CentralDifferenceCoefficients& k,
+// With the padded map on a CPU with AVX-512 (F and DQ) the pass runs an
+// intrinsics loop over 8 nodes at a time, each corner pair one 16-byte load
+// (the compiler's own vector loop emulates the gather with two scalar loads per
+// corner: 13 % of a step, issue 2); same operations in the same order, so the
+// same bits as the portable loop (test GatherAndUpdate.Avx512LoopHasThePortableBits).
+int gather_and_update(Index begin, Index end, const NodeCornerMap& map, const Real* cf,
+                      bool accumulate, const CentralDifferenceCoefficients& k,
                       Real* fx, Real* fy, const Real* inv_mass, Real* vx, Real* vy, Real* x,
                       Real* y);
+
+// The portable and the AVX-512 loops of gather_and_update's padded path, for
+// the test that they agree bit for bit. The AVX-512 one returns -1 (and does
+// nothing) where the CPU lacks AVX-512 F/DQ.
+int gather_and_update_padded_portable(Index begin, Index end, const NodeCornerMap& map,
+                                      const Real* cf, bool accumulate,
+                                      const CentralDifferenceCoefficients& k, Real* fx, Real* fy,
+                                      const Real* inv_mass, Real* vx, Real* vy, Real* x, Real* y);
+int gather_and_update_padded_avx512(Index begin, Index end, const NodeCornerMap& map,
+                                    const Real* cf, bool accumulate,
+                                    const CentralDifferenceCoefficients& k, Real* fx, Real* fy,
+                                    const Real* inv_mass, Real* vx, Real* vy, Real* x, Real* y);
 
 // As central_difference_update, and returns in *mvv the sum over the nodes of
 // m v_bar . v_bar with v_bar = (v^{n-1/2} + v^{n+1/2}) / 2 [kg m^2/s^2] (the

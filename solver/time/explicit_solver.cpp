@@ -77,8 +77,9 @@ struct ExplicitSolver::Impl {
 
   std::vector<ElementReference> refs;  // one per block
   std::vector<Index> corner_base;      // first global corner slot per block
-  std::vector<Real> cfx, cfy;          // corner forces [N]
+  std::vector<Real> cf;                // corner forces, (fx, fy) per slot [N]
   NodeCornerMap map;
+  Real* corner_forces(size_t block) { return cf.data() + 2 * static_cast<size_t>(corner_base[block]); }
   std::vector<Real> inv_mass;          // [1/kg]
 
   std::vector<Real> block_dt;          // 2 / omega_max per block [s]
@@ -212,8 +213,7 @@ struct ExplicitSolver::Impl {
     const Body& body = model.bodies[b];
     corotational::Energies en;
     element_forces(refs[body.block], model.nodes.x.data(), model.nodes.y.data(), body.elem_begin,
-                   body.elem_end, cfx.data() + corner_base[body.block],
-                   cfy.data() + corner_base[body.block], &en);
+                   body.elem_end, corner_forces(body.block), &en);
     return en.internal + en.hourglass;
   }
 
@@ -301,8 +301,8 @@ struct ExplicitSolver::Impl {
   void body_internal_forces(Index b, const Real* x, const Real* y, Real* fx, Real* fy) {
     const Body& body = model.bodies[b];
     element_forces(refs[body.block], x, y, body.elem_begin, body.elem_end,
-                   cfx.data() + corner_base[body.block], cfy.data() + corner_base[body.block], nullptr);
-    gather_corner_forces(body.node_begin, body.node_end, map, cfx.data(), cfy.data(), false, fx, fy);
+                   corner_forces(body.block), nullptr);
+    gather_corner_forces(body.node_begin, body.node_end, map, cf.data(), false, fx, fy);
     forces_valid = false;
     forces_have_energy = false;
   }
@@ -324,12 +324,11 @@ struct ExplicitSolver::Impl {
     std::vector<corotational::Energies> en(static_cast<size_t>(T));
     for_each_thread(T, [&](const int t) {
       for (size_t b = 0; b < refs.size(); ++b) {
-        Real* fx = cfx.data() + corner_base[b];
-        Real* fy = cfy.data() + corner_base[b];
+        Real* block_cf = corner_forces(b);
         for (const IndexRange& r : elem_ranges[b]) {
           Index begin, end;
           chunk(r.end - r.begin, t, T, begin, end);
-          bad[t] |= element_forces(refs[b], x, y, r.begin + begin, r.begin + end, fx, fy,
+          bad[t] |= element_forces(refs[b], x, y, r.begin + begin, r.begin + end, block_cf,
                                    energy ? &en[t] : nullptr);
         }
       }
@@ -372,7 +371,7 @@ struct ExplicitSolver::Impl {
       for (const IndexRange& r : node_ranges) {
         Index begin, end;
         chunk(r.end - r.begin, t, T, begin, end);
-        gather_corner_forces(r.begin + begin, r.begin + end, map, cfx.data(), cfy.data(), with_contact,
+        gather_corner_forces(r.begin + begin, r.begin + end, map, cf.data(), with_contact,
                              nd.fx.data(), nd.fy.data());
       }
     });
@@ -606,7 +605,7 @@ struct ExplicitSolver::Impl {
         begin += r.begin;
         end += r.begin;
         if (fused)
-          bad[t] |= gather_and_update(begin, end, map, cfx.data(), cfy.data(), with_contact, cd,
+          bad[t] |= gather_and_update(begin, end, map, cf.data(), with_contact, cd,
                                      nd.fx.data(), nd.fy.data(), inv_mass.data(), nd.vx.data(),
                                      nd.vy.data(), nd.x.data(), nd.y.data());
         else if (damped)
@@ -752,8 +751,7 @@ ExplicitSolver::ExplicitSolver(Model& model, const SolverSettings& settings,
     blk.sxy.assign(npts, 0);
     blk.szz.assign(npts, 0);
   }
-  s.cfx.assign(static_cast<size_t>(base) + 1, 0);  // + the map's zero slot (never written)
-  s.cfy.assign(static_cast<size_t>(base) + 1, 0);
+  s.cf.assign(2 * (static_cast<size_t>(base) + 1), 0);  // + the map's zero slot (never written)
   std::vector<const std::vector<Index>*> conns;
   for (const auto& r : s.refs) conns.push_back(&r.conn);
   s.map = build_node_corner_map(model.nodes.n_nodes(), conns, s.corner_base);

@@ -18,7 +18,7 @@ namespace {
 struct KernelCase {
   Model m;
   ElementReference r;
-  std::vector<Real> cfx, cfy;
+  std::vector<Real> cf;  // (fx, fy) per corner slot
 };
 
 KernelCase make(ElementKind kind) {
@@ -31,15 +31,14 @@ KernelCase make(ElementKind kind) {
   add_rectangle_body(s.m, spec);
   s.r = build_element_reference(s.m.blocks[0], s.m.nodes, LinearElastic{}, s.m.plane,
                                 s.m.thickness, 0.1);
-  s.cfx.assign(static_cast<size_t>(s.r.npe) * s.r.n, 0);
-  s.cfy = s.cfx;
+  s.cf.assign(2 * static_cast<size_t>(s.r.npe) * s.r.n, 0);
   return s;
 }
 
 corotational::Energies eval(KernelCase& s) {
   corotational::Energies en;
   const int bad = element_forces(s.r, s.m.nodes.x.data(), s.m.nodes.y.data(), 0, s.r.n,
-                                 s.cfx.data(), s.cfy.data(), &en);
+                                 s.cf.data(), &en);
   EXPECT_EQ(bad, 0);
   return en;
 }
@@ -58,10 +57,7 @@ TEST_P(CorotationalTest, RigidMotionAtAnyAngleIsStressFree) {
     // Round-off: coordinates ~1e-2 m carry ~1e-18 m error, so strains ~1e-15,
     // stresses ~E 1e-15 = 2e-4 Pa and corner forces ~stress |grad N| A t ~1e-7 N.
     // A strain of 1e-3 would give ~1e2 N: the 1e-3 N bound sits between both.
-    for (size_t k = 0; k < s.cfx.size(); ++k) {
-      EXPECT_NEAR(s.cfx[k], 0, 1e-3) << "angle " << angle;
-      EXPECT_NEAR(s.cfy[k], 0, 1e-3) << "angle " << angle;
-    }
+    for (size_t k = 0; k < s.cf.size(); ++k) EXPECT_NEAR(s.cf[k], 0, 1e-3) << "angle " << angle;
     EXPECT_LT(en.internal, 1e-15);
     EXPECT_LT(en.hourglass, 1e-15);
   }
@@ -85,8 +81,8 @@ TEST_P(CorotationalTest, ForcesAreMinusTheEnergyGradient) {
   std::vector<Real> fx(nn, 0), fy(nn, 0);
   for (int a = 0; a < s.r.npe; ++a)
     for (Index e = 0; e < s.r.n; ++e) {
-      fx[s.r.conn[a * s.r.n + e]] += s.cfx[a * s.r.n + e];
-      fy[s.r.conn[a * s.r.n + e]] += s.cfy[a * s.r.n + e];
+      fx[s.r.conn[a * s.r.n + e]] += s.cf[2 * (a * s.r.n + e)];
+      fy[s.r.conn[a * s.r.n + e]] += s.cf[2 * (a * s.r.n + e) + 1];
     }
   Real fmax = 0;
   for (Index i = 0; i < nn; ++i) fmax = std::max(fmax, std::hypot(fx[i], fy[i]));
@@ -126,12 +122,12 @@ TEST(HourglassControl, HourglassModeCarriesItsEnergyOnly) {
                                                m.thickness, 0.1);
   const Real q = 1e-7, h[4] = {1, -1, 1, -1};
   for (int a = 0; a < 4; ++a) m.nodes.x[r.conn[a]] += q * h[a];
-  std::vector<Real> cfx(4), cfy(4);
+  std::vector<Real> cf(8);  // (fx, fy) per corner
   corotational::Energies en;
-  element_forces(r, m.nodes.x.data(), m.nodes.y.data(), 0, 1, cfx.data(), cfy.data(), &en);
+  element_forces(r, m.nodes.x.data(), m.nodes.y.data(), 0, 1, cf.data(), &en);
   EXPECT_NEAR(en.hourglass, 0.5 * r.k_hg[0] * q * q, 1e-9 * en.hourglass);
   EXPECT_LT(en.internal, 1e-12 * en.hourglass);
-  for (int a = 0; a < 4; ++a) EXPECT_NEAR(cfx[a], -r.k_hg[0] * q * r.gamma[a], 1e-9 * r.k_hg[0] * q);
+  for (int a = 0; a < 4; ++a) EXPECT_NEAR(cf[2 * a], -r.k_hg[0] * q * r.gamma[a], 1e-9 * r.k_hg[0] * q);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -41,6 +42,16 @@ void csr_sum(const NodeCornerMap& m, const std::vector<Real>& c, std::vector<Rea
     for (Index k = m.offset[i]; k < m.offset[i + 1]; ++k) f[i] += c[m.corner[k]];
 }
 
+// The solver's corner layout: (fx, fy) pairs, slot s at [2 s], [2 s + 1].
+std::vector<Real> interleave(const std::vector<Real>& cx, const std::vector<Real>& cy) {
+  std::vector<Real> c(2 * cx.size());
+  for (std::size_t k = 0; k < cx.size(); ++k) {
+    c[2 * k] = cx[k];
+    c[2 * k + 1] = cy[k];
+  }
+  return c;
+}
+
 bool same_bits(Real a, Real b) {
   // +0 and -0 may differ (the padding adds +0.0 to a sum of -0): compare values
   // for zeros, bits otherwise.
@@ -63,11 +74,12 @@ TEST(NodeCornerMap, PaddedGatherOfAnOGridDiskHasTheCsrBits) {
   EXPECT_GT(valence_seen[4], 0);
 
   const std::vector<Real> cx = random_corners(conn.size(), 1), cy = random_corners(conn.size(), 2);
+  const std::vector<Real> cf = interleave(cx, cy);
   std::vector<Real> rx, ry;
   csr_sum(m, cx, rx);
   csr_sum(m, cy, ry);
   std::vector<Real> fx(m.n_nodes(), 0.0), fy(m.n_nodes(), 0.0);
-  gather_corner_forces(0, m.n_nodes(), m, cx.data(), cy.data(), false, fx.data(), fy.data());
+  gather_corner_forces(0, m.n_nodes(), m, cf.data(), false, fx.data(), fy.data());
   for (Index i = 0; i < m.n_nodes(); ++i) {
     EXPECT_TRUE(same_bits(fx[i], rx[i])) << "node " << i;
     EXPECT_TRUE(same_bits(fy[i], ry[i])) << "node " << i;
@@ -90,15 +102,72 @@ TEST(NodeCornerMap, PaddedGatherOfAnOGridDiskHasTheCsrBits) {
     }
     const CentralDifferenceCoefficients k = central_difference_coefficients(7e-8, 0);
     std::vector<Real> fx2 = ax, fy2 = ay, vx2 = vx, vy2 = vy, x2 = x, y2 = y;
-    gather_corner_forces(0, n, m, cx.data(), cy.data(), accumulate, ax.data(), ay.data());
+    gather_corner_forces(0, n, m, cf.data(), accumulate, ax.data(), ay.data());
     central_difference_update(0, n, k, ax.data(), ay.data(), im.data(), vx.data(), vy.data(), x.data(), y.data());
-    gather_and_update(0, n, m, cx.data(), cy.data(), accumulate, k, fx2.data(), fy2.data(), im.data(),
+    gather_and_update(0, n, m, cf.data(), accumulate, k, fx2.data(), fy2.data(), im.data(),
                       vx2.data(), vy2.data(), x2.data(), y2.data());
     for (Index i = 0; i < n; ++i) {
       EXPECT_TRUE(same_bits(vx2[i], vx[i]) && same_bits(vy2[i], vy[i])) << "node " << i;
       EXPECT_TRUE(same_bits(x2[i], x[i]) && same_bits(y2[i], y[i])) << "node " << i;
     }
   }
+}
+
+TEST(GatherAndUpdate, Avx512LoopHasThePortableBits) {
+  // The intrinsics loop (8 nodes per iteration, corner pairs loaded 16 bytes at
+  // a time) against the portable one on the O-grid disk: every velocity,
+  // position and force the same bits, with and without accumulated forces, and
+  // over node ranges whose length is not a multiple of 8 (the tail). Any change
+  // of operation order (a fused multiply-add, the corners summed in another
+  // order) shows in the bits.
+  const GrainMesh g = mesh_round(4.5e-5, 2);
+  const std::vector<Index> conn = component_major(g.conn, 4);
+  const Index n = static_cast<Index>(g.x.size());
+  const NodeCornerMap m = build_node_corner_map(n, {&conn}, {0});
+  ASSERT_FALSE(m.padded.empty());
+  ASSERT_GT(n, 16);
+  const std::vector<Real> cf = interleave(random_corners(conn.size(), 5), random_corners(conn.size(), 6));
+  const CentralDifferenceCoefficients k = central_difference_coefficients(7e-8, 0);
+  for (bool accumulate : {false, true})
+    for (Index begin : {0, 3}) {
+      std::vector<Real> f(n), vx(n), vy(n), x(g.x), y(g.y), im(n);
+      std::mt19937_64 rng(7);
+      for (Index i = 0; i < n; ++i) {
+        f[i] = 1e-3 * static_cast<Real>(rng() % 1000);
+        vx[i] = 1e-2 * static_cast<Real>(rng() % 100);
+        vy[i] = -1e-2 * static_cast<Real>(rng() % 100);
+        im[i] = 1e6 + static_cast<Real>(rng() % 1000);
+      }
+      std::vector<Real> fx1 = f, fy1 = f, vx1 = vx, vy1 = vy, x1 = x, y1 = y, fx2 = f, fy2 = f;
+      const int bad_p = gather_and_update_padded_portable(begin, n, m, cf.data(), accumulate, k, fx1.data(), fy1.data(), im.data(), vx1.data(), vy1.data(), x1.data(), y1.data());
+      const int bad_v = gather_and_update_padded_avx512(begin, n, m, cf.data(), accumulate, k, fx2.data(), fy2.data(), im.data(), vx.data(), vy.data(), x.data(), y.data());
+      if (bad_v < 0) GTEST_SKIP() << "no AVX-512 F/DQ on this CPU";
+      EXPECT_EQ(bad_p, 0);
+      EXPECT_EQ(bad_v, 0);
+      for (Index i = 0; i < n; ++i) {
+        EXPECT_TRUE(same_bits(vx1[i], vx[i]) && same_bits(vy1[i], vy[i])) << "node " << i;
+        EXPECT_TRUE(same_bits(x1[i], x[i]) && same_bits(y1[i], y[i])) << "node " << i;
+        EXPECT_TRUE(same_bits(fx1[i], fx2[i]) && same_bits(fy1[i], fy2[i])) << "node " << i;
+      }
+    }
+}
+
+TEST(GatherAndUpdate, Avx512LoopReportsANonFiniteNode) {
+  // An infinite corner force in any lane (here the 6th node of the first block
+  // of 8) must be reported, as the portable loop's finiteness test does.
+  const GrainMesh g = mesh_round(4.5e-5, 2);
+  const std::vector<Index> conn = component_major(g.conn, 4);
+  const Index n = static_cast<Index>(g.x.size());
+  const NodeCornerMap m = build_node_corner_map(n, {&conn}, {0});
+  std::vector<Real> cf(2 * (conn.size() + 1), 0.0);
+  cf[2 * m.padded[5]] = std::numeric_limits<Real>::infinity();
+  const CentralDifferenceCoefficients k = central_difference_coefficients(7e-8, 0);
+  std::vector<Real> fx(n, 0.0), fy(n, 0.0), vx(n, 0.0), vy(n, 0.0), x(g.x), y(g.y), im(n, 1.0);
+  const int bad = gather_and_update_padded_avx512(0, n, m, cf.data(), false, k, fx.data(), fy.data(), im.data(), vx.data(), vy.data(), x.data(), y.data());
+  if (bad < 0) GTEST_SKIP() << "no AVX-512 F/DQ on this CPU";
+  EXPECT_NE(bad, 0);
+  std::vector<Real> fx1(n, 0.0), fy1(n, 0.0), vx1(n, 0.0), vy1(n, 0.0), x1(g.x), y1(g.y);
+  EXPECT_NE(gather_and_update_padded_portable(0, n, m, cf.data(), false, k, fx1.data(), fy1.data(), im.data(), vx1.data(), vy1.data(), x1.data(), y1.data()), 0);
 }
 
 TEST(NodeCornerMap, ANodeOfSixCornersFallsBackToTheCsr) {
@@ -113,7 +182,8 @@ TEST(NodeCornerMap, ANodeOfSixCornersFallsBackToTheCsr) {
   const std::vector<Real> cx = random_corners(conn.size(), 4);
   std::vector<Real> rx, fx(7, 0.0), fy(7, 0.0);
   csr_sum(m, cx, rx);
-  gather_corner_forces(0, 7, m, cx.data(), cx.data(), false, fx.data(), fy.data());
+  const std::vector<Real> cf = interleave(cx, cx);
+  gather_corner_forces(0, 7, m, cf.data(), false, fx.data(), fy.data());
   for (Index i = 0; i < 7; ++i) EXPECT_TRUE(same_bits(fx[i], rx[i])) << "node " << i;
 }
 
