@@ -9,8 +9,8 @@
 // kernels -> corner forces -> fixed-order node gather -> central-difference
 // update, plus its periodic ledger pass. Printed per measurement (one JSON line):
 // ns_per_element_step (the whole step; median of the individually timed steps,
-// with the best and the mean beside it), the per-phase split (medians) (elements / gather /
-// update, timed on the same data with the same kernels), bytes_per_element (the
+// with the best and the mean beside it), the per-phase split (medians) (elements / the fused
+// node pass, timed on the same data with the solver's kernels), bytes_per_element (the
 // compulsory memory traffic of one element-step, from the data structure sizes),
 // a STREAM triad measured in the same run with the same thread count, and
 // ratio_to_bandwidth_bound = ns_per_element_step / (bytes_per_element / triad).
@@ -30,6 +30,7 @@
 
 #include "bench/bench_common.hpp"
 #include "bench/bench_registry.hpp"
+#include "solver/core/simd_avx512.hpp"
 #include "solver/elements/element_kernels.hpp"
 #include "solver/mesh/structured_mesh.hpp"
 #include "solver/time/central_difference.hpp"
@@ -86,7 +87,7 @@ const char* kind_name(ElementKind k) {
 
 struct Result {
   std::string json;
-  double ns_step, ns_best, ns_mean, ns_cpu, ns_elements, ns_gather, ns_update, bytes, triad, ratio;
+  double ns_step, ns_best, ns_mean, ns_cpu, ns_elements, ns_node_pass, bytes, triad, ratio;
 };
 
 // One synthetic plate of about `elements` elements, its solver and the timings.
@@ -112,6 +113,7 @@ class Plate {
     SolverSettings s;
     s.threads = 1;
     solver_ = std::make_unique<ExplicitSolver>(model_, s);
+    mirror_ = s.coordinate_mirror && kind == ElementKind::quad4_1pt && cpu_has_avx512_loops();
     // The phase-split copy: same kernels, same data, driven here directly.
     ref_ = build_element_reference(model_.blocks[0], model_.nodes, LinearElastic{}, model_.plane,
                                    model_.thickness, s.hourglass_coefficient);
@@ -135,8 +137,11 @@ class Plate {
     elem += 2.0 * ref_.npe * 8;                  // corner fx, fy written
     elem += 2.0 * ref_.npe * 8 + ref_.npe * 4;   // read back by the gather + CSR corner ids
     // per node: x, y read by the elements (16), CSR offset (4), f written (16) and
-    // read (16), 1/m (8), v and x read and written (64)
-    const double node = 16 + 4 + 16 + 16 + 8 + 64;
+    // read (16), 1/m (8), v and x read and written (64); with the coordinate
+    // mirror (AVX-512 CPUs, quad4_1pt), its (x, y) pairs written and read back
+    // for the check by the node pass (32; the elements read the pairs instead
+    // of x, y, the same 16).
+    const double node = 16 + 4 + 16 + 16 + 8 + 64 + (mirror_ ? 32 : 0);
     return elem + node * nn / ne;
   }
 
@@ -170,36 +175,37 @@ class Plate {
       b = static_cast<Index>(static_cast<long long>(n) * t / T);
       e = static_cast<Index>(static_cast<long long>(n) * (t + 1) / T);
     };
-    std::vector<double> t_el(steps), t_ga(steps), t_up(steps);
+    std::vector<double> t_el(steps), t_np(steps);
     const CentralDifferenceCoefficients cd = central_difference_coefficients(solver_->dt(), 0);
-    std::vector<Real> fx(nn), fy(nn), vx = nd.vx, vy = nd.vy, x = nd.x, y = nd.y;
+    std::vector<Real> fx(nn), fy(nn), vx = nd.vx, vy = nd.vy, x = nd.x, y = nd.y, xy;
+    if (mirror_) {
+      xy.resize(2 * static_cast<size_t>(nn));
+      for (Index i = 0; i < nn; ++i) {
+        xy[2 * static_cast<size_t>(i)] = x[i];
+        xy[2 * static_cast<size_t>(i) + 1] = y[i];
+      }
+    }
     for (Step k = 0; k < steps; ++k) {
       auto ta = Clock::now();
 #pragma omp parallel num_threads(threads)
       {
         Index b, e;
         chunk(ref_.n, omp_get_thread_num(), threads, b, e);
-        element_forces(ref_, x.data(), y.data(), b, e, cf_.data(), nullptr);
+        if (mirror_) quad4_1pt_forces_from_pairs(ref_, xy.data(), b, e, cf_.data());
+        else element_forces(ref_, x.data(), y.data(), b, e, cf_.data(), nullptr);
       }
       auto tb = Clock::now();
 #pragma omp parallel num_threads(threads)
       {
         Index b, e;
         chunk(nn, omp_get_thread_num(), threads, b, e);
-        gather_corner_forces(b, e, map_, cf_.data(), false, fx.data(), fy.data());
+        gather_and_update(b, e, map_, cf_.data(), false, cd, fx.data(), fy.data(), inv_mass_.data(),
+                          vx.data(), vy.data(), x.data(), y.data(), mirror_ ? xy.data() : nullptr,
+                          mirror_);
       }
       auto tc = Clock::now();
-#pragma omp parallel num_threads(threads)
-      {
-        Index b, e;
-        chunk(nn, omp_get_thread_num(), threads, b, e);
-        central_difference_update(b, e, cd, fx.data(), fy.data(), inv_mass_.data(), vx.data(),
-                                  vy.data(), x.data(), y.data());
-      }
-      auto td = Clock::now();
       t_el[k] = std::chrono::duration<double>(tb - ta).count();
-      t_ga[k] = std::chrono::duration<double>(tc - tb).count();
-      t_up[k] = std::chrono::duration<double>(td - tc).count();
+      t_np[k] = std::chrono::duration<double>(tc - tb).count();
     }
     const auto median = [](std::vector<double> v) {
       std::sort(v.begin(), v.end());
@@ -211,8 +217,7 @@ class Plate {
     r.ns_mean = t_mean / ne * 1e9;
     r.ns_cpu = t_cpu / ne * 1e9;
     r.ns_elements = median(t_el) / ne * 1e9;
-    r.ns_gather = median(t_ga) / ne * 1e9;
-    r.ns_update = median(t_up) / ne * 1e9;
+    r.ns_node_pass = median(t_np) / ne * 1e9;
     r.bytes = bytes_per_element();
     r.triad = stream_triad_gbps(threads);
     const double ns_bound = r.bytes / r.triad;  // bytes / (GB/s) = ns
@@ -224,7 +229,7 @@ class Plate {
       << ",\"ns_per_element_step\":" << r.ns_step << ",\"ns_per_element_step_best\":" << r.ns_best
       << ",\"ns_per_element_step_mean\":" << r.ns_mean
       << ",\"cpu_ns_per_element_step_per_thread\":" << r.ns_cpu << ",\"ns_elements\":" << r.ns_elements
-      << ",\"ns_gather\":" << r.ns_gather << ",\"ns_update\":" << r.ns_update
+      << ",\"ns_node_pass\":" << r.ns_node_pass << ",\"coordinate_mirror\":" << (mirror_ ? "true" : "false")
       << ",\"bytes_per_element\":" << r.bytes << ",\"stream_triad_GBps\":" << r.triad
       << ",\"bandwidth_bound_ns\":" << ns_bound << ",\"ratio_to_bandwidth_bound\":" << r.ratio
       << ",\"dt_s\":" << solver_->dt() << ",\"cpu\":\"" << cpu_model() << "\",\"date\":\""
@@ -236,6 +241,7 @@ class Plate {
 
  private:
   ElementKind kind_;
+  bool mirror_ = false;  // the solver reads the coordinate mirror
   Model model_;
   std::unique_ptr<ExplicitSolver> solver_;
   ElementReference ref_;
@@ -288,14 +294,14 @@ int kernel_main(const std::vector<std::string>& args) {
   std::ostringstream md;
   md << "# Element kernel benchmark\n\nCPU: " << cpu_model() << "  \nDate: " << utc_date()
      << "  \nBuild: " << build_kind() << "  \nCommand: `build/granfem-bench kernel --default-suite`\n\n"
-     << "Whole explicit step (elements + gather + update, no contact), ns per element-step; "
+     << "Whole explicit step (elements + fused gather and update, no contact), ns per element-step; "
         "bound = bytes_per_element / STREAM triad of the same run and thread count.\n\n"
      << "Columns: median of individually timed steps (ns/elem-step), best step, CPU time per thread "
         "(robust to descheduling on a shared machine), per-phase medians, load average at the "
         "measurement.\n\n"
-     << "| element | elements | threads | ns/elem-step | best | cpu/thread | elements | gather | update "
+     << "| element | elements | threads | ns/elem-step | best | cpu/thread | elements | node pass "
         "| bytes/elem | triad GB/s | bound ns | ratio | speed-up 2T | load |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (ElementKind k : {ElementKind::quad4_1pt, ElementKind::quad4_full, ElementKind::tri3})
     for (Index n : {1000, 100000, 1000000}) {
       Plate p(k, n);
@@ -309,10 +315,10 @@ int kernel_main(const std::vector<std::string>& args) {
         char row[400], speedup[32] = "";
         if (t == 2) std::snprintf(speedup, sizeof speedup, "%.2f", t1 / r.ns_step);
         std::snprintf(row, sizeof row,
-                      "| %s | %d | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.0f | %.1f | %.2f "
+                      "| %s | %d | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.0f | %.1f | %.2f "
                       "| %.2f | %s | %.1f |\n",
                       kind_name(k), p.n_elements(), t, r.ns_step, r.ns_best, r.ns_cpu,
-                      r.ns_elements, r.ns_gather, r.ns_update, r.bytes, r.triad, r.bytes / r.triad,
+                      r.ns_elements, r.ns_node_pass, r.bytes, r.triad, r.bytes / r.triad,
                       r.ratio, speedup, load_average());
         md << row;
       }

@@ -27,11 +27,14 @@
 namespace granfem::corotational {
 
 // Co-rotated Biot strain from F at one point. [out] rotation (c, s) and strain
-// components (e12 is the tensor shear, half the engineering one).
-[[gnu::always_inline]] inline void polar_strain(Real f11, Real f12, Real f21, Real f22, Real& c,
-                                                Real& s, Real& e11, Real& e22, Real& e12) {
-  const Real p = f11 + f22, q = f21 - f12;
-  const Real inv_r = 1.0 / std::sqrt(p * p + q * q);  // r = 0 only if det F <= 0 (caught)
+// components (e12 is the tensor shear, half the engineering one). V is double,
+// or simd::Real8 for eight elements at once (the same operations lane by lane).
+template <class V>
+[[gnu::always_inline]] inline void polar_strain(V f11, V f12, V f21, V f22, V& c, V& s, V& e11,
+                                                V& e22, V& e12) {
+  using std::sqrt;
+  const V p = f11 + f22, q = f21 - f12;
+  const V inv_r = 1.0 / sqrt(p * p + q * q);  // r = 0 only if det F <= 0 (caught)
   c = p * inv_r;
   s = q * inv_r;
   e11 = c * f11 + s * f21 - 1.0;
@@ -151,6 +154,47 @@ template <int NPE, int NPT, bool Hourglass, bool Energy>
 // (f_2 = -f_0, f_3 = -f_1), and only the a = 0, 1 slices of gx, gy, gamma are
 // read (48 bytes less per element). Same mathematics as the generic loop;
 // the sums are ordered differently, so the bits differ at round-off.
+// The arithmetic of quad4_1pt_forces_one on one value type V (double, or
+// simd::Real8 for eight elements: quad4_1pt_avx512.cpp), from the corner
+// coordinates and the element's reference data. [out] fx, fy: corner forces
+// [N]; det: det F (the caller flags det <= 0); w_int, w_hg: energies added
+// when Energy [J].
+template <class V, bool Energy>
+[[gnu::always_inline]] inline void quad4_1pt_core(const V (&x)[4], const V (&y)[4], V bx0, V bx1,
+                                                  V by0, V by1, V w, V g0, V g1, V k,
+                                                  Real lambda, Real two_mu, V (&fx)[4],
+                                                  V (&fy)[4], V& det, V& w_int, V& w_hg) {
+  const V x02 = x[0] - x[2], x13 = x[1] - x[3], y02 = y[0] - y[2], y13 = y[1] - y[3];
+  const V f11 = x02 * bx0 + x13 * bx1, f12 = x02 * by0 + x13 * by1;
+  const V f21 = y02 * bx0 + y13 * bx1, f22 = y02 * by0 + y13 * by1;
+  det = f11 * f22 - f12 * f21;
+  V c, s, e11, e22, e12;
+  polar_strain(f11, f12, f21, f22, c, s, e11, e22, e12);
+  const V tr = e11 + e22;
+  const V s11 = lambda * tr + two_mu * e11;
+  const V s22 = lambda * tr + two_mu * e22;
+  const V s12 = two_mu * e12;
+  if constexpr (Energy) w_int = w_int + 0.5 * w * (s11 * e11 + s22 * e22 + 2.0 * s12 * e12);
+  const V p11 = -w * (c * s11 - s * s12), p12 = -w * (c * s12 - s * s22);
+  const V p21 = -w * (s * s11 + c * s12), p22 = -w * (s * s12 + c * s22);
+  const V fx0 = p11 * bx0 + p12 * by0, fx1 = p11 * bx1 + p12 * by1;
+  const V fy0 = p21 * bx0 + p22 * by0, fy1 = p21 * bx1 + p22 * by1;
+  // Hourglass: H = sum_a gamma_a x_a = gamma_0 x02 + gamma_1 x13 + (x_2 - x_3) / 2.
+  const V g2 = 0.5 - g0, g3 = -0.5 - g1;
+  const V hx = g0 * x02 + g1 * x13 + 0.5 * (x[2] - x[3]);
+  const V hy = g0 * y02 + g1 * y13 + 0.5 * (y[2] - y[3]);
+  if constexpr (Energy) w_hg = w_hg + 0.5 * k * (hx * hx + hy * hy);
+  const V khx = k * hx, khy = k * hy;
+  fx[0] = fx0 - khx * g0;
+  fx[1] = fx1 - khx * g1;
+  fx[2] = -fx0 - khx * g2;
+  fx[3] = -fx1 - khx * g3;
+  fy[0] = fy0 - khy * g0;
+  fy[1] = fy1 - khy * g1;
+  fy[2] = -fy0 - khy * g2;
+  fy[3] = -fy1 - khy * g3;
+}
+
 template <bool Energy>
 [[gnu::always_inline]] inline int quad4_1pt_forces_one(const KernelView v, const Real* __restrict x,
                                                        const Real* __restrict y, Index e,
@@ -158,42 +202,18 @@ template <bool Energy>
                                                        Real& w_hg) {
   const Index n = v.n;
   const Index* __restrict conn = v.conn;
-  const Real x0 = x[conn[e]], x1 = x[conn[n + e]], x2 = x[conn[2 * n + e]], x3 = x[conn[3 * n + e]];
-  const Real y0 = y[conn[e]], y1 = y[conn[n + e]], y2 = y[conn[2 * n + e]], y3 = y[conn[3 * n + e]];
-  const Real x02 = x0 - x2, x13 = x1 - x3, y02 = y0 - y2, y13 = y1 - y3;
-  const Real bx0 = v.gx[e], bx1 = v.gx[n + e], by0 = v.gy[e], by1 = v.gy[n + e];
-  const Real f11 = x02 * bx0 + x13 * bx1, f12 = x02 * by0 + x13 * by1;
-  const Real f21 = y02 * bx0 + y13 * bx1, f22 = y02 * by0 + y13 * by1;
-  const int bad = !(f11 * f22 - f12 * f21 > 0);  // inverted, degenerate or NaN
-  Real c, s, e11, e22, e12;
-  polar_strain(f11, f12, f21, f22, c, s, e11, e22, e12);
-  const Real tr = e11 + e22;
-  const Real s11 = v.lambda * tr + v.two_mu * e11;
-  const Real s22 = v.lambda * tr + v.two_mu * e22;
-  const Real s12 = v.two_mu * e12;
-  const Real w = v.wt[e];
-  if constexpr (Energy) w_int += 0.5 * w * (s11 * e11 + s22 * e22 + 2 * s12 * e12);
-  const Real p11 = -w * (c * s11 - s * s12), p12 = -w * (c * s12 - s * s22);
-  const Real p21 = -w * (s * s11 + c * s12), p22 = -w * (s * s12 + c * s22);
-  const Real fx0 = p11 * bx0 + p12 * by0, fx1 = p11 * bx1 + p12 * by1;
-  const Real fy0 = p21 * bx0 + p22 * by0, fy1 = p21 * bx1 + p22 * by1;
-  // Hourglass: H = sum_a gamma_a x_a = gamma_0 x02 + gamma_1 x13 + (x_2 - x_3) / 2.
-  const Real g0 = v.gamma[e], g1 = v.gamma[n + e];
-  const Real g2 = 0.5 - g0, g3 = -0.5 - g1;
-  const Real hx = g0 * x02 + g1 * x13 + 0.5 * (x2 - x3);
-  const Real hy = g0 * y02 + g1 * y13 + 0.5 * (y2 - y3);
-  const Real k = v.k_hg[e];
-  if constexpr (Energy) w_hg += 0.5 * k * (hx * hx + hy * hy);
-  const Real khx = k * hx, khy = k * hy;
-  cf[2 * e] = fx0 - khx * g0;
-  cf[2 * e + 1] = fy0 - khy * g0;
-  cf[2 * (n + e)] = fx1 - khx * g1;
-  cf[2 * (n + e) + 1] = fy1 - khy * g1;
-  cf[2 * (2 * n + e)] = -fx0 - khx * g2;
-  cf[2 * (2 * n + e) + 1] = -fy0 - khy * g2;
-  cf[2 * (3 * n + e)] = -fx1 - khx * g3;
-  cf[2 * (3 * n + e) + 1] = -fy1 - khy * g3;
-  return bad;
+  const Real xa[4] = {x[conn[e]], x[conn[n + e]], x[conn[2 * n + e]], x[conn[3 * n + e]]};
+  const Real ya[4] = {y[conn[e]], y[conn[n + e]], y[conn[2 * n + e]], y[conn[3 * n + e]]};
+  Real fx[4], fy[4], det;
+  quad4_1pt_core<Real, Energy>(xa, ya, v.gx[e], v.gx[n + e], v.gy[e], v.gy[n + e], v.wt[e],
+                               v.gamma[e], v.gamma[n + e], v.k_hg[e], v.lambda, v.two_mu, fx, fy,
+                               det, w_int, w_hg);
+#pragma GCC unroll 4
+  for (int a = 0; a < 4; ++a) {
+    cf[2 * (a * n + e)] = fx[a];
+    cf[2 * (a * n + e) + 1] = fy[a];
+  }
+  return !(det > 0);  // inverted, degenerate or NaN
 }
 
 // Internal forces of elements [begin, end) into the corner arrays (fast path).

@@ -19,6 +19,13 @@ int quad4_full_forces(const ElementReference& r, const Real* x, const Real* y, I
 int tri3_forces(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end,
                 Real* cf, corotational::Energies* en);
 
+// quad4_1pt_forces without energies, from the node coordinates as (x, y)
+// pairs, xy[2 i], xy[2 i + 1] [m], eight elements at a time with AVX-512
+// (quad4_1pt_avx512.cpp): the same bits as quad4_1pt_forces. Returns -1 and
+// does nothing where the CPU lacks AVX-512 F/DQ or r is not quad4_1pt.
+int quad4_1pt_forces_from_pairs(const ElementReference& r, const Real* xy, Index begin, Index end,
+                                Real* cf);
+
 // Dispatch on r.kind (once per call).
 int element_forces(const ElementReference& r, const Real* x, const Real* y, Index begin,
                    Index end, Real* cf, corotational::Energies* en);

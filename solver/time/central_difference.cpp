@@ -3,16 +3,11 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <limits>
 
+#include "solver/core/simd_avx512.hpp"
 #include "solver/elements/kernel_clones.hpp"
-
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#include <immintrin.h>
-#define GRANFEM_HAVE_AVX512_LOOPS 1
-#else
-#define GRANFEM_HAVE_AVX512_LOOPS 0
-#endif
 
 namespace granfem {
 
@@ -129,108 +124,85 @@ template <bool Accumulate>
   return bad;
 }
 
+// The coordinate mirror outside the AVX-512 loop: 2 if the pairs xy holds for
+// nodes [begin, end) are not the bits of x, y (checked only with check), else 0;
+// and the pairs of the new x, y stored.
+int mirror_tail(Index begin, Index end, const Real* x, const Real* y, const Real* xy, bool check) {
+  if (!check) return 0;
+  for (Index i = begin; i < end; ++i)
+    if (std::memcmp(&xy[2 * static_cast<std::size_t>(i)], &x[i], sizeof(Real)) != 0 ||
+        std::memcmp(&xy[2 * static_cast<std::size_t>(i) + 1], &y[i], sizeof(Real)) != 0)
+      return 2;
+  return 0;
+}
+void store_mirror(Index begin, Index end, const Real* x, const Real* y, Real* xy) {
+  for (Index i = begin; i < end; ++i) {
+    xy[2 * static_cast<std::size_t>(i)] = x[i];
+    xy[2 * static_cast<std::size_t>(i) + 1] = y[i];
+  }
+}
+
 #if GRANFEM_HAVE_AVX512_LOOPS
-// gather_and_update_padded for 8 nodes per iteration, written with AVX-512
-// intrinsics: the 4 corner pairs of 8 nodes are 2 x 4 16-byte loads assembled
-// into two registers and split into the fx and fy lanes by one permute each.
-// Every lane does the portable loop's operations in its order (0 + c_0 + c_1 +
-// c_2 + c_3, then the update; mul and add never fused: -ffp-contract=off does
-// not apply to intrinsics, but no FMA intrinsic is used), so the bits agree.
+// gather_and_update_padded for 8 nodes per iteration in AVX-512: the 4 corner
+// pairs of 8 nodes are 2 x 4 16-byte loads split into the fx and fy lanes by
+// one permute each (simd::load_pairs8). Every lane does the portable loop's
+// operations in its order (0 + c_0 + c_1 + c_2 + c_3, then the update; with
+// -ffp-contract=off nothing is fused), so the bits agree. With Mirror, the new
+// positions are also stored as (x, y) pairs in xy, and with check_xy the pairs
+// found there first must have the bits of x, y (bit 2 of the result if not).
 // The tail (< 8 nodes) runs the portable loop.
-#define GRANFEM_AVX512 __attribute__((target("avx512f,avx512dq")))
-
-// The pairs of corner slots s[0..3] in one register: fx0 fy0 fx1 fy1 ...
-GRANFEM_AVX512 inline __m512d corner_pairs4(const Real* cf, const Index* s) {
-  __m512d v = _mm512_castpd128_pd512(_mm_loadu_pd(cf + 2 * static_cast<std::size_t>(s[0])));
-  v = _mm512_insertf64x2(v, _mm_loadu_pd(cf + 2 * static_cast<std::size_t>(s[1])), 1);
-  v = _mm512_insertf64x2(v, _mm_loadu_pd(cf + 2 * static_cast<std::size_t>(s[2])), 2);
-  return _mm512_insertf64x2(v, _mm_loadu_pd(cf + 2 * static_cast<std::size_t>(s[3])), 3);
-}
-
-// Lanes where |v| < inf: false for +-inf and NaN (ordered, non-signalling compare).
-GRANFEM_AVX512 inline __mmask8 finite_lanes(__m512d v, __m512d inf) {
-  return _mm512_cmp_pd_mask(_mm512_abs_pd(v), inf, _CMP_LT_OQ);
-}
-
-template <bool Accumulate>
+template <bool Accumulate, bool Mirror>
 GRANFEM_AVX512 int gather_and_update_padded_x8(
     Index begin, Index end, const Index* __restrict pad, std::size_t nn, const Real* __restrict cf,
     const CentralDifferenceCoefficients& k, Real* __restrict fx, Real* __restrict fy,
     const Real* __restrict inv_mass, Real* __restrict vx, Real* __restrict vy, Real* __restrict x,
-    Real* __restrict y) {
-  const __m512d dt = _mm512_set1_pd(k.dt), c_old = _mm512_set1_pd(k.c_old),
-                c_force = _mm512_set1_pd(k.c_force), inf = _mm512_set1_pd(std::numeric_limits<Real>::infinity());
-  const __m512i even = _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0);
-  const __m512i odd = _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1);
-  __mmask8 ok = 0xFF;
+    Real* __restrict y, Real* __restrict xy, bool check_xy) {
+  using simd::Real8;
+  using simd::load8;
+  using simd::store8;
+  const Real dt = k.dt, c_old = k.c_old, c_force = k.c_force;
+  __mmask8 finite = 0xFF;
+  bool mirror_ok = true;
   Index i = begin;
   for (; i + 8 <= end; i += 8) {
-    __m512d sx = _mm512_setzero_pd(), sy = _mm512_setzero_pd();
+    Real8 sx = simd::broadcast(0.0), sy = sx;
     for (int c = 0; c < NodeCornerMap::kPaddedWidth; ++c) {
-      const Index* s = pad + c * nn + i;
-      const __m512d lo = corner_pairs4(cf, s), hi = corner_pairs4(cf, s + 4);
-      sx = _mm512_add_pd(sx, _mm512_permutex2var_pd(lo, even, hi));
-      sy = _mm512_add_pd(sy, _mm512_permutex2var_pd(lo, odd, hi));
+      Real8 cx, cy;
+      simd::load_pairs8(cf, pad + c * nn + i, cx, cy);
+      sx = sx + cx;
+      sy = sy + cy;
     }
-    const __m512d f_x = Accumulate ? _mm512_add_pd(_mm512_loadu_pd(fx + i), sx) : sx;
-    const __m512d f_y = Accumulate ? _mm512_add_pd(_mm512_loadu_pd(fy + i), sy) : sy;
-    _mm512_storeu_pd(fx + i, f_x);
-    _mm512_storeu_pd(fy + i, f_y);
-    const __m512d im = _mm512_loadu_pd(inv_mass + i);
-    const __m512d vxn = _mm512_add_pd(_mm512_mul_pd(c_old, _mm512_loadu_pd(vx + i)),
-                                      _mm512_mul_pd(_mm512_mul_pd(c_force, f_x), im));
-    const __m512d vyn = _mm512_add_pd(_mm512_mul_pd(c_old, _mm512_loadu_pd(vy + i)),
-                                      _mm512_mul_pd(_mm512_mul_pd(c_force, f_y), im));
-    const __m512d xn = _mm512_add_pd(_mm512_loadu_pd(x + i), _mm512_mul_pd(dt, vxn));
-    const __m512d yn = _mm512_add_pd(_mm512_loadu_pd(y + i), _mm512_mul_pd(dt, vyn));
-    ok &= finite_lanes(xn, inf) & finite_lanes(yn, inf) & finite_lanes(vxn, inf) & finite_lanes(vyn, inf);
-    _mm512_storeu_pd(vx + i, vxn);
-    _mm512_storeu_pd(vy + i, vyn);
-    _mm512_storeu_pd(x + i, xn);
-    _mm512_storeu_pd(y + i, yn);
+    const Real8 f_x = Accumulate ? load8(fx + i) + sx : sx;
+    const Real8 f_y = Accumulate ? load8(fy + i) + sy : sy;
+    store8(fx + i, f_x);
+    store8(fy + i, f_y);
+    const Real8 im = load8(inv_mass + i), x0 = load8(x + i), y0 = load8(y + i);
+    const Real8 vxn = c_old * load8(vx + i) + c_force * f_x * im;
+    const Real8 vyn = c_old * load8(vy + i) + c_force * f_y * im;
+    const Real8 xn = x0 + dt * vxn, yn = y0 + dt * vyn;
+    finite &= simd::finite_lanes(xn) & simd::finite_lanes(yn) & simd::finite_lanes(vxn) &
+              simd::finite_lanes(vyn);
+    store8(vx + i, vxn);
+    store8(vy + i, vyn);
+    store8(x + i, xn);
+    store8(y + i, yn);
+    if constexpr (Mirror) {
+      if (check_xy) mirror_ok &= simd::same_pairs8(xy + 2 * static_cast<std::size_t>(i), x0, y0);
+      simd::store_pairs8(xy + 2 * static_cast<std::size_t>(i), xn, yn);
+    }
   }
-  return (ok != 0xFF) | gather_and_update_padded<Accumulate>(i, end, pad, nn, cf, k, fx, fy,
-                                                             inv_mass, vx, vy, x, y);
-}
-
-bool cpu_has_avx512_loops() {
-  static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
-  return has;
+  int bad = finite != 0xFF;
+  if constexpr (Mirror) {
+    bad |= mirror_ok ? 0 : 2;
+    bad |= mirror_tail(i, end, x, y, xy, check_xy);  // before the tail's update
+  }
+  bad |= gather_and_update_padded<Accumulate>(i, end, pad, nn, cf, k, fx, fy, inv_mass, vx, vy, x, y);
+  if constexpr (Mirror) store_mirror(i, end, x, y, xy);
+  return bad;
 }
 #endif
 
 }  // namespace
-
-int gather_and_update_padded_avx512(Index begin, Index end, const NodeCornerMap& map,
-                                    const Real* cf, bool accumulate,
-                                    const CentralDifferenceCoefficients& k, Real* fx, Real* fy,
-                                    const Real* inv_mass, Real* vx, Real* vy, Real* x, Real* y) {
-#if GRANFEM_HAVE_AVX512_LOOPS
-  if (cpu_has_avx512_loops() && !map.padded.empty()) {
-    const std::size_t nn = static_cast<std::size_t>(map.n_nodes());
-    return accumulate ? gather_and_update_padded_x8<true>(begin, end, map.padded.data(), nn, cf, k,
-                                                          fx, fy, inv_mass, vx, vy, x, y)
-                      : gather_and_update_padded_x8<false>(begin, end, map.padded.data(), nn, cf,
-                                                           k, fx, fy, inv_mass, vx, vy, x, y);
-  }
-#else
-  (void)begin, (void)end, (void)map, (void)cf, (void)accumulate, (void)k, (void)fx, (void)fy;
-  (void)inv_mass, (void)vx, (void)vy, (void)x, (void)y;
-#endif
-  return -1;
-}
-
-GRANFEM_KERNEL_CLONES
-int gather_and_update_padded_portable(Index begin, Index end, const NodeCornerMap& map,
-                                      const Real* cf, bool accumulate,
-                                      const CentralDifferenceCoefficients& k, Real* fx, Real* fy,
-                                      const Real* inv_mass, Real* vx, Real* vy, Real* x, Real* y) {
-  const std::size_t nn = static_cast<std::size_t>(map.n_nodes());
-  return accumulate ? gather_and_update_padded<true>(begin, end, map.padded.data(), nn, cf, k, fx,
-                                                     fy, inv_mass, vx, vy, x, y)
-                    : gather_and_update_padded<false>(begin, end, map.padded.data(), nn, cf, k,
-                                                      fx, fy, inv_mass, vx, vy, x, y);
-}
 
 namespace {
 
@@ -267,21 +239,60 @@ int gather_and_update_csr(Index begin, Index end, const NodeCornerMap& map, cons
 
 }  // namespace
 
+int gather_and_update_padded_avx512(Index begin, Index end, const NodeCornerMap& map,
+                                    const Real* cf, bool accumulate,
+                                    const CentralDifferenceCoefficients& k, Real* fx, Real* fy,
+                                    const Real* inv_mass, Real* vx, Real* vy, Real* x, Real* y,
+                                    Real* xy, bool check_xy) {
+#if GRANFEM_HAVE_AVX512_LOOPS
+  if (cpu_has_avx512_loops() && !map.padded.empty()) {
+    const std::size_t nn = static_cast<std::size_t>(map.n_nodes());
+    const Index* pad = map.padded.data();
+    if (xy)
+      return accumulate ? gather_and_update_padded_x8<true, true>(begin, end, pad, nn, cf, k, fx, fy, inv_mass, vx, vy, x, y, xy, check_xy)
+                        : gather_and_update_padded_x8<false, true>(begin, end, pad, nn, cf, k, fx, fy, inv_mass, vx, vy, x, y, xy, check_xy);
+    return accumulate ? gather_and_update_padded_x8<true, false>(begin, end, pad, nn, cf, k, fx, fy, inv_mass, vx, vy, x, y, nullptr, false)
+                      : gather_and_update_padded_x8<false, false>(begin, end, pad, nn, cf, k, fx, fy, inv_mass, vx, vy, x, y, nullptr, false);
+  }
+#else
+  (void)begin, (void)end, (void)map, (void)cf, (void)accumulate, (void)k, (void)fx, (void)fy;
+  (void)inv_mass, (void)vx, (void)vy, (void)x, (void)y, (void)xy, (void)check_xy;
+#endif
+  return -1;
+}
+
+GRANFEM_KERNEL_CLONES
+int gather_and_update_padded_portable(Index begin, Index end, const NodeCornerMap& map,
+                                      const Real* cf, bool accumulate,
+                                      const CentralDifferenceCoefficients& k, Real* fx, Real* fy,
+                                      const Real* inv_mass, Real* vx, Real* vy, Real* x, Real* y,
+                                      Real* xy, bool check_xy) {
+  const std::size_t nn = static_cast<std::size_t>(map.n_nodes());
+  const int stale = xy ? mirror_tail(begin, end, x, y, xy, check_xy) : 0;
+  const int bad = accumulate ? gather_and_update_padded<true>(begin, end, map.padded.data(), nn, cf,
+                                                              k, fx, fy, inv_mass, vx, vy, x, y)
+                             : gather_and_update_padded<false>(begin, end, map.padded.data(), nn,
+                                                               cf, k, fx, fy, inv_mass, vx, vy, x, y);
+  if (xy) store_mirror(begin, end, x, y, xy);
+  return bad | stale;
+}
+
 int gather_and_update(Index begin, Index end, const NodeCornerMap& map, const Real* cf,
                       bool accumulate, const CentralDifferenceCoefficients& k,
                       Real* __restrict fx, Real* __restrict fy, const Real* __restrict inv_mass,
                       Real* __restrict vx, Real* __restrict vy, Real* __restrict x,
-                      Real* __restrict y) {
+                      Real* __restrict y, Real* xy, bool check_xy) {
   if (!map.padded.empty()) {
-#if GRANFEM_HAVE_AVX512_LOOPS
     if (cpu_has_avx512_loops())
       return gather_and_update_padded_avx512(begin, end, map, cf, accumulate, k, fx, fy, inv_mass,
-                                             vx, vy, x, y);
-#endif
+                                             vx, vy, x, y, xy, check_xy);
     return gather_and_update_padded_portable(begin, end, map, cf, accumulate, k, fx, fy, inv_mass,
-                                             vx, vy, x, y);
+                                             vx, vy, x, y, xy, check_xy);
   }
-  return gather_and_update_csr(begin, end, map, cf, accumulate, k, fx, fy, inv_mass, vx, vy, x, y);
+  const int stale = xy ? mirror_tail(begin, end, x, y, xy, check_xy) : 0;
+  const int bad = gather_and_update_csr(begin, end, map, cf, accumulate, k, fx, fy, inv_mass, vx, vy, x, y);
+  if (xy) store_mirror(begin, end, x, y, xy);
+  return bad | stale;
 }
 
 int central_difference_update_damped(Index begin, Index end, const CentralDifferenceCoefficients& k,

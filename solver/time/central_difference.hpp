@@ -40,12 +40,18 @@ int central_difference_update(Index begin, Index end, const CentralDifferenceCoe
 // With the padded map on a CPU with AVX-512 (F and DQ) the pass runs an
 // intrinsics loop over 8 nodes at a time, each corner pair one 16-byte load
 // (the compiler's own vector loop emulates the gather with two scalar loads per
-// corner: 13 % of a step, issue 2); same operations in the same order, so the
-// same bits as the portable loop (test GatherAndUpdate.Avx512LoopHasThePortableBits).
+// corner); same operations in the same order, so the same bits as the portable
+// loop (test GatherAndUpdate.Avx512LoopHasThePortableBits).
+// xy (optional): the coordinate mirror, (x, y) pairs at xy[2 i], xy[2 i + 1]
+// [m], read by the quad4_1pt AVX-512 kernel: the new positions are stored there
+// too, and with check_xy the pairs found there first must be the bits of the
+// positions x, y the pass starts from (the ones the element pass read).
+// Returns 0, or bit 1 when a new velocity or position is not finite, bit 2 when
+// the mirror did not hold the starting positions.
 int gather_and_update(Index begin, Index end, const NodeCornerMap& map, const Real* cf,
-                      bool accumulate, const CentralDifferenceCoefficients& k,
-                      Real* fx, Real* fy, const Real* inv_mass, Real* vx, Real* vy, Real* x,
-                      Real* y);
+                      bool accumulate, const CentralDifferenceCoefficients& k, Real* fx, Real* fy,
+                      const Real* inv_mass, Real* vx, Real* vy, Real* x, Real* y,
+                      Real* xy = nullptr, bool check_xy = false);
 
 // The portable and the AVX-512 loops of gather_and_update's padded path, for
 // the test that they agree bit for bit. The AVX-512 one returns -1 (and does
@@ -53,11 +59,13 @@ int gather_and_update(Index begin, Index end, const NodeCornerMap& map, const Re
 int gather_and_update_padded_portable(Index begin, Index end, const NodeCornerMap& map,
                                       const Real* cf, bool accumulate,
                                       const CentralDifferenceCoefficients& k, Real* fx, Real* fy,
-                                      const Real* inv_mass, Real* vx, Real* vy, Real* x, Real* y);
+                                      const Real* inv_mass, Real* vx, Real* vy, Real* x, Real* y,
+                                      Real* xy = nullptr, bool check_xy = false);
 int gather_and_update_padded_avx512(Index begin, Index end, const NodeCornerMap& map,
                                     const Real* cf, bool accumulate,
                                     const CentralDifferenceCoefficients& k, Real* fx, Real* fy,
-                                    const Real* inv_mass, Real* vx, Real* vy, Real* x, Real* y);
+                                    const Real* inv_mass, Real* vx, Real* vy, Real* x, Real* y,
+                                    Real* xy = nullptr, bool check_xy = false);
 
 // As central_difference_update, and returns in *mvv the sum over the nodes of
 // m v_bar . v_bar with v_bar = (v^{n-1/2} + v^{n+1/2}) / 2 [kg m^2/s^2] (the

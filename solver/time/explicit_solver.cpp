@@ -27,6 +27,7 @@
 
 #include "solver/activity/activity_manager.hpp"
 #include "solver/core/errors.hpp"
+#include "solver/core/simd_avx512.hpp"
 #include "solver/elements/element_kernels.hpp"
 #include "solver/elements/element_reference.hpp"
 #include "solver/materials/von_mises.hpp"
@@ -80,6 +81,19 @@ struct ExplicitSolver::Impl {
   std::vector<Real> cf;                // corner forces, (fx, fy) per slot [N]
   NodeCornerMap map;
   Real* corner_forces(size_t block) { return cf.data() + 2 * static_cast<size_t>(corner_base[block]); }
+  // The coordinate mirror: (x, y) pairs of every node [m], written by the fused
+  // node pass and read by the quad4_1pt AVX-512 kernel (use_xy: the CPU has it,
+  // some block is quad4_1pt, the padded map exists). xy_step: the step at whose
+  // start the mirror holds the positions of every active node (-1: stale). The
+  // steps that write positions otherwise (ledger and damped steps, jumps,
+  // wakes, restores, invalidate_forces) leave it stale, and the element pass
+  // reads the separate arrays; the node pass checks the pairs it finds against
+  // the positions it starts from, so a change made behind the solver's back
+  // stops the run instead of going unseen.
+  std::vector<Real> xy;
+  bool use_xy = false;
+  Step xy_step = -1;
+  Step mirror_passes = 0;  // element passes that read it (diagnostic)
   std::vector<Real> inv_mass;          // [1/kg]
 
   std::vector<Real> block_dt;          // 2 / omega_max per block [s]
@@ -203,6 +217,7 @@ struct ExplicitSolver::Impl {
       std::fill(nd.fy.begin() + body.node_begin, nd.fy.begin() + body.node_end, 0.0);
     }
     activity_generation = activity->generation();
+    xy_step = -1;  // woken bodies were placed; their pairs are stale
     if (contact) contact->set_active_bodies(&activity->active_mask());
     forces_valid = false;
     forces_have_energy = false;
@@ -316,7 +331,7 @@ struct ExplicitSolver::Impl {
   [[noreturn]] void fail(const std::string& what) const { throw StabilityError(step, time(), what); }
 
   // ---- forces ------------------------------------------------------------
-  void element_pass(bool energy) {
+  void element_pass(bool energy, bool from_mirror = false) {
     const Real* x = model.nodes.x.data();
     const Real* y = model.nodes.y.data();
     const int T = threads;
@@ -328,12 +343,17 @@ struct ExplicitSolver::Impl {
         for (const IndexRange& r : elem_ranges[b]) {
           Index begin, end;
           chunk(r.end - r.begin, t, T, begin, end);
-          bad[t] |= element_forces(refs[b], x, y, r.begin + begin, r.begin + end, block_cf,
-                                   energy ? &en[t] : nullptr);
+          if (from_mirror && refs[b].kind == ElementKind::quad4_1pt)
+            bad[t] |= quad4_1pt_forces_from_pairs(refs[b], xy.data(), r.begin + begin,
+                                                  r.begin + end, block_cf) != 0;
+          else
+            bad[t] |= element_forces(refs[b], x, y, r.begin + begin, r.begin + end, block_cf,
+                                     energy ? &en[t] : nullptr);
         }
       }
     });
     counters.element_updates += n_active_elements;
+    mirror_passes += from_mirror;
     for (int t = 0; t < T; ++t)
       if (bad[t]) report_inverted_element();
     if (energy) {
@@ -565,11 +585,15 @@ struct ExplicitSolver::Impl {
     // Hot path: forces not yet computed, no ledger due, undamped: the node
     // gather is fused with the update (same bits as the two separate passes).
     const bool fused = !ledger_due && !forces_valid && !damped && !sms;
+    // The mirror: read by this step's element pass when it holds the positions,
+    // written by every fused node pass.
+    const bool write_xy = fused && use_xy;
+    const bool read_xy = write_xy && xy_step == step;
     if (ledger_due) {
       ledger_pass();
       check_energy();
     } else if (fused) {
-      element_pass(false);
+      element_pass(false, read_xy);
       add_contact_forces();
     } else {
       ensure_forces(false);
@@ -607,7 +631,8 @@ struct ExplicitSolver::Impl {
         if (fused)
           bad[t] |= gather_and_update(begin, end, map, cf.data(), with_contact, cd,
                                      nd.fx.data(), nd.fy.data(), inv_mass.data(), nd.vx.data(),
-                                     nd.vy.data(), nd.x.data(), nd.y.data());
+                                     nd.vy.data(), nd.x.data(), nd.y.data(),
+                                     write_xy ? xy.data() : nullptr, read_xy);
         else if (damped)
           bad[t] |= central_difference_update_damped(begin, end, cd, ufx, ufy,
                                                     nd.mass.data(), inv_mass.data(), nd.vx.data(),
@@ -635,6 +660,7 @@ struct ExplicitSolver::Impl {
         reaction_sum += reaction(m, s.vx, f.vx, nd.fx[i]) * 0.5 * (s.vx + f.vx) * dt;
         nd.vx[i] = f.vx;
         nd.x[i] = s.x + dt * f.vx;
+        if (write_xy) xy[2 * static_cast<size_t>(i)] = nd.x[i];
       }
       if (f.fy) {
         if (damped) {
@@ -644,6 +670,7 @@ struct ExplicitSolver::Impl {
         reaction_sum += reaction(m, s.vy, f.vy, nd.fy[i]) * 0.5 * (s.vy + f.vy) * dt;
         nd.vy[i] = f.vy;
         nd.y[i] = s.y + dt * f.vy;
+        if (write_xy) xy[2 * static_cast<size_t>(i) + 1] = nd.y[i];
       }
     }
     // Damping work of the step: dt/2 (alpha m v_bar) . (v^{n-1/2} + v^{n+1/2}) = alpha dt m |v_bar|^2.
@@ -658,13 +685,17 @@ struct ExplicitSolver::Impl {
     damping_sum += settings.damping_alpha * dt * mvv_sum;
 
     for (int t = 0; t < T; ++t)
-      if (bad[t]) report_non_finite();
+      if (bad[t] & 1) report_non_finite();
+    for (int t = 0; t < T; ++t)
+      if (bad[t] & 2)
+        fail("node positions were changed between steps without invalidate_forces(): the "
+             "element forces of this step used the old ones");
 
     for (RigidWall& w : model.walls) {
       w.ux += w.vx * dt;
       w.uy += w.vy * dt;
     }
-    if (model.periodic_x) wrap_periodic();
+    if (model.periodic_x) wrap_periodic(write_xy);
     if (activity && activity->n_active() < model.n_bodies()) {
       activity->advance(dt);  // quiescent grains: exact free flight, no element work
       quiescent_nodes_stale = true;
@@ -673,6 +704,7 @@ struct ExplicitSolver::Impl {
     ++counters.steps;
     forces_valid = false;
     forces_have_energy = false;
+    if (write_xy) xy_step = step;
   }
 
   [[noreturn]] void report_non_finite() const {
@@ -692,7 +724,8 @@ struct ExplicitSolver::Impl {
 
   // A body whose centroid left [x_min, x_max) is shifted by the period as a
   // whole: F = sum x_a grad N_a is unchanged by a rigid shift (sum grad N_a = 0).
-  void wrap_periodic() {
+  // [in] patch_xy: the mirror was written this step (shifted pairs follow).
+  void wrap_periodic(bool patch_xy) {
     const Real len = model.x_max - model.x_min;
     Nodes& nd = model.nodes;
     for (Index id = 0; id < model.n_bodies(); ++id) {
@@ -709,7 +742,10 @@ struct ExplicitSolver::Impl {
       if (cx >= model.x_max) shift = -len;
       else if (cx < model.x_min) shift = len;
       if (shift != 0)
-        for (Index i = b.node_begin; i < b.node_end; ++i) nd.x[i] += shift;
+        for (Index i = b.node_begin; i < b.node_end; ++i) {
+          nd.x[i] += shift;
+          if (patch_xy) xy[2 * static_cast<size_t>(i)] = nd.x[i];
+        }
     }
   }
 };
@@ -755,6 +791,10 @@ ExplicitSolver::ExplicitSolver(Model& model, const SolverSettings& settings,
   std::vector<const std::vector<Index>*> conns;
   for (const auto& r : s.refs) conns.push_back(&r.conn);
   s.map = build_node_corner_map(model.nodes.n_nodes(), conns, s.corner_base);
+  s.use_xy = settings.coordinate_mirror && cpu_has_avx512_loops() && !s.map.padded.empty() &&
+             std::any_of(s.refs.begin(), s.refs.end(),
+                         [](const ElementReference& r) { return r.kind == ElementKind::quad4_1pt; });
+  if (s.use_xy) s.xy.assign(2 * static_cast<size_t>(model.nodes.n_nodes()), 0.0);
 
   assemble_lumped_mass(model, s.refs);
   s.inv_mass.resize(model.nodes.mass.size());
@@ -1019,6 +1059,7 @@ void ExplicitSolver::controlling_element(Index& block, Index& element) const {
 void ExplicitSolver::invalidate_forces() {
   impl_->forces_valid = false;
   impl_->forces_have_energy = false;
+  impl_->xy_step = -1;
 }
 void ExplicitSolver::set_threads(int threads) {
   impl_->threads = std::max(1, threads);
@@ -1029,6 +1070,7 @@ int ExplicitSolver::threads() const { return impl_->threads; }
 ContactSystem* ExplicitSolver::contact() { return impl_->contact.get(); }
 const Model& ExplicitSolver::model() const { return impl_->model; }
 const ExplicitSolver::Counters& ExplicitSolver::counters() const { return impl_->counters; }
+Step ExplicitSolver::mirror_element_passes() const { return impl_->mirror_passes; }
 
 }  // namespace granfem
 
@@ -1163,6 +1205,7 @@ void ExplicitSolver::restore_state(const std::vector<char>& in) {
   s.counters = t.counters;
   s.quiescent_nodes_stale = t.quiescent_nodes_stale;
   s.activity_generation = t.activity_generation;
+  s.xy_step = -1;  // the restored positions are not in the mirror
   // Forces valid means f^n at x^n is in model.nodes.fx/fy: the caller restored
   // them with the positions (the corner forces are not needed: the next step
   // gathers nothing, and a ledger pass recomputes them bit for bit).

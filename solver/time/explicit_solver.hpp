@@ -111,6 +111,9 @@ class ExplicitSolver {
                                // each over a whole number of steps
   };
   const Counters& counters() const;
+  // Element passes whose quad4_1pt blocks read the coordinate mirror
+  // (SolverSettings::coordinate_mirror; since construction or restore, not saved).
+  Step mirror_element_passes() const;
 
   // Opaque state for checkpoints (issue 5): everything the continuation depends
   // on that is not public in Model (time base, step, dt, ledger and its running

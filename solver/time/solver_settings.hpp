@@ -46,6 +46,11 @@ struct SolverSettings {
   // Mass scaling by kind (issue 7). kind uniform with dt_target is the same as
   // mass_scaling_dt = dt_target; setting both is refused.
   MassScaling mass_scaling;
+  // Where the CPU has AVX-512, the quad4_1pt kernel reads (x, y) pairs that the
+  // fused node pass also writes (a coordinate mirror: one 16-byte load per
+  // corner instead of two gathers; issue 2). The same bits either way (test
+  // SolverMirror.GivesTheBitsOfTheSeparateArrays); off only for that comparison.
+  bool coordinate_mirror = true;
 };
 
 }  // namespace granfem
