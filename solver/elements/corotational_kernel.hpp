@@ -43,6 +43,27 @@ template <class V>
   e12 = 0.5 * (c * (f12 + f21) + s * (f22 - f11));
 }
 
+// -w P = -w R S at one integration point from F: the co-rotated Biot strain
+// (polar_strain), the linear elastic S = lambda tr(eps) I + 2 mu eps, rotated
+// back. [in] w: weight times thickness [m^2 m]; [in,out] w_int: the strain
+// energy 1/2 w eps:S added when Energy [J]. V as in polar_strain.
+template <class V, bool Energy>
+[[gnu::always_inline]] inline void weighted_piola(V f11, V f12, V f21, V f22, Real lambda,
+                                                  Real two_mu, V w, V& w_int, V& p11, V& p12,
+                                                  V& p21, V& p22) {
+  V c, s, e11, e22, e12;
+  polar_strain(f11, f12, f21, f22, c, s, e11, e22, e12);
+  const V tr = e11 + e22;
+  const V s11 = lambda * tr + two_mu * e11;
+  const V s22 = lambda * tr + two_mu * e22;
+  const V s12 = two_mu * e12;
+  if constexpr (Energy) w_int = w_int + 0.5 * w * (s11 * e11 + s22 * e22 + 2.0 * s12 * e12);
+  p11 = -w * (c * s11 - s * s12);
+  p12 = -w * (c * s12 - s * s22);
+  p21 = -w * (s * s11 + c * s12);
+  p22 = -w * (s * s12 + c * s22);
+}
+
 struct Energies {
   Real internal = 0;   // [J] (per the model's thickness)
   Real hourglass = 0;  // [J]
@@ -100,17 +121,9 @@ template <int NPE, int NPT, bool Hourglass, bool Energy>
       f21 += ya[a] * gxa; f22 += ya[a] * gya;
     }
     bad |= !(f11 * f22 - f12 * f21 > 0);  // inverted, degenerate or NaN
-    Real c, s, e11, e22, e12;
-    polar_strain(f11, f12, f21, f22, c, s, e11, e22, e12);
-    const Real tr = e11 + e22;
-    const Real s11 = lambda * tr + two_mu * e11;
-    const Real s22 = lambda * tr + two_mu * e22;
-    const Real s12 = two_mu * e12;
-    const Real w = wt[p * n + e];
-    if constexpr (Energy) w_int += 0.5 * w * (s11 * e11 + s22 * e22 + 2 * s12 * e12);
-    // -w P = -w R S
-    const Real p11 = -w * (c * s11 - s * s12), p12 = -w * (c * s12 - s * s22);
-    const Real p21 = -w * (s * s11 + c * s12), p22 = -w * (s * s12 + c * s22);
+    Real p11, p12, p21, p22;
+    weighted_piola<Real, Energy>(f11, f12, f21, f22, lambda, two_mu, wt[p * n + e], w_int, p11, p12,
+                                 p21, p22);
 #pragma GCC unroll 4
     for (int a = 0; a < NPE; ++a) {
       const Real gxa = gx[(p * NPE + a) * n + e], gya = gy[(p * NPE + a) * n + e];
@@ -168,15 +181,8 @@ template <class V, bool Energy>
   const V f11 = x02 * bx0 + x13 * bx1, f12 = x02 * by0 + x13 * by1;
   const V f21 = y02 * bx0 + y13 * bx1, f22 = y02 * by0 + y13 * by1;
   det = f11 * f22 - f12 * f21;
-  V c, s, e11, e22, e12;
-  polar_strain(f11, f12, f21, f22, c, s, e11, e22, e12);
-  const V tr = e11 + e22;
-  const V s11 = lambda * tr + two_mu * e11;
-  const V s22 = lambda * tr + two_mu * e22;
-  const V s12 = two_mu * e12;
-  if constexpr (Energy) w_int = w_int + 0.5 * w * (s11 * e11 + s22 * e22 + 2.0 * s12 * e12);
-  const V p11 = -w * (c * s11 - s * s12), p12 = -w * (c * s12 - s * s22);
-  const V p21 = -w * (s * s11 + c * s12), p22 = -w * (s * s12 + c * s22);
+  V p11, p12, p21, p22;
+  weighted_piola<V, Energy>(f11, f12, f21, f22, lambda, two_mu, w, w_int, p11, p12, p21, p22);
   const V fx0 = p11 * bx0 + p12 * by0, fx1 = p11 * bx1 + p12 * by1;
   const V fy0 = p21 * bx0 + p22 * by0, fy1 = p21 * bx1 + p22 * by1;
   // Hourglass: H = sum_a gamma_a x_a = gamma_0 x02 + gamma_1 x13 + (x_2 - x_3) / 2.

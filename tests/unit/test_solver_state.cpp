@@ -36,13 +36,7 @@ Model scene(int n_grains = 4) {
   add_disk(m, d / 2 * std::cos(th), 3 * R + d / 2 * std::sin(th), -1.0, 0.0);
   add_disk(m, 4 * R, R + gap / (2 * std::cos(th)), 0.0, -1.0);
   if (n_grains > 3) add_disk(m, 12 * R, 6 * R, 0.3, 0.1);  // free flight: goes to sleep
-  RigidWall floor;
-  floor.name = "bottom";
-  floor.px = 0;
-  floor.py = 0;
-  floor.nx = 0;
-  floor.ny = 1;
-  floor.vx = 0.5;  // [m/s]: the floor drags the grain (wall work, friction)
+  RigidWall floor = floor_wall(0.5);  // [m/s]: the floor drags the grain (wall work, friction)
   floor.group = 1;
   m.walls.push_back(floor);
   return m;

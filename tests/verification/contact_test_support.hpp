@@ -41,6 +41,18 @@ inline void total_momentum(const Model& m, Real& px, Real& py) {
   }
 }
 
+// The rigid floor y = 0 (normal +y), "bottom", sliding along x at vx [m/s].
+inline RigidWall floor_wall(Real vx = 0) {
+  RigidWall w;
+  w.name = "bottom";
+  w.px = 0;
+  w.py = 0;
+  w.nx = 0;
+  w.ny = 1;
+  w.vx = vx;
+  return w;
+}
+
 inline Real body_mass(const Model& m, Index b) {
   Real s = 0;
   for (Index i = m.bodies[b].node_begin; i < m.bodies[b].node_end; ++i) s += m.nodes.mass[i];

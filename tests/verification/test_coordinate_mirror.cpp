@@ -60,14 +60,7 @@ Model mirror_scene() {
     m.prescribed.push_back(left);
     m.prescribed.push_back(right);
   }
-  RigidWall bottom;
-  bottom.name = "bottom";
-  bottom.px = 0;
-  bottom.py = 0;
-  bottom.nx = 0;
-  bottom.ny = 1;
-  bottom.vx = 0.7;
-  m.walls = {bottom};
+  m.walls = {floor_wall(0.7)};
   return m;
 }
 
