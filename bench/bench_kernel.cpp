@@ -296,30 +296,45 @@ int kernel_main(const std::vector<std::string>& args) {
      << "  \nBuild: " << build_kind() << "  \nCommand: `build/granfem-bench kernel --default-suite`\n\n"
      << "Whole explicit step (elements + fused gather and update, no contact), ns per element-step; "
         "bound = bytes_per_element / STREAM triad of the same run and thread count.\n\n"
+     << "Each case measured in 3 rounds alternating 1 and 2 threads; the row is the median round "
+        "(the range of the 3 rounds in brackets), the speed-up the ratio of the median rounds.\n\n"
      << "Columns: median of individually timed steps (ns/elem-step), best step, CPU time per thread "
         "(robust to descheduling on a shared machine), per-phase medians, load average at the "
         "measurement.\n\n"
      << "| element | elements | threads | ns/elem-step | best | cpu/thread | elements | node pass "
         "| bytes/elem | triad GB/s | bound ns | ratio | speed-up 2T | load |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  // 1 and 2 threads alternated over kRounds rounds on the same plate, and the
+  // median round of each kept: on a shared machine whose speed drifts between
+  // phases, one 1-thread and one later 2-thread measurement can fall in
+  // different phases (one suite run gave a 2-thread speed-up of 1.49 where six
+  // alternated pairs gave 1.9-2.8), and the speed-up is their ratio.
+  constexpr int kRounds = 3;
   for (ElementKind k : {ElementKind::quad4_1pt, ElementKind::quad4_full, ElementKind::tri3})
     for (Index n : {1000, 100000, 1000000}) {
       Plate p(k, n);
+      std::vector<Result> rounds[2];
+      for (int round = 0; round < kRounds; ++round)
+        for (int t : {1, 2}) {
+          rounds[t - 1].push_back(p.measure(t, 0));
+          std::printf("%s\n", rounds[t - 1].back().json.c_str());
+          std::fflush(stdout);
+        }
       double t1 = 0;
       for (int t : {1, 2}) {
-        const Result r = p.measure(t, 0);
-        std::printf("%s\n", r.json.c_str());
-        std::fflush(stdout);
+        std::vector<Result>& rs = rounds[t - 1];
+        std::sort(rs.begin(), rs.end(), [](const Result& a, const Result& b) { return a.ns_step < b.ns_step; });
+        const Result& r = rs[rs.size() / 2];
         lines.push_back(r.json);
         if (t == 1) t1 = r.ns_step;
         char row[400], speedup[32] = "";
         if (t == 2) std::snprintf(speedup, sizeof speedup, "%.2f", t1 / r.ns_step);
         std::snprintf(row, sizeof row,
-                      "| %s | %d | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.0f | %.1f | %.2f "
+                      "| %s | %d | %d | %.2f (%.2f-%.2f) | %.2f | %.2f | %.2f | %.2f | %.0f | %.1f | %.2f "
                       "| %.2f | %s | %.1f |\n",
-                      kind_name(k), p.n_elements(), t, r.ns_step, r.ns_best, r.ns_cpu,
-                      r.ns_elements, r.ns_node_pass, r.bytes, r.triad, r.bytes / r.triad,
-                      r.ratio, speedup, load_average());
+                      kind_name(k), p.n_elements(), t, r.ns_step, rs.front().ns_step,
+                      rs.back().ns_step, r.ns_best, r.ns_cpu, r.ns_elements, r.ns_node_pass,
+                      r.bytes, r.triad, r.bytes / r.triad, r.ratio, speedup, load_average());
         md << row;
       }
     }
