@@ -20,8 +20,8 @@ CentralDifferenceCoefficients central_difference_coefficients(Real dt, Real alph
 
 // Nodes [begin, end): f_i (+)= sum of the node's corner forces in map order.
 // [in] map, cf: corner forces as (fx, fy) pairs, slot s at cf[2 s], cf[2 s + 1]
-// [N] (one 16-byte load per corner in the gather); [in,out] fx, fy [N]
-// (overwritten unless accumulate).
+// [N] (so that the AVX-512 node pass loads a corner with one 16-byte load);
+// [in,out] fx, fy [N] (overwritten unless accumulate).
 void gather_corner_forces(Index begin, Index end, const NodeCornerMap& map, const Real* cf,
                           bool accumulate, Real* fx, Real* fy);
 
@@ -46,8 +46,8 @@ int central_difference_update(Index begin, Index end, const CentralDifferenceCoe
 // [m], read by the quad4_1pt AVX-512 kernel: the new positions are stored there
 // too, and with check_xy the pairs found there first must be the bits of the
 // positions x, y the pass starts from (the ones the element pass read).
-// Returns 0, or bit 1 when a new velocity or position is not finite, bit 2 when
-// the mirror did not hold the starting positions.
+// Returns 0; or with 1 set when a new velocity or position is not finite, with 2
+// set when the mirror did not hold the starting positions.
 int gather_and_update(Index begin, Index end, const NodeCornerMap& map, const Real* cf,
                       bool accumulate, const CentralDifferenceCoefficients& k, Real* fx, Real* fy,
                       const Real* inv_mass, Real* vx, Real* vy, Real* x, Real* y,

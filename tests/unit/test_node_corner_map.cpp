@@ -152,6 +152,38 @@ TEST(GatherAndUpdate, Avx512LoopHasThePortableBits) {
     }
 }
 
+TEST(GatherAndUpdate, Avx512LoopWritesAndChecksTheCoordinateMirror) {
+  // With the mirror, both loops store the new positions as (x, y) pairs (same
+  // bits) and report (value 2) a pair that was not the starting position, in a
+  // vector lane (node 3) and in the tail (the last node).
+  const GrainMesh g = mesh_round(4.5e-5, 2);
+  const std::vector<Index> conn = component_major(g.conn, 4);
+  const Index n = static_cast<Index>(g.x.size());
+  ASSERT_NE(n % 8, 0);  // the precondition: a tail
+  const NodeCornerMap m = build_node_corner_map(n, {&conn}, {0});
+  const std::vector<Real> cf = interleave(random_corners(conn.size(), 8), random_corners(conn.size(), 9));
+  const CentralDifferenceCoefficients k = central_difference_coefficients(7e-8, 0);
+  for (Index stale : {Index(-1), Index(3), n - 1}) {
+    std::vector<Real> xy0(2 * static_cast<size_t>(n));
+    for (Index i = 0; i < n; ++i) {
+      xy0[2 * i] = g.x[i];
+      xy0[2 * i + 1] = g.y[i];
+    }
+    if (stale >= 0) xy0[2 * stale + 1] += 1e-9;
+    std::vector<Real> f1(n, 0.0), f2 = f1, vx1(n, 0.1), vy1(n, 0.0), x1(g.x), y1(g.y), im(n, 1e6);
+    std::vector<Real> fx2 = f1, fy2 = f1, vx2 = vx1, vy2 = vy1, x2 = x1, y2 = y1, xy1 = xy0, xy2 = xy0;
+    const int p = gather_and_update_padded_portable(0, n, m, cf.data(), false, k, f1.data(), f2.data(), im.data(), vx1.data(), vy1.data(), x1.data(), y1.data(), xy1.data(), true);
+    const int v = gather_and_update_padded_avx512(0, n, m, cf.data(), false, k, fx2.data(), fy2.data(), im.data(), vx2.data(), vy2.data(), x2.data(), y2.data(), xy2.data(), true);
+    if (v < 0) GTEST_SKIP() << "no AVX-512 F/DQ on this CPU";
+    EXPECT_EQ(p, stale >= 0 ? 2 : 0) << "stale node " << stale;
+    EXPECT_EQ(v, stale >= 0 ? 2 : 0) << "stale node " << stale;
+    for (Index i = 0; i < n; ++i) {
+      EXPECT_TRUE(same_bits(xy1[2 * i], x1[i]) && same_bits(xy1[2 * i + 1], y1[i])) << "node " << i;
+      EXPECT_TRUE(same_bits(xy2[2 * i], xy1[2 * i]) && same_bits(xy2[2 * i + 1], xy1[2 * i + 1])) << "node " << i;
+    }
+  }
+}
+
 TEST(GatherAndUpdate, Avx512LoopReportsANonFiniteNode) {
   // An infinite corner force in any lane (here the 6th node of the first block
   // of 8) must be reported, as the portable loop's finiteness test does.
