@@ -16,7 +16,13 @@ namespace granfem::frame {
 struct BodyState {
   double cx = 0, cy = 0;  // centroid [m]
   std::int32_t group = 0; // contact group
+  // The 4 bytes the compiler would pad with, named and always 0: frames are
+  // written as raw structs, and implicit padding put undefined bytes (stale
+  // heap contents) into otherwise identical files (test FrameIo.FileBytesAreThoseOfTheValues).
+  std::int32_t reserved = 0;
 };
+static_assert(sizeof(BodyState) == 2 * sizeof(double) + 2 * sizeof(std::int32_t),
+              "BodyState must have no implicit padding (its bytes are written to frame files)");
 
 // One contact resultant: between two bodies, or a body and a wall (body_b < 0:
 // wall -body_b - 1; then the segment goes from the centroid to the point).
@@ -25,6 +31,8 @@ struct Contact {
   double fn = 0, ft = 0;  // normal and tangential force [N/m]
   double px = 0, py = 0;  // contact point [m]
 };
+static_assert(sizeof(Contact) == 2 * sizeof(std::int32_t) + 4 * sizeof(double),
+              "Contact must have no implicit padding (its bytes are written to frame files)");
 
 // A wall as a polyline to draw (asperities included) [m].
 struct WallPolyline {

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <new>
 #include <stdexcept>
 #include <vector>
 
@@ -102,6 +103,30 @@ TEST(FrameIo, RoundTripPreservesEveryFieldBitForBit) {
   EXPECT_EQ(g.y_min, -1e-3);
   EXPECT_EQ(g.n_cells(), 2);
   EXPECT_EQ(g.n_nodes(), 5);
+}
+
+TEST(FrameIo, FileBytesAreThoseOfTheValues) {
+  // Two frames of the same values, one built in memory scribbled with 0xAB
+  // beforehand (as a reused heap block would be), must give the same file
+  // bytes: no struct written raw may carry undefined padding. With BodyState's
+  // 4 padding bytes unnamed, the file held the scribble (and stale heap
+  // contents in real runs: frames of identical runs differed in 198 bytes).
+  const auto body_in = [](unsigned char fill) {
+    alignas(granfem::frame::BodyState) unsigned char buf[sizeof(granfem::frame::BodyState)];
+    std::memset(buf, fill, sizeof buf);
+    granfem::frame::BodyState* b = new (buf) granfem::frame::BodyState;  // default-initialised: padding keeps the fill
+    b->cx = 1e-3;
+    b->cy = 2e-3;
+    b->group = 1;
+    return *b;
+  };
+  Frame a = sample(), b = sample();
+  a.bodies = {body_in(0x00)};
+  b.bodies = {body_in(0xAB)};
+  const std::string pa = (dir() / "bytes_a.gfrm").string(), pb = (dir() / "bytes_b.gfrm").string();
+  write_frame(pa, a);
+  write_frame(pb, b);
+  EXPECT_EQ(bytes_of(pa), bytes_of(pb));
 }
 
 TEST(FrameIo, EmptyFrameRoundTrips) {
