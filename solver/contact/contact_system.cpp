@@ -430,6 +430,29 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
   const Real period = model.x_max - model.x_min;
   const Real zeta = I.settings.damping_ratio;
   const Real tscale = I.settings.tangential_scale;
+  // The response of one touching slot of any kind: penetration pen [m],
+  // penalty k [N/m], unit normal (nx, ny) towards the slave, slave-minus-master
+  // velocity (vrx, vry) [m/s], effective mass [kg], the two contact groups;
+  // the slot's friction history h (elastic slip force) is updated.
+  const auto respond = [&](Real pen, Real k, Real nx, Real ny, Real vrx, Real vry, Real m_eff,
+                           Index group_a, Index group_b, Real& h) {
+    const Real tx = -ny, ty = nx;
+    const Real vn = vrx * nx + vry * ny, vt = vrx * tx + vry * ty;
+    const Index gp = I.group_pair(group_a, group_b);
+    const ContactResponse cr =
+        contact_response(pen, k, tscale * k, vn, vt, m_eff, zeta, I.law[gp], I.has_law[gp], h, dt);
+    h = cr.ft;
+    return cr;
+  };
+  // The end of every slot: an open contact forgets its elastic slip (tested
+  // first: most slots are open and already 0, and an unchanged line is not
+  // written back); the flag byte always, the full result only when set.
+  const auto finish_slot = [](const SlotResult& r, Index i, Real* hist, std::uint8_t* flag,
+                              SlotResult* out) {
+    if (!r.active && hist[i] != 0) hist[i] = 0;
+    flag[i] = slot_flag(r);
+    if (flag[i]) out[i] = r;
+  };
 
   // ---- Node-to-segment contacts, both ways (each slot is one slave node
   // against one master body; the nearest face of that body decides).
@@ -528,17 +551,14 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
           // Contact direction: the normal of the smooth surface at the
           // closest point, the exact gradient of the gap (smooth_segment.hpp).
           const Real nx = best.nx, ny = best.ny;
-          const Real tx = -ny, ty = nx;
           const Real* w = best.w;
           const Real vrx = VX[ns] - (w[0] * VX[ip] + w[1] * VX[a] + w[2] * VX[b] + w[3] * VX[in]);
           const Real vry = VY[ns] - (w[0] * VY[ip] + w[1] * VY[a] + w[2] * VY[b] + w[3] * VY[in]);
-          const Real vn = vrx * nx + vry * ny, vt = vrx * tx + vry * ty;
           const Real mm = (1 - xi) * M[a] + xi * M[b];
           const Real m_eff = (M[ns] > 0 && mm > 0) ? M[ns] * mm / (M[ns] + mm) : 0;
-          const Index gp = I.group_pair(model.bodies[model.nodes.body[ns]].group, model.bodies[S.seg_body[best_seg]].group);
           const ContactResponse cr =
-              contact_response(pen, k, tscale * k, vn, vt, m_eff, zeta, I.law[gp], I.has_law[gp], hist[i], dt);
-          hist[i] = cr.ft;
+              respond(pen, k, nx, ny, vrx, vry, m_eff, model.bodies[model.nodes.body[ns]].group,
+                      model.bodies[S.seg_body[best_seg]].group, hist[i]);
           r.master = best_seg;
           r.xi = xi;
           for (int j = 0; j < 4; ++j) r.w[j] = w[j];
@@ -546,11 +566,7 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
           set_touching(r, cr, nx, ny, best.cx - best_shift, best.cy, pen, S.seg_size[best_seg]);
         }
       }
-      // An open contact forgets its elastic slip (tested first: most slots
-      // are open and already 0, and an unchanged line is not written back).
-      if (!r.active && hist[i] != 0) hist[i] = 0;
-      flag[i] = slot_flag(r);
-      if (flag[i]) out[i] = r;
+      finish_slot(r, i, hist, flag, out);
     };
     for_each_slot(I.threads, n, slot);
   }
@@ -571,24 +587,16 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
       const WallDistance d = wall_distance(w, wall_wraps(model, w), period, X[ns], Y[ns], nullptr, 0);
       if (d.phi < 0) {
         const Real pen = -d.phi;
-        const Real tx = -d.ny, ty = d.nx;
-        const Real k = S.node_stiffness[bn];
-        const Real vrx = VX[ns] - w.vx, vry = VY[ns] - w.vy;
-        const Real vn = vrx * d.nx + vry * d.ny, vt = vrx * tx + vry * ty;
-        const Index gp = I.group_pair(model.bodies[model.nodes.body[ns]].group, w.group);
         const ContactResponse cr =
-            contact_response(pen, k, tscale * k, vn, vt, M[ns], zeta, I.law[gp], I.has_law[gp], hist[i], dt);
-        hist[i] = cr.ft;
+            respond(pen, S.node_stiffness[bn], d.nx, d.ny, VX[ns] - w.vx, VY[ns] - w.vy, M[ns],
+                    model.bodies[model.nodes.body[ns]].group, w.group, hist[i]);
         // A half-plane has no wrong side to push towards, so a deep node is
         // still pushed out, and reported.
         r.deep = pen > pass_through_depth * S.node_size[bn];
         r.master = d.asperity;
         set_touching(r, cr, d.nx, d.ny, X[ns] + pen * d.nx, Y[ns] + pen * d.ny, pen, S.node_size[bn]);
-      } else if (hist[i] != 0) {
-        hist[i] = 0;
       }
-      flag[i] = slot_flag(r);
-      if (flag[i]) out[i] = r;
+      finish_slot(r, i, hist, flag, out);
     };
     for_each_slot(I.threads, n, slot);
   }
@@ -611,26 +619,19 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
         const Real pen = -q.phi;
         const Index a = S.seg_a[q.seg], b = S.seg_b[q.seg];
         const Real xi = q.xi;
-        const Real tx = -q.ny, ty = q.nx;
         // The chord's own penalty stiffness (constant along it: the force is
         // the gradient of (1/2) k pen^2, test_asperity_tip.cpp).
         const Real k = S.seg_stiffness[q.seg];
         const Real vrx = (1 - xi) * VX[a] + xi * VX[b] - w.vx, vry = (1 - xi) * VY[a] + xi * VY[b] - w.vy;
-        const Real vn = vrx * q.nx + vry * q.ny, vt = vrx * tx + vry * ty;
         const Real m_eff = (1 - xi) * M[a] + xi * M[b];  // against a rigid (infinitely heavy) wall
-        const Index gp = I.group_pair(model.bodies[C.slot_body[i]].group, w.group);
-        const ContactResponse cr =
-            contact_response(pen, k, tscale * k, vn, vt, m_eff, zeta, I.law[gp], I.has_law[gp], hist[i], dt);
-        hist[i] = cr.ft;
+        const ContactResponse cr = respond(pen, k, q.nx, q.ny, vrx, vry, m_eff,
+                                           model.bodies[C.slot_body[i]].group, w.group, hist[i]);
         r.deep = pen > pass_through_depth * S.seg_size[q.seg];
         r.master = q.seg;
         r.xi = xi;
         set_touching(r, cr, q.nx, q.ny, q.px, q.py, pen, S.seg_size[q.seg]);
-      } else if (hist[i] != 0) {
-        hist[i] = 0;
       }
-      flag[i] = slot_flag(r);
-      if (flag[i]) out[i] = r;
+      finish_slot(r, i, hist, flag, out);
     };
     for_each_slot(I.threads, n, slot);
   }
