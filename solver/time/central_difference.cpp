@@ -124,22 +124,29 @@ template <bool Accumulate>
   return bad;
 }
 
-// The coordinate mirror outside the AVX-512 loop: 2 if the pairs xy holds for
-// nodes [begin, end) are not the bits of x, y (checked only with check), else 0;
-// and the pairs of the new x, y stored.
-int mirror_tail(Index begin, Index end, const Real* x, const Real* y, const Real* xy, bool check) {
-  if (!check) return 0;
-  for (Index i = begin; i < end; ++i)
-    if (std::memcmp(&xy[2 * static_cast<std::size_t>(i)], &x[i], sizeof(Real)) != 0 ||
-        std::memcmp(&xy[2 * static_cast<std::size_t>(i) + 1], &y[i], sizeof(Real)) != 0)
-      return 2;
-  return 0;
-}
-void store_mirror(Index begin, Index end, const Real* x, const Real* y, Real* xy) {
-  for (Index i = begin; i < end; ++i) {
-    xy[2 * static_cast<std::size_t>(i)] = x[i];
-    xy[2 * static_cast<std::size_t>(i) + 1] = y[i];
-  }
+// The coordinate mirror around a scalar node pass over [begin, end) (the
+// portable and CSR loops, and the AVX-512 loop's tail): update() runs the
+// pass; with xy, the pairs found there are first compared with x, y (when
+// check; 2 is added to the result if any differs) and the new x, y stored
+// there after.
+// Always inlined, with the update lambdas, so that each target clone compiles
+// the pass for its own ISA.
+template <class Update>
+[[gnu::always_inline]] inline int with_mirror(Index begin, Index end, const Real* x, const Real* y, Real* xy, bool check,
+                Update update) {
+  int stale = 0;
+  if (xy && check)
+    for (Index i = begin; i < end && !stale; ++i)
+      if (std::memcmp(&xy[2 * static_cast<std::size_t>(i)], &x[i], sizeof(Real)) != 0 ||
+          std::memcmp(&xy[2 * static_cast<std::size_t>(i) + 1], &y[i], sizeof(Real)) != 0)
+        stale = 2;
+  const int bad = update();
+  if (xy)
+    for (Index i = begin; i < end; ++i) {
+      xy[2 * static_cast<std::size_t>(i)] = x[i];
+      xy[2 * static_cast<std::size_t>(i) + 1] = y[i];
+    }
+  return bad | stale;
 }
 
 #if GRANFEM_HAVE_AVX512_LOOPS
@@ -191,20 +198,13 @@ GRANFEM_AVX512 int gather_and_update_padded_x8(
       simd::store_pairs8(xy + 2 * static_cast<std::size_t>(i), xn, yn);
     }
   }
-  int bad = finite != 0xFF;
-  if constexpr (Mirror) {
-    bad |= mirror_ok ? 0 : 2;
-    bad |= mirror_tail(i, end, x, y, xy, check_xy);  // before the tail's update
-  }
-  bad |= gather_and_update_padded<Accumulate>(i, end, pad, nn, cf, k, fx, fy, inv_mass, vx, vy, x, y);
-  if constexpr (Mirror) store_mirror(i, end, x, y, xy);
-  return bad;
+  const int bad = (finite != 0xFF) | (mirror_ok ? 0 : 2);
+  return bad | with_mirror(i, end, x, y, Mirror ? xy : nullptr, check_xy, [&]() __attribute__((always_inline)) {
+           return gather_and_update_padded<Accumulate>(i, end, pad, nn, cf, k, fx, fy, inv_mass, vx,
+                                                       vy, x, y);
+         });
 }
 #endif
-
-}  // namespace
-
-namespace {
 
 // The fused pass with the CSR map (nodes of more than kPaddedWidth corners).
 GRANFEM_KERNEL_CLONES
@@ -268,13 +268,12 @@ int gather_and_update_padded_portable(Index begin, Index end, const NodeCornerMa
                                       const Real* inv_mass, Real* vx, Real* vy, Real* x, Real* y,
                                       Real* xy, bool check_xy) {
   const std::size_t nn = static_cast<std::size_t>(map.n_nodes());
-  const int stale = xy ? mirror_tail(begin, end, x, y, xy, check_xy) : 0;
-  const int bad = accumulate ? gather_and_update_padded<true>(begin, end, map.padded.data(), nn, cf,
-                                                              k, fx, fy, inv_mass, vx, vy, x, y)
-                             : gather_and_update_padded<false>(begin, end, map.padded.data(), nn,
-                                                               cf, k, fx, fy, inv_mass, vx, vy, x, y);
-  if (xy) store_mirror(begin, end, x, y, xy);
-  return bad | stale;
+  const Index* pad = map.padded.data();
+  return with_mirror(begin, end, x, y, xy, check_xy, [&]() __attribute__((always_inline)) {
+    return accumulate
+               ? gather_and_update_padded<true>(begin, end, pad, nn, cf, k, fx, fy, inv_mass, vx, vy, x, y)
+               : gather_and_update_padded<false>(begin, end, pad, nn, cf, k, fx, fy, inv_mass, vx, vy, x, y);
+  });
 }
 
 int gather_and_update(Index begin, Index end, const NodeCornerMap& map, const Real* cf,
@@ -289,10 +288,9 @@ int gather_and_update(Index begin, Index end, const NodeCornerMap& map, const Re
     return gather_and_update_padded_portable(begin, end, map, cf, accumulate, k, fx, fy, inv_mass,
                                              vx, vy, x, y, xy, check_xy);
   }
-  const int stale = xy ? mirror_tail(begin, end, x, y, xy, check_xy) : 0;
-  const int bad = gather_and_update_csr(begin, end, map, cf, accumulate, k, fx, fy, inv_mass, vx, vy, x, y);
-  if (xy) store_mirror(begin, end, x, y, xy);
-  return bad | stale;
+  return with_mirror(begin, end, x, y, xy, check_xy, [&]() __attribute__((always_inline)) {
+    return gather_and_update_csr(begin, end, map, cf, accumulate, k, fx, fy, inv_mass, vx, vy, x, y);
+  });
 }
 
 int central_difference_update_damped(Index begin, Index end, const CentralDifferenceCoefficients& k,
