@@ -20,6 +20,7 @@
 // 1/2 k |H|^2 and the force f_a = -k H gamma_a are objective and exact.
 #pragma once
 #include <cmath>
+#include <cstddef>
 
 #include "solver/core/types.hpp"
 #include "solver/elements/element_reference.hpp"
@@ -201,15 +202,21 @@ template <class V, bool Energy>
   fy[3] = -fy1 - khy * g3;
 }
 
-template <bool Energy>
+// Node i's coordinates are x[Stride i], y[Stride i]: Stride 1 for the separate
+// arrays, 2 for (x, y) pairs (x = xy, y = xy + 1: the AVX-512 kernel's tail).
+template <bool Energy, int Stride = 1>
 [[gnu::always_inline]] inline int quad4_1pt_forces_one(const KernelView v, const Real* __restrict x,
                                                        const Real* __restrict y, Index e,
                                                        Real* __restrict cf, Real& w_int,
                                                        Real& w_hg) {
   const Index n = v.n;
   const Index* __restrict conn = v.conn;
-  const Real xa[4] = {x[conn[e]], x[conn[n + e]], x[conn[2 * n + e]], x[conn[3 * n + e]]};
-  const Real ya[4] = {y[conn[e]], y[conn[n + e]], y[conn[2 * n + e]], y[conn[3 * n + e]]};
+  const std::size_t i0 = Stride * static_cast<std::size_t>(conn[e]),
+                    i1 = Stride * static_cast<std::size_t>(conn[n + e]),
+                    i2 = Stride * static_cast<std::size_t>(conn[2 * n + e]),
+                    i3 = Stride * static_cast<std::size_t>(conn[3 * n + e]);
+  const Real xa[4] = {x[i0], x[i1], x[i2], x[i3]};
+  const Real ya[4] = {y[i0], y[i1], y[i2], y[i3]};
   Real fx[4], fy[4], det;
   quad4_1pt_core<Real, Energy>(xa, ya, v.gx[e], v.gx[n + e], v.gy[e], v.gy[n + e], v.wt[e],
                                v.gamma[e], v.gamma[n + e], v.k_hg[e], v.lambda, v.two_mu, fx, fy,

@@ -9,7 +9,8 @@
 namespace granfem {
 
 // Internal forces of elements [begin, end) of one block into its corner arrays.
-// [in] r, x, y (current coordinates [m]); [out] cf (slot a * r.n + e) [N];
+// [in] r, x, y (current coordinates [m]); [out] cf: corner forces as (fx, fy)
+// pairs, slot s = a * r.n + e at cf[2 s], cf[2 s + 1] [N];
 // en: nullptr skips the energy sums (the fast path), else energies are added to it.
 // Returns the count of elements with det F <= 0 or non-finite at some point.
 int quad4_1pt_forces(const ElementReference& r, const Real* x, const Real* y, Index begin,

@@ -36,23 +36,9 @@ GRANFEM_AVX512 int quad4_1pt_pairs_x8(const corotational::KernelView v, const Re
     bad |= simd::positive_lanes(det) != 0xFF;  // inverted, degenerate or NaN
     for (int a = 0; a < 4; ++a) simd::store_pairs8(cf + 2 * static_cast<std::size_t>(a * n + e), fx[a], fy[a]);
   }
-  for (; e < end; ++e) {  // the tail, one element at a time
-    Real x[4], y[4];
-    for (int a = 0; a < 4; ++a) {
-      const Index i = v.conn[a * n + e];
-      x[a] = xy[2 * static_cast<std::size_t>(i)];
-      y[a] = xy[2 * static_cast<std::size_t>(i) + 1];
-    }
-    Real fx[4], fy[4], det, unused_int = 0, unused_hg = 0;
-    corotational::quad4_1pt_core<Real, false>(x, y, v.gx[e], v.gx[n + e], v.gy[e], v.gy[n + e],
-                                              v.wt[e], v.gamma[e], v.gamma[n + e], v.k_hg[e],
-                                              v.lambda, v.two_mu, fx, fy, det, unused_int,
-                                              unused_hg);
-    bad |= !(det > 0);
-    for (int a = 0; a < 4; ++a) {
-      cf[2 * static_cast<std::size_t>(a * n + e)] = fx[a];
-      cf[2 * static_cast<std::size_t>(a * n + e) + 1] = fy[a];
-    }
+  for (; e < end; ++e) {  // the tail, one element at a time: the portable kernel on the pairs
+    Real unused_int = 0, unused_hg = 0;
+    bad |= corotational::quad4_1pt_forces_one<false, 2>(v, xy, xy + 1, e, cf, unused_int, unused_hg);
   }
   return static_cast<int>(bad != 0);
 }
