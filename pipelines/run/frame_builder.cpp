@@ -5,6 +5,43 @@
 
 namespace granfem::run {
 
+void append_periodic_images(frame::Frame& f, const Model& m) {
+  if (!m.periodic_x) return;
+  const Nodes& n = m.nodes;
+  const Real len = m.x_max - m.x_min;
+  std::vector<std::int32_t> cell_base(m.blocks.size() + 1, 0);
+  for (std::size_t k = 0; k < m.blocks.size(); ++k) cell_base[k + 1] = cell_base[k] + m.blocks[k].n_elements();
+  std::vector<double>* vm = f.cell_fields.count("von_mises") ? &f.cell_fields["von_mises"] : nullptr;
+  for (Index b = 0; b < m.n_bodies(); ++b) {
+    const Body& body = m.bodies[b];
+    if (body.node_end <= body.node_begin) continue;
+    Real bx0 = 1e300, bx1 = -1e300;
+    for (Index i = body.node_begin; i < body.node_end; ++i) {
+      bx0 = std::min(bx0, n.x[i]);
+      bx1 = std::max(bx1, n.x[i]);
+    }
+    for (const Real shift : {bx1 > m.x_max ? -len : 0.0, bx0 < m.x_min ? len : 0.0}) {
+      if (shift == 0) continue;
+      const std::int32_t base = static_cast<std::int32_t>(f.x.size());
+      for (Index i = body.node_begin; i < body.node_end; ++i) {
+        f.x.push_back(n.x[i] + shift);
+        f.y.push_back(n.y[i]);
+        f.ux.push_back(n.x[i] - n.x0[i]);
+        f.uy.push_back(n.y[i] - n.y0[i]);
+      }
+      const ElementBlock& blk = m.blocks[body.block];
+      const int npe = nodes_per_element(blk.kind);
+      for (Index e = body.elem_begin; e < body.elem_end; ++e) {
+        for (int a = 0; a < npe; ++a)
+          f.conn.push_back(base + blk.conn[static_cast<std::size_t>(npe) * e + a] - body.node_begin);
+        f.offset.push_back(static_cast<std::int32_t>(f.conn.size()));
+        f.cell_body.push_back(b);
+        if (vm) vm->push_back((*vm)[cell_base[body.block] + e]);
+      }
+    }
+  }
+}
+
 frame::WallPolyline wall_polyline(const RigidWall& w, Real x_lo, Real x_hi) {
   // Points of the wall line: o + s t + h n, with o = p + u the moving origin,
   // t = (-ny, nx) the tangent and n the normal (model.hpp). Asperity centres
@@ -44,8 +81,7 @@ frame::WallPolyline wall_polyline(const RigidWall& w, Real x_lo, Real x_hi) {
   return pl;
 }
 
-frame::Frame make_frame(ExplicitSolver& s, bool with_von_mises, bool with_contacts, std::vector<Real>& scratch,
-                        bool periodic_images) {
+frame::Frame make_frame(ExplicitSolver& s, bool with_von_mises, bool with_contacts, std::vector<Real>& scratch) {
   const Model& m = s.model();
   frame::Frame f;
   f.time = s.time();
@@ -71,40 +107,6 @@ frame::Frame make_frame(ExplicitSolver& s, bool with_von_mises, bool with_contac
   if (with_von_mises) {
     s.von_mises(scratch);
     f.cell_fields["von_mises"] = scratch;
-  }
-  if (periodic_images && m.periodic_x) {
-    const Real len = m.x_max - m.x_min;
-    std::vector<std::int32_t> cell_base(m.blocks.size() + 1, 0);
-    for (std::size_t k = 0; k < m.blocks.size(); ++k) cell_base[k + 1] = cell_base[k] + m.blocks[k].n_elements();
-    std::vector<double>* vm = with_von_mises ? &f.cell_fields["von_mises"] : nullptr;
-    for (Index b = 0; b < m.n_bodies(); ++b) {
-      const Body& body = m.bodies[b];
-      if (body.node_end <= body.node_begin) continue;
-      Real bx0 = 1e300, bx1 = -1e300;
-      for (Index i = body.node_begin; i < body.node_end; ++i) {
-        bx0 = std::min(bx0, n.x[i]);
-        bx1 = std::max(bx1, n.x[i]);
-      }
-      for (const Real shift : {bx1 > m.x_max ? -len : 0.0, bx0 < m.x_min ? len : 0.0}) {
-        if (shift == 0) continue;
-        const std::int32_t base = static_cast<std::int32_t>(f.x.size());
-        for (Index i = body.node_begin; i < body.node_end; ++i) {
-          f.x.push_back(n.x[i] + shift);
-          f.y.push_back(n.y[i]);
-          f.ux.push_back(n.x[i] - n.x0[i]);
-          f.uy.push_back(n.y[i] - n.y0[i]);
-        }
-        const ElementBlock& blk = m.blocks[body.block];
-        const int npe = nodes_per_element(blk.kind);
-        for (Index e = body.elem_begin; e < body.elem_end; ++e) {
-          for (int a = 0; a < npe; ++a)
-            f.conn.push_back(base + blk.conn[static_cast<std::size_t>(npe) * e + a] - body.node_begin);
-          f.offset.push_back(static_cast<std::int32_t>(f.conn.size()));
-          f.cell_body.push_back(b);
-          if (vm) vm->push_back((*vm)[cell_base[body.block] + e]);
-        }
-      }
-    }
   }
   f.bodies.resize(m.bodies.size());
   for (Index b = 0; b < m.n_bodies(); ++b) {

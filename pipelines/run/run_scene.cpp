@@ -295,15 +295,15 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
         FrameEntry e{k, solver.time(), frame_file(k), plan.fringes.due(k, last), plan.chains_due(k, c.outputs),
                      plan.movie.due(k, last), plan.vtu.due(k, last)};
         {
-          const frame::Frame f = make_frame(solver, plan.von_mises_field_due(k), e.chains, scratch, true);
-          frame::write_frame((dir / e.file).string(), f);
-          ++frames_recorded;
+          frame::Frame f = make_frame(solver, plan.von_mises_field_due(k), e.chains, scratch);
           if (e.vtu) {  // the model's own nodes and cells (no periodic images)
             char name[48];
             std::snprintf(name, sizeof name, "frame_%09lld.vtu", static_cast<long long>(k));
-            const frame::Frame g = make_frame(solver, plan.von_mises_field_due(k), e.chains, scratch, false);
-            output::write_file_atomic(dir / c.outputs.vtu.folder / name, output::vtu_text(g));
+            output::write_file_atomic(dir / c.outputs.vtu.folder / name, output::vtu_text(f));
           }
+          append_periodic_images(f, solver.model());
+          frame::write_frame((dir / e.file).string(), f);
+          ++frames_recorded;
         }
         if (e.vtu) {
           char name[48];

@@ -11,6 +11,7 @@
 
 namespace granfem {
 namespace {
+using run::append_periodic_images;
 using run::make_frame;
 
 Model periodic_model(Real cx) {
@@ -29,8 +30,9 @@ TEST(FrameBuilder, BodyAcrossThePeriodicEdgeIsDrawnAgainOnTheOtherSide) {
   Model m = periodic_model(0.05 - 1e-3);  // radius 3.8 mm: 2.8 mm of it beyond x_max
   ExplicitSolver s(m, SolverSettings{}, std::nullopt);
   std::vector<Real> scratch;
-  const frame::Frame plain = make_frame(s, true, false, scratch, false);
-  const frame::Frame f = make_frame(s, true, false, scratch, true);
+  const frame::Frame plain = make_frame(s, true, false, scratch);
+  frame::Frame f = plain;
+  append_periodic_images(f, m);
   const Index nn = m.nodes.n_nodes(), per_grain = m.bodies[1].node_end - m.bodies[1].node_begin;
   // Without images: the model's nodes and cells, as before.
   EXPECT_EQ(plain.n_nodes(), nn);
@@ -54,7 +56,9 @@ TEST(FrameBuilder, BodyAcrossThePeriodicEdgeIsDrawnAgainOnTheOtherSide) {
   // A grain wholly inside the cell gets no image.
   Model inside = periodic_model(0.035);
   ExplicitSolver si(inside, SolverSettings{}, std::nullopt);
-  EXPECT_EQ(make_frame(si, false, false, scratch, true).n_cells(), 128);
+  frame::Frame g = make_frame(si, false, false, scratch);
+  append_periodic_images(g, inside);
+  EXPECT_EQ(g.n_cells(), 128);
 }
 
 }  // namespace
