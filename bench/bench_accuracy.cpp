@@ -99,14 +99,6 @@ struct Choice {
   std::string axis = "default";         // which axis this point varies
 };
 
-const char* kind_name(ElementKind k) {
-  switch (k) {
-    case ElementKind::quad4_1pt: return "quad4_1pt";
-    case ElementKind::quad4_full: return "quad4_full";
-    case ElementKind::tri3: return "tri3";
-  }
-  return "?";
-}
 const char* mass_name(MassScalingKind k) {
   switch (k) {
     case MassScalingKind::none: return "none";
@@ -755,7 +747,7 @@ std::string to_json(const Result& r) {
   o.precision(6);
   o << "{\"bench\":\"accuracy\",\"problem\":\"" << r.problem << "\",\"axis\":\"" << r.c.axis << "\""
     << ",\"elements_per_grain\":" << elements_per_grain(r.c.refine) << ",\"resolution\":\"" << r.resolution
-    << "\",\"element\":\"" << kind_name(r.c.kind) << "\",\"dt_safety\":" << r.c.safety
+    << "\",\"element\":\"" << element_kind_name(r.c.kind) << "\",\"dt_safety\":" << r.c.safety
     << ",\"penalty_scale\":" << r.c.penalty << ",\"mass_scaling\":\"" << mass_name(r.c.mass)
     << "\",\"mass_factor\":" << r.c.mass_factor << ",\"ok\":" << (r.ok ? "true" : "false");
   if (!r.ok) o << ",\"failure\":\"" << json_escape(r.failure) << "\"";
@@ -772,7 +764,7 @@ std::string to_json(const Result& r) {
 std::string choice_text(const Result& r) {
   std::ostringstream o;
   o << (r.resolution.empty() ? std::to_string(elements_per_grain(r.c.refine)) + " el/grain" : r.resolution)
-    << ", " << kind_name(r.c.kind) << ", safety " << r.c.safety << ", penalty " << r.c.penalty << ", mass "
+    << ", " << element_kind_name(r.c.kind) << ", safety " << r.c.safety << ", penalty " << r.c.penalty << ", mass "
     << mass_text(r.c);
   return o.str();
 }

@@ -81,9 +81,6 @@ struct Case {
   Step steps = 0;  // 0 = automatic
 };
 
-const char* kind_name(ElementKind k) {
-  return k == ElementKind::quad4_1pt ? "quad4_1pt" : k == ElementKind::quad4_full ? "quad4_full" : "tri3";
-}
 
 struct Result {
   std::string json;
@@ -224,7 +221,7 @@ class Plate {
     r.ratio = r.ns_step / ns_bound;
     std::ostringstream o;
     o.precision(4);
-    o << "{\"bench\":\"kernel\",\"element\":\"" << kind_name(kind_) << "\",\"elements\":" << ne
+    o << "{\"bench\":\"kernel\",\"element\":\"" << element_kind_name(kind_) << "\",\"elements\":" << ne
       << ",\"nodes\":" << nn << ",\"threads\":" << threads << ",\"steps\":" << steps
       << ",\"ns_per_element_step\":" << r.ns_step << ",\"ns_per_element_step_best\":" << r.ns_best
       << ",\"ns_per_element_step_mean\":" << r.ns_mean
@@ -332,7 +329,7 @@ int kernel_main(const std::vector<std::string>& args) {
         std::snprintf(row, sizeof row,
                       "| %s | %d | %d | %.2f (%.2f-%.2f) | %.2f | %.2f | %.2f | %.2f | %.0f | %.1f | %.2f "
                       "| %.2f | %s | %.1f |\n",
-                      kind_name(k), p.n_elements(), t, r.ns_step, rs.front().ns_step,
+                      element_kind_name(k), p.n_elements(), t, r.ns_step, rs.front().ns_step,
                       rs.back().ns_step, r.ns_best, r.ns_cpu, r.ns_elements, r.ns_node_pass,
                       r.bytes, r.triad, r.bytes / r.triad, r.ratio, speedup, load_average());
         md << row;

@@ -12,6 +12,10 @@
 
 namespace granfem {
 
+// A number for a message or a report note: `precision` significant digits,
+// as an ostream prints it (4.516e-05, 0.0889).
+std::string format_number(Real v, int precision = 4);
+
 // Any granfem failure that is not a programming error.
 class Error : public std::runtime_error {
  public:

@@ -18,6 +18,10 @@ enum class ElementKind {
 };
 
 constexpr int nodes_per_element(ElementKind k) { return k == ElementKind::tri3 ? 3 : 4; }
+// The kind's name as configs, reports and benchmarks spell it.
+constexpr const char* element_kind_name(ElementKind k) {
+  return k == ElementKind::quad4_1pt ? "quad4_1pt" : k == ElementKind::quad4_full ? "quad4_full" : "tri3";
+}
 // Integration points per element for the stress state arrays.
 constexpr int points_per_element(ElementKind k) { return k == ElementKind::quad4_full ? 4 : 1; }
 

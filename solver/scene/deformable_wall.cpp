@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "solver/core/errors.hpp"
 #include "solver/mesh/structured_mesh.hpp"
@@ -14,21 +13,6 @@ namespace granfem {
 
 namespace {
 
-std::string fmt(Real v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
-}
-
-const char* element_name(ElementKind k) {
-  switch (k) {
-    case ElementKind::quad4_1pt: return "quad4_1pt";
-    case ElementKind::quad4_full: return "quad4_full";
-    case ElementKind::tri3: return "tri3";
-  }
-  return "?";
-}
 
 // The rough strip's outline, counter-clockwise, in cell coordinates: the
 // rectangle [0, L] x [-t, 0] whose upper edge carries the half-disks
@@ -71,7 +55,7 @@ SceneReport::DeformableWall strip_report(const std::string& name, Index b, const
   r.prescribed_nodes = prescribed;
   r.thickness = thickness;
   r.element_size = element_size;
-  r.element = element_name(element);
+  r.element = element_kind_name(element);
   return r;
 }
 
@@ -96,14 +80,14 @@ DeformableWallLayout layout_deformable_wall(const WallSpec& w, const std::string
   if (name != "bottom" && name != "top")
     throw SceneError(who + ": only the top and bottom walls may be deformable; side walls are rigid");
   if (!periodic_x && w.vx != 0)
-    throw SceneError(who + ": vx = " + fmt(w.vx) + " m/s in a closed cell (periodic_x false): the strip "
+    throw SceneError(who + ": vx = " + format_number(w.vx) + " m/s in a closed cell (periodic_x false): the strip "
                      "would run into a side wall; use a periodic cell or vx = 0");
   if (!(w.thickness >= 0) || !std::isfinite(w.thickness))
-    throw SceneError(who + ": thickness must be >= 0 [m] (0 = automatic), got " + fmt(w.thickness));
+    throw SceneError(who + ": thickness must be >= 0 [m] (0 = automatic), got " + format_number(w.thickness));
   if (w.elements_through < 1)
     throw SceneError(who + ": elements_through must be >= 1, got " + std::to_string(w.elements_through));
   if (!(w.element_size >= 0) || !std::isfinite(w.element_size))
-    throw SceneError(who + ": element_size must be >= 0 [m] (0 = automatic), got " + fmt(w.element_size));
+    throw SceneError(who + ": element_size must be >= 0 [m] (0 = automatic), got " + format_number(w.element_size));
   DeformableWallLayout l;
   l.material = w.material >= 0 ? w.material : default_material;
   if (l.material < 0 || l.material >= n_materials)
@@ -121,8 +105,8 @@ DeformableWallLayout layout_deformable_wall(const WallSpec& w, const std::string
   const Real hx = length / l.nx, hy = l.thickness / l.ny;
   const Real aspect = std::max(hx, hy) / std::min(hx, hy);
   if (l.rough.asperity_radius == 0 && aspect > limits.max_aspect_ratio)  // a rough strip's mesh is checked whole
-    throw SceneError(who + ": elements of " + fmt(hx) + " m x " + fmt(hy) + " m (element_size x thickness / "
-                     "elements_through) have aspect ratio " + fmt(aspect) + " > " + fmt(limits.max_aspect_ratio) +
+    throw SceneError(who + ": elements of " + format_number(hx) + " m x " + format_number(hy) + " m (element_size x thickness / "
+                     "elements_through) have aspect ratio " + format_number(aspect) + " > " + format_number(limits.max_aspect_ratio) +
                      "; change element_size, thickness or elements_through");
   l.outer_is_lower = name == "bottom";
   l.y0 = l.outer_is_lower ? wall_y - l.thickness : wall_y;

@@ -3,7 +3,6 @@
 // velocities, and the SceneReport. See scene_spec.hpp for the geometry.
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
 
 #include "solver/core/errors.hpp"
@@ -25,21 +24,15 @@ namespace {
 // Fejes Toth 1940): no cell holds disks above this solid fraction.
 constexpr Real densest_disk_packing = 0.90689968211710892;
 
-std::string fmt(Real v, int precision = 4) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
 
 void validate(const SceneSpec& spec) {
   const CellSpec& c = spec.cell;
   if (!(c.length > 0) || !std::isfinite(c.length))
-    throw SceneError("scene: cell length must be > 0 [m], got " + fmt(c.length));
+    throw SceneError("scene: cell length must be > 0 [m], got " + format_number(c.length));
   if (!(c.gap > 0) || !std::isfinite(c.gap))
-    throw SceneError("scene: cell gap must be > 0 [m], got " + fmt(c.gap));
+    throw SceneError("scene: cell gap must be > 0 [m], got " + format_number(c.gap));
   if (!(spec.grain_area > 0) || !std::isfinite(spec.grain_area))
-    throw SceneError("scene: grain area must be > 0 [m^2], got " + fmt(spec.grain_area));
+    throw SceneError("scene: grain area must be > 0 [m^2], got " + format_number(spec.grain_area));
   if (spec.grains.empty()) throw SceneError("scene: no grain kinds");
   if (spec.materials.empty()) throw SceneError("scene: no materials");
   if (!(spec.thickness > 0)) throw SceneError("scene: thickness must be > 0 [m]");
@@ -47,7 +40,7 @@ void validate(const SceneSpec& spec) {
   for (std::size_t k = 0; k < spec.grains.size(); ++k) {
     const GrainKindSpec& g = spec.grains[k];
     const std::string who = "scene: grain kind " + std::to_string(k) + " (" + grain_shape_name(g.shape) + ")";
-    if (!(g.weight > 0)) throw SceneError(who + ": weight must be > 0, got " + fmt(g.weight));
+    if (!(g.weight > 0)) throw SceneError(who + ": weight must be > 0, got " + format_number(g.weight));
     if (g.material < 0 || g.material >= static_cast<Index>(spec.materials.size()))
       throw SceneError(who + ": material " + std::to_string(g.material) + " not in the " +
                        std::to_string(spec.materials.size()) + " materials");
@@ -137,14 +130,14 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
       throw SceneError("packing: neither a grain count nor a solid fraction > 0 was given");
     count = static_cast<Index>(std::lround(sf * cell_area / A));
     if (count < 1)
-      throw SceneError("packing: solid fraction " + fmt(sf) + " gives no grain in this cell");
+      throw SceneError("packing: solid fraction " + format_number(sf) + " gives no grain in this cell");
   }
   const Real target_sf = count * A / cell_area;
   if (target_sf >= 1)
-    throw SceneError("packing: solid fraction " + fmt(target_sf) + " (" + std::to_string(count) +
+    throw SceneError("packing: solid fraction " + format_number(target_sf) + " (" + std::to_string(count) +
                      " grains) cannot be reached: grains would cover the whole cell");
   if (all_round && target_sf > densest_disk_packing)
-    throw SceneError("packing: solid fraction " + fmt(target_sf) + " (" + std::to_string(count) +
+    throw SceneError("packing: solid fraction " + format_number(target_sf) + " (" + std::to_string(count) +
                      " grains) cannot be reached: above the densest packing of equal disks, "
                      "pi/(2 sqrt 3) = 0.9069");
 
@@ -181,9 +174,9 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
       for (Real x : rough.centres_x) region.obstacles.push_back({x, y, rough.asperity_radius});
       if (rough.asperity_radius > 0)
         report.notes.push_back(name + " wall (deformable) rough: " + std::to_string(rough.centres_x.size()) +
-                               " meshed half-disk asperities of radius " + fmt(rough.asperity_radius) +
-                               " m, pitch " + fmt(rough.pitch) + " m, achieved R = " + fmt(rough.roughness) +
-                               " (requested " + fmt(w.roughness) + ")");
+                               " meshed half-disk asperities of radius " + format_number(rough.asperity_radius) +
+                               " m, pitch " + format_number(rough.pitch) + " m, achieved R = " + format_number(rough.roughness) +
+                               " (requested " + format_number(w.roughness) + ")");
       return;
     }
     RigidWall wall = make_wall(name, 0, y, 0, ny, w);
@@ -194,9 +187,9 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
     for (Real x : layout.centres_x) region.obstacles.push_back({x, y, layout.asperity_radius});
     if (layout.asperity_radius > 0) {
       report.notes.push_back(name + " wall rough: " + std::to_string(layout.centres_x.size()) +
-                             " half-disk asperities of radius " + fmt(layout.asperity_radius) +
-                             " m, pitch " + fmt(layout.pitch) + " m, achieved R = " + fmt(layout.roughness) +
-                             " (requested " + fmt(w.roughness) + "); R = clear gap between asperities / "
+                             " half-disk asperities of radius " + format_number(layout.asperity_radius) +
+                             " m, pitch " + format_number(layout.pitch) + " m, achieved R = " + format_number(layout.roughness) +
+                             " (requested " + format_number(w.roughness) + "); R = clear gap between asperities / "
                              "grain diameter (solver/scene/rough_wall.hpp)");
     }
     model.walls.push_back(std::move(wall));
@@ -224,16 +217,16 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
   report.packing_method = packed.method;
   if (packed.method == "random_sequential") {
     report.notes.push_back("packing: random sequential addition, " + std::to_string(packed.attempts) +
-                           " attempts, clearance " + fmt(min_gap) + " m");
+                           " attempts, clearance " + format_number(min_gap) + " m");
   } else if (packed.method == "grow_and_relax") {
     report.notes.push_back("packing: grow and relax (random sequential addition at half size, then "
                            "Monte Carlo shaking and growth to full size, acceptance " +
-                           fmt(packed.shake_acceptance, 3) + "), clearance " + fmt(min_gap) + " m");
+                           format_number(packed.shake_acceptance, 3) + "), clearance " + format_number(min_gap) + " m");
   } else {
     report.notes.push_back("packing: hexagonal lattice of " + std::to_string(packed.lattice_sites) +
                            " bounding-circle sites, random vacancies, " +
                            std::to_string(spec.packing.shake_sweeps) + " Monte Carlo shaking sweeps (acceptance " +
-                           fmt(packed.shake_acceptance, 3) + "), clearance " + fmt(min_gap) + " m" +
+                           format_number(packed.shake_acceptance, 3) + "), clearance " + format_number(min_gap) + " m" +
                            (spec.packing.method == PackingMethod::automatic
                                 ? " (random sequential addition jammed first)" : ""));
   }
@@ -267,7 +260,7 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
                                 ? std::string("Gmsh, with the asperities")
                                 : std::to_string(s.layout.nx) + " x " + std::to_string(s.layout.ny)) +
                            "), " + std::to_string(r.nodes) + " nodes, " +
-                           fmt(r.thickness) + " m thick, outer face at the wall velocity" +
+                           format_number(r.thickness) + " m thick, outer face at the wall velocity" +
                            (cell.periodic_x ? "; cut at the periodic seam (solver/scene/deformable_wall.hpp)" : ""));
   }
 
@@ -275,7 +268,7 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
   report.elements = model.n_elements();
   report.nodes = model.nodes.n_nodes();
   report.solid_fraction = grain_area_total / cell_area;
-  report.notes.push_back("solid fraction " + fmt(report.solid_fraction, 3) +
+  report.notes.push_back("solid fraction " + format_number(report.solid_fraction, 3) +
                          " = grain area / (cell length x gap), asperities not subtracted");
   if (report_out) *report_out = std::move(report);
   return model;
