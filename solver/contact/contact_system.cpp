@@ -444,25 +444,26 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
     h = cr.ft;
     return cr;
   };
-  // The end of every slot: an open contact forgets its elastic slip (tested
-  // first: most slots are open and already 0, and an unchanged line is not
-  // written back); the flag byte always, the full result only when set.
-  const auto finish_slot = [](const SlotResult& r, Index i, Real* hist, std::uint8_t* flag,
-                              SlotResult* out) {
-    if (!r.active && hist[i] != 0) hist[i] = 0;
-    flag[i] = slot_flag(r);
-    if (flag[i]) out[i] = r;
+  // Every slot kind: contact(i) gives slot i's result (across threads); then
+  // an open contact forgets its elastic slip (tested first: most slots are
+  // open and already 0, and an unchanged line is not written back), the flag
+  // byte is always written, the full result only when the flag is set.
+  const auto run_slots = [&](Index n, SlotResult* out, std::uint8_t* flag, Real* hist,
+                             const auto& contact) {
+    for_each_slot(I.threads, n, [&](Index i) {
+      const SlotResult r = contact(i);
+      if (!r.active && hist[i] != 0) hist[i] = 0;
+      flag[i] = slot_flag(r);
+      if (flag[i]) out[i] = r;
+    });
   };
 
   // ---- Node-to-segment contacts, both ways (each slot is one slave node
   // against one master body; the nearest face of that body decides).
   {
     const SegmentCandidates& C = I.seg_cand;
-    const Index n = C.n_slots();
-    SlotResult* out = I.seg_out.data();
-    std::uint8_t* flag = I.seg_flag.data();
     Real* hist = I.seg_hist.data();
-    auto slot = [&](Index i) {
+    run_slots(C.n_slots(), I.seg_out.data(), I.seg_flag.data(), hist, [&](Index i) {
       SlotResult r;
       const Index bn = C.slot_node[i];
       const Index ns = S.node[bn];
@@ -566,19 +567,15 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
           set_touching(r, cr, nx, ny, best.cx - best_shift, best.cy, pen, S.seg_size[best_seg]);
         }
       }
-      finish_slot(r, i, hist, flag, out);
-    };
-    for_each_slot(I.threads, n, slot);
+      return r;
+    });
   }
 
   // ---- Node-to-rigid-wall contacts (the wall obstacle is the master).
   {
     const WallCandidates& C = I.wall_cand;
-    const Index n = C.n_slots();
-    SlotResult* out = I.wall_out.data();
-    std::uint8_t* flag = I.wall_flag.data();
     Real* hist = I.wall_hist.data();
-    auto slot = [&](Index i) {
+    run_slots(C.n_slots(), I.wall_out.data(), I.wall_flag.data(), hist, [&](Index i) {
       SlotResult r;
       const Index bn = C.slot_node[i];
       const Index ns = S.node[bn];
@@ -596,20 +593,16 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
         r.master = d.asperity;
         set_touching(r, cr, d.nx, d.ny, X[ns] + pen * d.nx, Y[ns] + pen * d.ny, pen, S.node_size[bn]);
       }
-      finish_slot(r, i, hist, flag, out);
-    };
-    for_each_slot(I.threads, n, slot);
+      return r;
+    });
   }
 
   // ---- Asperity-to-chord contacts (rough walls; the grain's boundary is the
   // master, rigid_wall_contact.hpp: asperity_to_segments).
   {
     const AsperityCandidates& C = I.asp_cand;
-    const Index n = C.n_slots();
-    SlotResult* out = I.asp_out.data();
-    std::uint8_t* flag = I.asp_flag.data();
     Real* hist = I.asp_hist.data();
-    auto slot = [&](Index i) {
+    run_slots(C.n_slots(), I.asp_out.data(), I.asp_flag.data(), hist, [&](Index i) {
       SlotResult r;
       const RigidWall& w = model.walls[C.slot_wall[i]];
       const AsperityPoint q = asperity_to_segments(w, wall_wraps(model, w), period, C.slot_asperity[i], X, Y,
@@ -631,9 +624,8 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
         r.xi = xi;
         set_touching(r, cr, q.nx, q.ny, q.px, q.py, pen, S.seg_size[q.seg]);
       }
-      finish_slot(r, i, hist, flag, out);
-    };
-    for_each_slot(I.threads, n, slot);
+      return r;
+    });
   }
 
   // ---- Serial gather in slot order: forces, energies, statistics.
