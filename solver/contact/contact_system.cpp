@@ -606,7 +606,8 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
       SlotResult r;
       const RigidWall& w = model.walls[C.slot_wall[i]];
       const AsperityPoint q = asperity_to_segments(w, wall_wraps(model, w), period, C.slot_asperity[i], X, Y,
-                                                   S.seg_a.data(), S.seg_b.data(), C.seg.data() + C.slot_begin[i],
+                                                   S.seg_a.data(), S.seg_b.data(), S.seg_prev.data(), S.seg_next.data(),
+                                                   C.seg.data() + C.slot_begin[i],
                                                    C.slot_begin[i + 1] - C.slot_begin[i]);
       if (q.seg >= 0 && q.phi < 0) {
         const Real pen = -q.phi;

@@ -129,11 +129,20 @@ struct AsperityPoint {
 // k g n (1 - xi), k g n xi on the chord's two nodes (the closest point's own
 // motion along the chord is second order), continuous from a chord's interior
 // to its ends, where it is the node contact. The distance is signed by the
-// side of the chord's outward normal, so a centre that crossed into the
-// grain keeps pushing the same way (and is reported: phi < -r_a).
+// side of the boundary, so a centre that crossed into the grain keeps pushing
+// the same way (and is reported: phi < -r_a): by the chord's outward normal
+// where P is inside the chord, and by the vertex's pseudo-normal (the sum of
+// its two chords' outward normals; Baerentzen & Aanaes, IEEE TVCG 11 (2005)
+// 243-253) where P is a vertex. The chord's own side is wrong there at an
+// acute corner (a triangle's or a diamond's 60 degree vertex): the region of
+// centres closest to the vertex reaches behind the extension of each chord,
+// so a centre still clear of the grain would be taken as inside it, by
+// |P - C| + r_a, and the corner node thrown by that penalty force.
+// [in] seg_prev, seg_next: each segment's neighbours in its boundary chain.
 inline AsperityPoint asperity_to_segments(const RigidWall& w, bool wraps, Real period, Index a,
                                           const Real* X, const Real* Y, const Index* seg_a,
-                                          const Index* seg_b, const Index* segs, Index n) {
+                                          const Index* seg_b, const Index* seg_prev, const Index* seg_next,
+                                          const Index* segs, Index n) {
   const Real tx = -w.ny, ty = w.nx;
   const Real s = w.asperity_s[a];
   const Real cx0 = w.px + w.ux + s * tx, cy = w.py + w.uy + s * ty;
@@ -153,8 +162,20 @@ inline AsperityPoint asperity_to_segments(const RigidWall& w, bool wraps, Real p
     const Real ex = qx - cx, ey = qy - cy;
     const Real d = std::sqrt(ex * ex + ey * ey);
     if (!(d < best_abs)) continue;
-    // Side: outward normal (dy, -dx) / L (body to the left of a -> b).
-    const bool inside = (cx - xa) * dy - (cy - ya) * dx < 0;
+    // Side: outward normal (dy, -dx) / L (body to the left of a -> b); at a
+    // vertex, the sum of both chords' outward normals.
+    Real side = (cx - xa) * dy - (cy - ya) * dx;  // L x (outward normal . (C - A))
+    if (xi <= 0 || xi >= 1) {
+      const Index nb = xi <= 0 ? seg_prev[sg] : seg_next[sg];
+      const Real ndx = X[seg_b[nb]] - X[seg_a[nb]], ndy = Y[seg_b[nb]] - Y[seg_a[nb]];
+      const Real nl = std::sqrt(ndx * ndx + ndy * ndy);
+      if (nl > 0) {
+        const Real inv = 1 / std::sqrt(l2);
+        const Real mx = dy * inv + ndy / nl, my = -dx * inv - ndx / nl;  // pseudo-normal
+        side = (cx - qx) * mx + (cy - qy) * my;
+      }
+    }
+    const bool inside = side < 0;
     const Real sd = inside ? -d : d;
     best_abs = d;
     best.seg = sg;

@@ -113,6 +113,10 @@ struct ExplicitSolver::Impl {
   Real damping_sum = 0, damping_tail0 = 0;    // mass-proportional damping [J]
   Real reaction_sum = 0, reaction_tail0 = 0;  // prescribed-velocity work [J]
   Real contact_friction = 0, contact_damping = 0, wall_work = 0;  // from contact [J]
+  // The walls' work of the step that starts at the current state, F^n . v dt
+  // (booked in wall_work when the contact forces are computed); at state n
+  // only its first half is done, as for the prescribed nodes' reaction tail.
+  Real wall_work_step = 0, wall_tail0 = 0;
   Step last_ledger_step = -1;
 
   // Prescribed velocities, merged per node: fix flags and values.
@@ -142,6 +146,14 @@ struct ExplicitSolver::Impl {
   // round-off energies are not an instability; a real one grows ~12x per step
   // and passes this floor within a few steps of reaching any physical level.
   Real growth_floor = 0;          // [J]
+  // The balance alarm judges the imbalance against the larger of the largest
+  // energy seen and the drive energy (1/2) M U^2, U the fastest wall,
+  // prescribed or initial speed: each contact onset commits an O(k (v dt)^2)
+  // error (up to k (v dt)^2 / 8 for a node met at constant closing speed v:
+  // the penalty force switches on between two steps), which is a large share
+  // of the energies seen while a cell starting from rest has just begun to
+  // move, and a negligible one of the flow's energy scale.
+  Real drive_energy = 0;          // [J]
   Real added_mass_fraction = 0;   // mass scaling: added mass / physical mass [-]
   // Selective mass scaling (issue 7): the update is fed the effective forces
   // M a_s (selective_mass_scaling.hpp) in sms_fx/fy; nodes.fx/fy stay physical.
@@ -416,6 +428,7 @@ struct ExplicitSolver::Impl {
       contact_friction += fric;
       contact_damping += damp;
       wall_work += work;
+      wall_work_step = work;
     }
   }
 
@@ -491,9 +504,11 @@ struct ExplicitSolver::Impl {
         r_tail += 0.5 * dt * reaction(m, vm[c], pv[c], fo[c]) * vm[c];
       }
     }
+    const Real w_tail = -0.5 * wall_work_step;
     if (!ledger_started) {
       damping_tail0 = d_tail;
       reaction_tail0 = r_tail;
+      wall_tail0 = w_tail;
     }
     EnergyLedger& l = ledger;
     l.deactivation = deactivation_sum;
@@ -504,7 +519,7 @@ struct ExplicitSolver::Impl {
     l.contact = contact_stored;
     l.friction_dissipated = contact_friction;
     l.damping_dissipated = damping_sum + d_tail - damping_tail0 + contact_damping;
-    l.external_work = wall_work + reaction_sum + r_tail - reaction_tail0;
+    l.external_work = wall_work + w_tail - wall_tail0 + reaction_sum + r_tail - reaction_tail0;
     if (!ledger_started) {
       l.initial_total = l.kinetic + l.internal + l.hourglass + l.contact + l.friction_dissipated +
                         l.damping_dissipated + l.deactivation - l.external_work;
@@ -544,10 +559,15 @@ struct ExplicitSolver::Impl {
            "): unstable growth, the step " + fmt("%.4e", dt) + " s is above the critical one" +
            worst_body_text());
     if (settings.energy_alarm > 0 && l.max_energy_seen > growth_floor &&
-        l.balance_error() > settings.energy_alarm) {
-      fail("energy balance error " + fmt("%.3e", l.balance_error()) + " exceeds the alarm " +
-           fmt("%.3e", settings.energy_alarm) + " (E_kin = " + fmt("%.3e", l.kinetic) +
-           " J, E_int = " + fmt("%.3e", l.internal) + " J, E_hg = " + fmt("%.3e", l.hourglass) +
+        std::abs(l.imbalance()) > settings.energy_alarm * std::max(l.max_energy_seen, drive_energy)) {
+      const Real scale = std::max(l.max_energy_seen, drive_energy);
+      fail("energy balance: the imbalance " + fmt("%.3e", std::abs(l.imbalance())) + " J is " +
+           fmt("%.3e", std::abs(l.imbalance()) / scale) + " of the energy scale " + fmt("%.3e", scale) +
+           " J (the larger of the largest energy seen and (1/2) M U^2; alarm at " +
+           fmt("%.3g", settings.energy_alarm) + "; E_kin = " + fmt("%.3e", l.kinetic) + " J, E_int = " +
+           fmt("%.3e", l.internal) + " J, E_hg = " + fmt("%.3e", l.hourglass) + " J, E_contact = " +
+           fmt("%.3e", l.contact) + " J, friction = " + fmt("%.3e", l.friction_dissipated) + " J, damping = " +
+           fmt("%.3e", l.damping_dissipated) + " J, deactivation = " + fmt("%.3e", l.deactivation) +
            " J, W_ext = " + fmt("%.3e", l.external_work) + " J)" + worst_body_text());
     }
   }
@@ -914,6 +934,12 @@ ExplicitSolver::ExplicitSolver(Model& model, const SolverSettings& settings,
     for (const Material& mat : model.materials)
       c_max = std::max(c_max, dilatational_wave_speed(std::get<LinearElastic>(mat), model.plane));
     s.growth_floor = 1e-18 * total_mass * c_max * c_max;
+    Real u = 0;
+    for (const RigidWall& w : model.walls) u = std::max(u, std::hypot(w.vx, w.vy));
+    for (const Impl::Fix& f : s.fixes) u = std::max(u, std::hypot(f.fx ? f.vx : 0.0, f.fy ? f.vy : 0.0));
+    for (Index i = 0; i < model.nodes.n_nodes(); ++i)
+      u = std::max(u, std::hypot(model.nodes.vx[i], model.nodes.vy[i]));
+    s.drive_energy = 0.5 * total_mass * u * u;
   }
   s.all_active_ranges();
   if (settings.activity.enabled) {
@@ -1080,7 +1106,7 @@ Step ExplicitSolver::mirror_element_passes() const { return impl_->mirror_passes
 namespace granfem {
 namespace {
 constexpr char kSolverMagic[9] = "GFSOLVR1";
-constexpr std::uint32_t kSolverVersion = 1;
+constexpr std::uint32_t kSolverVersion = 2;  // 2: the walls' work tail (wall_work_step, wall_tail0)
 }  // namespace
 
 void ExplicitSolver::save_state(std::vector<char>& out) const {
@@ -1118,6 +1144,8 @@ void ExplicitSolver::save_state(std::vector<char>& out) const {
   w.put(s.contact_friction);
   w.put(s.contact_damping);
   w.put(s.wall_work);
+  w.put(s.wall_work_step);
+  w.put(s.wall_tail0);
   w.put(s.last_ledger_step);
   w.put(s.deactivation_sum);
   w.put(s.counters);
@@ -1163,6 +1191,8 @@ void ExplicitSolver::restore_state(const std::vector<char>& in) {
   r.get(t.contact_friction);
   r.get(t.contact_damping);
   r.get(t.wall_work);
+  r.get(t.wall_work_step);
+  r.get(t.wall_tail0);
   r.get(t.last_ledger_step);
   r.get(t.deactivation_sum);
   r.get(t.counters);
@@ -1200,6 +1230,8 @@ void ExplicitSolver::restore_state(const std::vector<char>& in) {
   s.contact_friction = t.contact_friction;
   s.contact_damping = t.contact_damping;
   s.wall_work = t.wall_work;
+  s.wall_work_step = t.wall_work_step;
+  s.wall_tail0 = t.wall_tail0;
   s.last_ledger_step = t.last_ledger_step;
   s.deactivation_sum = t.deactivation_sum;
   s.counters = t.counters;
