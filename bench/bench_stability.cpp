@@ -5,7 +5,7 @@
 // largest penetration (absolute and relative to the local element size).
 // --out DIR writes DIR/stability.json and DIR/stability.md.
 //
-//   granfem-bench stability [--long-steps N] [--out DIR]
+//   granfem-bench stability [--long-steps N] [--shapes-only] [--out DIR]
 //
 // Cases:
 //  - step sweep 0.5 ... 1.5 x the stable step: a 64-element steel disk with a
@@ -15,7 +15,12 @@
 //  - friction up to mu = 1.0 (an oblique impact with spin);
 //  - a 100x stiffness contrast between two colliding grains;
 //  - a jammed packing (solid fraction 0.8) sheared between walls;
-//  - a nearly degenerate element (refused or handled).
+//  - a nearly degenerate element (refused or handled);
+//  - every grain shape the scene builder makes, corner on face, corner on
+//    corner, edge on edge and corner into a rough wall's asperity, at
+//    0.01 ... 10 m/s and mu 0 ... 1 (bench_stability_shapes.cpp).
+//
+//   --shapes-only runs just the grain-shape cases.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +31,7 @@
 #include <vector>
 
 #include "bench/bench_common.hpp"
+#include "bench/bench_stability.hpp"
 #include "bench/bench_registry.hpp"
 #include "solver/contact/smooth_segment.hpp"
 #include "solver/core/errors.hpp"
@@ -35,26 +41,6 @@
 
 namespace granfem::bench {
 namespace {
-
-constexpr Real kArea = 4.516e-5;  // 0.07 in^2 [m^2]
-
-struct Outcome {
-  std::string name, parameter;
-  bool stable = true;
-  std::string stopped_by;        // "" when stable
-  bool non_finite_seen = false;  // a NaN/inf reached the state (a guard failure)
-  Real balance_error = 0, max_penetration = 0, max_penetration_rel = 0;
-  Step steps = 0;
-  double wall_s = 0;
-  std::string extra;             // case-specific JSON fields
-};
-
-Outcome outcome(std::string name, std::string parameter) {
-  Outcome o;
-  o.name = std::move(name);
-  o.parameter = std::move(parameter);
-  return o;
-}
 
 // Outer (vertex) radius of the 64-quad round grain: 16 boundary segments.
 Real outer_radius() { return round_outer_radius(kArea, 16); }
@@ -79,12 +65,6 @@ Index disk(Model& m, Real cx, Real cy, Real vx, Real vy, Index material = 0, Rea
     m.nodes.vy[i] = vy + omega * (m.nodes.x[i] - cx);
   }
   return b;
-}
-
-bool state_finite(const Model& m) {
-  for (Index i = 0; i < m.nodes.n_nodes(); ++i)
-    if (!std::isfinite(m.nodes.x[i]) || !std::isfinite(m.nodes.vx[i])) return false;
-  return true;
 }
 
 // Steps until t_end or max_steps, catching the guards.
@@ -288,24 +268,46 @@ std::string to_json(const Outcome& o) {
   return s + "}";
 }
 
+// The grain-shape cases at a glance: how many stayed stable, and which not.
+std::string shape_summary(const std::vector<Outcome>& all) {
+  int n = 0, stable = 0;
+  std::string unstable;
+  for (const Outcome& o : all) {
+    if (o.name.rfind("shape_", 0) != 0) continue;
+    ++n;
+    if (o.stable) ++stable;
+    else unstable += "- " + o.name + " (" + o.parameter + ")\n";
+  }
+  std::string s = "\nGrain-shape contact cases (`shape_*`: round, diamond, triangle, rectangle, pentagon, L outline; "
+                  "default meshes; full product of 4 configurations x v = 0.01, 0.1, 1, 10 m/s x mu = 0, 0.5, 1): " +
+                  std::to_string(stable) + " of " + std::to_string(n) + " stable.\n";
+  if (!unstable.empty()) s += "\nNot stable:\n\n" + unstable;
+  return s;
+}
+
 int bench_stability(const std::vector<std::string>& args) {
   Step long_steps = 10000000;
+  bool shapes_only = false;  // just the grain-shape contact cases (bench_stability_shapes.cpp)
   std::string out;
   for (size_t i = 0; i < args.size(); ++i) {
     auto next = [&]() -> std::string { return i + 1 < args.size() ? args[++i] : ""; };
     if (args[i] == "--long-steps") long_steps = std::stoll(next());
     else if (args[i] == "--out") out = next();
+    else if (args[i] == "--shapes-only") shapes_only = true;
     else if (args[i] == "--default-suite") {}
     else { std::fprintf(stderr, "stability: unknown option %s\n", args[i].c_str()); return 2; }
   }
   std::vector<Outcome> all;
-  for (Real f : {0.5, 0.7, 0.9, 1.0, 1.05, 1.1, 1.2, 1.5}) all.push_back(step_sweep_case(f));
-  for (Real v : {0.01, 0.1, 1.0, 10.0, 100.0}) all.push_back(impact_case(v));
-  for (Real mu : {0.0, 0.25, 0.5, 0.75, 1.0}) all.push_back(friction_case(mu));
-  all.push_back(contrast_case());
-  all.push_back(jammed_case());
-  all.push_back(degenerate_case());
-  all.push_back(long_run_case(long_steps));
+  if (!shapes_only) {
+    for (Real f : {0.5, 0.7, 0.9, 1.0, 1.05, 1.1, 1.2, 1.5}) all.push_back(step_sweep_case(f));
+    for (Real v : {0.01, 0.1, 1.0, 10.0, 100.0}) all.push_back(impact_case(v));
+    for (Real mu : {0.0, 0.25, 0.5, 0.75, 1.0}) all.push_back(friction_case(mu));
+    all.push_back(contrast_case());
+    all.push_back(jammed_case());
+    all.push_back(degenerate_case());
+    all.push_back(long_run_case(long_steps));
+  }
+  for (Outcome& o : shape_contact_cases()) all.push_back(std::move(o));
   std::string json = "{\"bench\":\"stability\",\"cpu\":\"" + cpu_model() + "\",\"date\":\"" + utc_date() +
                      "\",\"build\":\"" + build_kind() + "\",\"cases\":[\n";
   std::string md = "# Stability stress tests\n\nCPU: " + cpu_model() + "  \nDate: " + utc_date() +
@@ -323,6 +325,7 @@ int bench_stability(const std::vector<std::string>& args) {
     md += row;
   }
   json += "\n]}\n";
+  md += shape_summary(all);
   if (!out.empty()) {
     std::filesystem::create_directories(out);
     std::ofstream(std::filesystem::path(out) / "stability.json") << json;

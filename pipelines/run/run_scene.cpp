@@ -345,6 +345,7 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   r.solver = {{"steps", steps},
               {"dt", solver.dt()},
               {"stable_dt", solver.stable_dt()},
+              {"step_limited_by", solver.step_limited_by()},
               {"t_end", c.solver.t_end},
               {"time_reached", solver.time()},
               {"wall_seconds", wall},

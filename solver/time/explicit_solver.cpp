@@ -98,6 +98,7 @@ struct ExplicitSolver::Impl {
 
   std::vector<Real> block_dt;          // 2 / omega_max per block [s]
   Index ctrl_block = -1, ctrl_element = -1;
+  std::string step_reason;  // step_limited_by()
   Real stable_dt = 0, dt = 0;
   CentralDifferenceCoefficients cd;
   int threads = 1;
@@ -572,6 +573,17 @@ struct ExplicitSolver::Impl {
     }
   }
 
+  // The element that sets the elements' stable step, its body and shape.
+  std::string element_step_text(Real elements_dt) const {
+    std::string who = "element " + std::to_string(ctrl_element) + " of block " + std::to_string(ctrl_block);
+    for (Index b = 0; b < model.n_bodies(); ++b) {
+      const Body& bd = model.bodies[b];
+      if (bd.block == ctrl_block && ctrl_element >= bd.elem_begin && ctrl_element < bd.elem_end)
+        who += " (body " + std::to_string(b) + (bd.shape.empty() ? "" : ", " + bd.shape) + ")";
+    }
+    return who + ": 2 / omega_max = " + fmt("%.4e", elements_dt) + " s";
+  }
+
   // The body that holds the most kinetic energy: where a blow-up lives.
   std::string worst_body_text() const {
     Index worst = -1;
@@ -889,6 +901,10 @@ ExplicitSolver::ExplicitSolver(Model& model, const SolverSettings& settings,
       s.stable_dt = std::min(s.stable_dt, s.contact->stable_step_limit(model));
     }
   }
+  s.step_reason = s.stable_dt < elements_dt ? "contact penalty: " + fmt("%.4e", s.stable_dt) +
+                                                  " s = 2 / sqrt(omega_e^2 + omega_c^2) at a boundary node, below "
+                                                  "the elements' " + fmt("%.4e", elements_dt) + " s"
+                                            : s.element_step_text(elements_dt);
   if (settings.dt_fixed > 0) {
     if (settings.dt_fixed > s.stable_dt && !settings.allow_step_above_stable) {
       std::string who = s.stable_dt < elements_dt
@@ -1078,6 +1094,7 @@ void ExplicitSolver::body_mean_velocity(Index body, Real& vx, Real& vy) const {
 }
 
 Real ExplicitSolver::block_stable_dt(Index block) const { return impl_->block_dt.at(block); }
+const std::string& ExplicitSolver::step_limited_by() const { return impl_->step_reason; }
 void ExplicitSolver::controlling_element(Index& block, Index& element) const {
   block = impl_->ctrl_block;
   element = impl_->ctrl_element;

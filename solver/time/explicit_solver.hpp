@@ -5,6 +5,7 @@
 // The caller drives the loop (pipelines/ samples outputs between steps).
 #pragma once
 #include <memory>
+#include <string>
 #include <optional>
 #include <vector>
 
@@ -83,6 +84,9 @@ class ExplicitSolver {
   // and the element that sets the elements' stable step (block, element).
   Real block_stable_dt(Index block) const;
   void controlling_element(Index& block, Index& element) const;
+  // What sets the stable step, in words: the controlling element (its body
+  // and grain shape) and its 2 / omega_max, or the contact penalty's bound.
+  const std::string& step_limited_by() const;
 
   // Co-rotated stresses of every block into ElementBlock::sxx/syy/sxy/szz at
   // the current positions [Pa] (on demand; von_mises() calls it).

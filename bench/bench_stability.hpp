@@ -1,0 +1,46 @@
+// What the stability battery (bench_stability.cpp) and its grain-shape
+// contact cases (bench_stability_shapes.cpp) share: the grain area, one
+// case's outcome, and the check that no non-finite value reached the state.
+#pragma once
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "solver/core/types.hpp"
+#include "solver/mesh/model.hpp"
+
+namespace granfem::bench {
+
+inline constexpr Real kArea = 4.516e-5;  // 0.07 in^2 [m^2], the paper's grain area
+
+struct Outcome {
+  std::string name, parameter;
+  bool stable = true;
+  std::string stopped_by;        // "" when stable
+  bool non_finite_seen = false;  // a NaN/inf reached the state (a guard failure)
+  Real balance_error = 0, max_penetration = 0, max_penetration_rel = 0;
+  Step steps = 0;
+  double wall_s = 0;
+  std::string extra;             // case-specific JSON fields
+};
+
+inline Outcome outcome(std::string name, std::string parameter) {
+  Outcome o;
+  o.name = std::move(name);
+  o.parameter = std::move(parameter);
+  return o;
+}
+
+inline bool state_finite(const Model& m) {
+  for (Index i = 0; i < m.nodes.n_nodes(); ++i)
+    if (!std::isfinite(m.nodes.x[i]) || !std::isfinite(m.nodes.vx[i])) return false;
+  return true;
+}
+
+// Every grain shape the scene builder makes, in every contact configuration
+// (corner on face, corner on corner, edge on edge, corner into a rough wall's
+// asperity), at every closing speed and friction coefficient of the battery
+// (bench_stability_shapes.cpp).
+std::vector<Outcome> shape_contact_cases();
+
+}  // namespace granfem::bench
