@@ -22,6 +22,7 @@ add_compile_options(-Wall -Wextra -ffp-contract=off)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+add_subdirectory(frame)
 add_subdirectory(solver)
 add_subdirectory(render)
 add_subdirectory(pipelines)

@@ -63,7 +63,7 @@
 #include "solver/contact/contact_system.hpp"
 #include "solver/core/errors.hpp"
 #include "solver/mesh/structured_mesh.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/scene/grain_shapes.hpp"
 #include "solver/scene/scene_spec.hpp"
 #include "solver/time/explicit_solver.hpp"

@@ -23,7 +23,7 @@
 
 #include "bench/bench_common.hpp"
 #include "bench/bench_registry.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/scene/grain_shapes.hpp"
 #include "solver/scene/packing.hpp"
 #include "solver/scene/scene_spec.hpp"

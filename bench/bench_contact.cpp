@@ -32,7 +32,7 @@
 #include "bench/bench_common.hpp"
 #include "bench/bench_registry.hpp"
 #include "solver/contact/contact_system.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/scene/scene_spec.hpp"
 #include "solver/time/explicit_solver.hpp"
 

@@ -44,7 +44,7 @@
 #include "render/fringe_renderer.hpp"
 #include "render/movie_encoder.hpp"
 #include "render/offscreen_context.hpp"
-#include "solver/frame/frame.hpp"
+#include "frame/frame.hpp"
 
 namespace granfem::bench {
 namespace {

@@ -29,7 +29,7 @@
 #include "bench/bench_registry.hpp"
 #include "solver/contact/smooth_segment.hpp"
 #include "solver/core/errors.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/scene/scene_spec.hpp"
 #include "solver/time/explicit_solver.hpp"
 

@@ -1,5 +1,5 @@
 # granfem_render: headless VTK (OSMesa or EGL) + libav*. Reads frames only
-# (solver/frame/frame.hpp): no solver internals, no JSON. Its public headers
+# (frame/frame.hpp): no solver internals, no JSON. Its public headers
 # are VTK-free (pimpl), so VTK and libav* are PRIVATE dependencies.
 file(GLOB GRANFEM_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 # The GLX shim is compiled into every executable that links granfem_render

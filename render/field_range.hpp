@@ -4,7 +4,7 @@
 #include <limits>
 #include <string>
 
-#include "solver/frame/frame.hpp"
+#include "frame/frame.hpp"
 
 namespace granfem::render {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "render/render_settings.hpp"
-#include "solver/frame/frame.hpp"
+#include "frame/frame.hpp"
 
 namespace granfem::render {
 

@@ -20,7 +20,7 @@
 #include "render/image.hpp"
 #include "render/offscreen_context.hpp"
 #include "render/render_settings.hpp"
-#include "solver/frame/frame.hpp"
+#include "frame/frame.hpp"
 
 namespace granfem::render {
 

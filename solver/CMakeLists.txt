@@ -1,13 +1,7 @@
-# granfem_frame: the frame data model, the one interface between solving and
-# rendering. No dependencies at all.
-file(GLOB GRANFEM_FRAME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/frame/*.cpp)
-add_library(granfem_frame STATIC ${GRANFEM_FRAME_SOURCES})
-target_include_directories(granfem_frame PUBLIC ${PROJECT_SOURCE_DIR})
-set_target_properties(granfem_frame PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
 # granfem_solver: std + Eigen + OpenMP. Never JSON, never VTK.
 file(GLOB_RECURSE GRANFEM_SOLVER_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/model/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/mesh/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/elements/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/materials/*.cpp
@@ -20,7 +14,7 @@ add_library(granfem_solver STATIC ${GRANFEM_SOLVER_SOURCES})
 target_include_directories(granfem_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(granfem_solver PUBLIC granfem_frame OpenMP::OpenMP_CXX Eigen3::Eigen)
 
-# Gmsh meshes arbitrary grain outlines (solver/scene/polygon_mesher.cpp).
+# Gmsh meshes arbitrary grain outlines (solver/mesh/outline_mesh.cpp).
 find_library(GMSH_LIBRARY NAMES gmsh REQUIRED)
 find_path(GMSH_INCLUDE_DIR NAMES gmsh.h REQUIRED)
 target_include_directories(granfem_solver PRIVATE ${GMSH_INCLUDE_DIR})

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "pipelines/config/json_reader.hpp"
-#include "solver/mesh/element_block.hpp"
+#include "solver/model/element_block.hpp"
 
 namespace granfem::config {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/frame/frame.hpp"
+#include "frame/frame.hpp"
 
 namespace granfem::output {
 

@@ -4,7 +4,7 @@
 #pragma once
 #include <vector>
 
-#include "solver/frame/frame.hpp"
+#include "frame/frame.hpp"
 #include "solver/time/explicit_solver.hpp"
 
 namespace granfem::run {

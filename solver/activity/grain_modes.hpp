@@ -24,7 +24,7 @@
 
 #include "solver/activity/rigid_motion.hpp"
 #include "solver/core/types.hpp"
-#include "solver/mesh/model.hpp"
+#include "solver/model/model.hpp"
 
 namespace granfem {
 

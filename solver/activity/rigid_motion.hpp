@@ -10,7 +10,7 @@
 #include <span>
 
 #include "solver/core/types.hpp"
-#include "solver/mesh/model.hpp"
+#include "solver/model/model.hpp"
 
 namespace granfem {
 

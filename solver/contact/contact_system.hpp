@@ -12,7 +12,7 @@
 
 #include "solver/contact/contact_settings.hpp"
 #include "solver/core/types.hpp"
-#include "solver/mesh/model.hpp"
+#include "solver/model/model.hpp"
 
 namespace granfem {
 

@@ -19,7 +19,7 @@
 
 #include "solver/contact/boundary_extraction.hpp"
 #include "solver/core/types.hpp"
-#include "solver/mesh/model.hpp"
+#include "solver/model/model.hpp"
 
 namespace granfem {
 

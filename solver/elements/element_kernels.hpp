@@ -4,7 +4,7 @@
 #pragma once
 #include "solver/elements/corotational_kernel.hpp"
 #include "solver/elements/element_reference.hpp"
-#include "solver/mesh/element_block.hpp"
+#include "solver/model/element_block.hpp"
 
 namespace granfem {
 

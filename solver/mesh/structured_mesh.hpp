@@ -5,8 +5,8 @@
 #include <cstdint>
 
 #include "solver/core/types.hpp"
-#include "solver/mesh/element_block.hpp"
-#include "solver/mesh/model.hpp"
+#include "solver/model/element_block.hpp"
+#include "solver/model/model.hpp"
 
 namespace granfem {
 

@@ -40,8 +40,8 @@
 #include <string>
 
 #include "solver/core/types.hpp"
-#include "solver/mesh/model.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/model/model.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/scene/rough_wall.hpp"
 #include "solver/scene/scene_spec.hpp"
 

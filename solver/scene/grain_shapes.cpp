@@ -10,8 +10,8 @@
 #include <utility>
 
 #include "solver/core/errors.hpp"
-#include "solver/scene/mesh_quality.hpp"
-#include "solver/scene/outline_mesh.hpp"
+#include "solver/mesh/mesh_quality.hpp"
+#include "solver/mesh/outline_mesh.hpp"
 
 namespace granfem {
 

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "solver/core/types.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/scene/scene_spec.hpp"
 
 namespace granfem {

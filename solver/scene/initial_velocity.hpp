@@ -3,7 +3,7 @@
 #pragma once
 #include <vector>
 
-#include "solver/mesh/model.hpp"
+#include "solver/model/model.hpp"
 #include "solver/scene/scene_spec.hpp"
 
 namespace granfem {

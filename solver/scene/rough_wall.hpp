@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "solver/core/types.hpp"
-#include "solver/mesh/model.hpp"
+#include "solver/model/model.hpp"
 
 namespace granfem {
 

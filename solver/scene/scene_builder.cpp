@@ -7,10 +7,10 @@
 
 #include "solver/core/errors.hpp"
 #include "solver/scene/deformable_wall.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/scene/grain_shapes.hpp"
 #include "solver/scene/initial_velocity.hpp"
-#include "solver/scene/mesh_quality.hpp"
+#include "solver/mesh/mesh_quality.hpp"
 #include "solver/scene/packing.hpp"
 #include "solver/scene/random_stream.hpp"
 #include "solver/scene/rough_wall.hpp"

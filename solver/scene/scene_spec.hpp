@@ -23,9 +23,9 @@
 
 #include "solver/core/types.hpp"
 #include "solver/materials/linear_elastic.hpp"
-#include "solver/mesh/element_block.hpp"
-#include "solver/mesh/model.hpp"
-#include "solver/scene/mesh_quality.hpp"
+#include "solver/model/element_block.hpp"
+#include "solver/model/model.hpp"
+#include "solver/mesh/mesh_quality.hpp"
 
 namespace granfem {
 

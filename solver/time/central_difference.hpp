@@ -7,7 +7,7 @@
 //   x^{n+1} = x^n + dt v^{n+1/2}
 #pragma once
 #include "solver/core/types.hpp"
-#include "solver/mesh/node_corner_map.hpp"
+#include "solver/model/node_corner_map.hpp"
 
 namespace granfem {
 

@@ -31,8 +31,8 @@
 #include "solver/elements/element_kernels.hpp"
 #include "solver/elements/element_reference.hpp"
 #include "solver/materials/von_mises.hpp"
-#include "solver/mesh/lumped_mass.hpp"
-#include "solver/mesh/node_corner_map.hpp"
+#include "solver/elements/lumped_mass.hpp"
+#include "solver/model/node_corner_map.hpp"
 #include "solver/time/central_difference.hpp"
 #include "solver/time/selective_mass_scaling.hpp"
 

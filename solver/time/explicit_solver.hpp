@@ -11,7 +11,7 @@
 #include "solver/contact/contact_settings.hpp"
 #include "solver/contact/contact_system.hpp"
 #include "solver/energy/energy_ledger.hpp"
-#include "solver/mesh/model.hpp"
+#include "solver/model/model.hpp"
 #include "solver/time/solver_settings.hpp"
 
 namespace granfem {

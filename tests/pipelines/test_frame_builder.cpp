@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "pipelines/run/frame_builder.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 
 namespace granfem {
 namespace {

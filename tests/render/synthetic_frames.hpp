@@ -5,7 +5,7 @@
 #include <functional>
 #include <string>
 
-#include "solver/frame/frame.hpp"
+#include "frame/frame.hpp"
 
 namespace granfem::render::synthetic {
 

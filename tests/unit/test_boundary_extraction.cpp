@@ -7,7 +7,7 @@
 #include "solver/contact/boundary_extraction.hpp"
 #include "solver/core/errors.hpp"
 #include "solver/mesh/structured_mesh.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 
 namespace granfem {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "solver/core/errors.hpp"
 #include "solver/scene/deformable_wall.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/scene/rough_wall.hpp"
 #include "solver/scene/scene_spec.hpp"
 

@@ -9,7 +9,7 @@
 #include <utility>
 
 #include "solver/core/errors.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 
 namespace granfem {
 namespace {

@@ -9,7 +9,7 @@
 
 #include "solver/core/errors.hpp"
 #include "solver/elements/element_reference.hpp"
-#include "solver/mesh/lumped_mass.hpp"
+#include "solver/elements/lumped_mass.hpp"
 #include "solver/mesh/structured_mesh.hpp"
 
 namespace granfem {

@@ -1,4 +1,4 @@
-// Frame files (solver/frame/frame.cpp): a written frame reads back equal in
+// Frame files (frame/frame.cpp): a written frame reads back equal in
 // every field, bit for bit; a file cut short at ANY byte fails with an error
 // naming the file (never a partly filled Frame); a bad magic, an unknown
 // format version and inconsistent cell arrays are refused; writing is atomic
@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "solver/frame/frame.hpp"
+#include "frame/frame.hpp"
 
 using granfem::frame::Frame;
 using granfem::frame::read_frame;

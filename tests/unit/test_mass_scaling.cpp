@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "solver/mesh/structured_mesh.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/time/explicit_solver.hpp"
 
 namespace granfem {

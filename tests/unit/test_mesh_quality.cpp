@@ -7,7 +7,7 @@
 
 #include "solver/core/errors.hpp"
 #include "solver/scene/grain_shapes.hpp"
-#include "solver/scene/mesh_quality.hpp"
+#include "solver/mesh/mesh_quality.hpp"
 
 namespace granfem {
 namespace {

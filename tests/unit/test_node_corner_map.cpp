@@ -9,8 +9,8 @@
 #include <random>
 #include <vector>
 
-#include "solver/mesh/node_corner_map.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/model/node_corner_map.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/time/central_difference.hpp"
 
 namespace granfem {

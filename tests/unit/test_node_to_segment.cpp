@@ -10,7 +10,7 @@
 #include "solver/contact/contact_system.hpp"
 #include "solver/contact/node_to_segment.hpp"
 #include "solver/mesh/structured_mesh.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/time/explicit_solver.hpp"
 
 namespace granfem {

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "solver/core/errors.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/scene/grain_shapes.hpp"
 #include "solver/scene/packing.hpp"
 #include "solver/scene/random_stream.hpp"

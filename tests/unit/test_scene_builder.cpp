@@ -8,7 +8,7 @@
 #include <set>
 
 #include "solver/core/errors.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/scene/grain_shapes.hpp"
 #include "solver/scene/scene_spec.hpp"
 

@@ -10,7 +10,7 @@
 
 #include "solver/contact/contact_system.hpp"
 #include "solver/core/errors.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/time/explicit_solver.hpp"
 #include "solver/time/selective_mass_scaling.hpp"
 

@@ -22,7 +22,7 @@
 // O-grid's non-parallelogram elements, where the 1-point and hourglass parts
 // couple at the level of the element distortion (|gamma . grad N| ~ 0.1 here).
 // Energy scales with its square: E_hg <~ 1e-2 E_int (measured 1.0-1.3e-2
-// on the O-grid of solver/scene/disk_mesh.cpp). We require max E_hg < 5 % of
+// on the O-grid of solver/mesh/disk_mesh.cpp). We require max E_hg < 5 % of
 // max E_int: room for the exact O-grid layout, which the scene code owns, and
 // still half the widely used engineering limit of 10 % (LS-DYNA user guidance).
 #include <gtest/gtest.h>
@@ -30,7 +30,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/time/explicit_solver.hpp"
 
 namespace granfem {

@@ -29,7 +29,7 @@
 #include <cmath>
 
 #include "solver/materials/von_mises.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/time/explicit_solver.hpp"
 
 namespace granfem {

@@ -1,5 +1,5 @@
 // Lumped mass assembly (see lumped_mass.hpp). Serial: runs once at set-up.
-#include "solver/mesh/lumped_mass.hpp"
+#include "solver/elements/lumped_mass.hpp"
 
 #include <algorithm>
 #include <string>

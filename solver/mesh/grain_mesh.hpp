@@ -1,10 +1,10 @@
 // Meshes of single grains in local coordinates (centroid at the origin), and
 // the one function that appends a grain to a Model. Owned by the scene builder.
 //
-// Mesh generators (each in its own file under solver/scene/):
-//   mesh_round        disk_mesh.cpp       O-grid disk, 64 refine^2 quads
-//   mesh_diamond ...  grain_shapes.cpp    diamond, triangle, rectangle, regular polygon
-//   mesh_outline      outline_mesh.cpp    any simple polygon, meshed by Gmsh
+// Mesh generators (each in its own file):
+//   mesh_round        solver/mesh/disk_mesh.cpp       O-grid disk, 64 refine^2 quads
+//   mesh_diamond ...  solver/scene/grain_shapes.cpp   diamond, triangle, rectangle, regular polygon
+//   mesh_outline      solver/mesh/outline_mesh.cpp    any simple polygon, meshed by Gmsh
 // Checks: mesh_quality.hpp. Appending to a Model: add_grain (grain_mesh.cpp).
 #pragma once
 #include <array>
@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "solver/core/types.hpp"
-#include "solver/mesh/element_block.hpp"
-#include "solver/mesh/model.hpp"
+#include "solver/model/element_block.hpp"
+#include "solver/model/model.hpp"
 
 namespace granfem {
 

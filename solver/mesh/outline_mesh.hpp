@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "solver/core/types.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 
 namespace granfem {
 

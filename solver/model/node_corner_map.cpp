@@ -1,5 +1,5 @@
 // Node -> corner CSR (see node_corner_map.hpp): counting sort by node.
-#include "solver/mesh/node_corner_map.hpp"
+#include "solver/model/node_corner_map.hpp"
 
 #include <algorithm>
 #include <cstddef>

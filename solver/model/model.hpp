@@ -7,8 +7,8 @@
 
 #include "solver/core/types.hpp"
 #include "solver/materials/linear_elastic.hpp"
-#include "solver/mesh/element_block.hpp"
-#include "solver/mesh/nodes.hpp"
+#include "solver/model/element_block.hpp"
+#include "solver/model/nodes.hpp"
 
 namespace granfem {
 

@@ -1,6 +1,6 @@
 // GrainMesh measures (area, centroid, bounding radius) and add_grain, the one
 // place where a grain's mesh becomes a body of a Model.
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 
 #include <algorithm>
 #include <cmath>

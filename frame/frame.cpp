@@ -1,6 +1,6 @@
 // Binary frame files: magic "GFRM", format version, then each field as a
 // length-prefixed array of little-endian values (x86-64 native order).
-#include "solver/frame/frame.hpp"
+#include "frame/frame.hpp"
 
 #include <cstdio>
 #include <cstring>

@@ -19,7 +19,7 @@
 #include <string>
 
 #include "solver/core/types.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 
 namespace granfem {
 

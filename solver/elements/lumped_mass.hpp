@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "solver/elements/element_reference.hpp"
-#include "solver/mesh/model.hpp"
+#include "solver/model/model.hpp"
 
 namespace granfem {
 

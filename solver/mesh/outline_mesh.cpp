@@ -1,6 +1,6 @@
 // Simple-polygon checks and normalisation, and meshing of an outline by Gmsh
 // (see outline_mesh.hpp).
-#include "solver/scene/outline_mesh.hpp"
+#include "solver/mesh/outline_mesh.hpp"
 
 #include <gmsh.h>
 

@@ -1,5 +1,5 @@
 // Mesh quality measures and the refusal of a bad mesh (see mesh_quality.hpp).
-#include "solver/scene/mesh_quality.hpp"
+#include "solver/mesh/mesh_quality.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -16,7 +16,7 @@
 #include <string>
 
 #include "solver/core/errors.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 
 namespace granfem {
 
