@@ -1,5 +1,7 @@
 # granfem: explicit finite elements for granular flows of deformable grains.
-# Layers are CMake targets so that a forbidden include fails to build:
+# Layers are CMake targets, and each target's include path holds only itself
+# and what it may use, so that a forbidden include fails to build
+# (cmake/GranfemLayers.cmake; tests/layers/ proves it):
 #   granfem_frame  (no dependencies)  <- granfem_solver (Eigen, OpenMP)
 #   granfem_frame  <- granfem_render (VTK, OSMesa/EGL, libav*)
 #   granfem_solver + granfem_render <- granfem_pipelines (nlohmann-json, CLI11) <- granfem CLI
@@ -21,6 +23,7 @@ add_compile_options(-Wall -Wextra -ffp-contract=off)
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+include(cmake/GranfemLayers.cmake)
 
 add_subdirectory(frame)
 add_subdirectory(solver)

@@ -2,5 +2,6 @@
 # rendering. No dependencies at all.
 file(GLOB GRANFEM_FRAME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(granfem_frame STATIC ${GRANFEM_FRAME_SOURCES})
-target_include_directories(granfem_frame PUBLIC ${PROJECT_SOURCE_DIR})
+granfem_layer_include_root(granfem_frame frame)
+granfem_forbid_pipeline_headers(granfem_frame)
 set_target_properties(granfem_frame PROPERTIES POSITION_INDEPENDENT_CODE ON)

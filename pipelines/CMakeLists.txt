@@ -7,7 +7,7 @@ find_package(CLI11 CONFIG QUIET)   # header-only; Debian ships CLI/CLI.hpp
 file(GLOB_RECURSE GRANFEM_PIPELINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER GRANFEM_PIPELINE_SOURCES EXCLUDE REGEX ".*/pipelines/main\\.cpp$")
 add_library(granfem_pipelines STATIC ${GRANFEM_PIPELINE_SOURCES})
-target_include_directories(granfem_pipelines PUBLIC ${PROJECT_SOURCE_DIR})
+granfem_layer_include_root(granfem_pipelines pipelines)
 target_link_libraries(granfem_pipelines PUBLIC granfem_solver granfem_render nlohmann_json::nlohmann_json)
 # The version enters the solver cache key: a new granfem re-solves.
 target_compile_definitions(granfem_pipelines PUBLIC GRANFEM_VERSION="${PROJECT_VERSION}")

@@ -28,7 +28,8 @@ if(NOT EXISTS ${GRANFEM_FONT_FILE})
 endif()
 
 add_library(granfem_render STATIC ${GRANFEM_RENDER_SOURCES})
-target_include_directories(granfem_render PUBLIC ${PROJECT_SOURCE_DIR})
+granfem_layer_include_root(granfem_render render)
+granfem_forbid_pipeline_headers(granfem_render)
 target_compile_definitions(granfem_render PRIVATE GRANFEM_FONT_FILE="${GRANFEM_FONT_FILE}")
 target_link_libraries(granfem_render
   PUBLIC granfem_frame

@@ -11,7 +11,8 @@ file(GLOB_RECURSE GRANFEM_SOLVER_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/activity/*.cpp)
 add_library(granfem_solver STATIC ${GRANFEM_SOLVER_SOURCES})
-target_include_directories(granfem_solver PUBLIC ${PROJECT_SOURCE_DIR})
+granfem_layer_include_root(granfem_solver solver)
+granfem_forbid_pipeline_headers(granfem_solver)
 target_link_libraries(granfem_solver PUBLIC granfem_frame OpenMP::OpenMP_CXX Eigen3::Eigen)
 
 # Gmsh meshes arbitrary grain outlines (solver/mesh/outline_mesh.cpp).

@@ -10,6 +10,8 @@ function(granfem_add_test_folder folder libs)
     set(target test_${folder}_${name})
     add_executable(${target} ${src})
     target_link_libraries(${target} PRIVATE ${libs} GTest::gtest GTest::gtest_main)
+    # Tests are no layer: their helpers are named from the root ("tests/...").
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
     target_compile_definitions(${target} PRIVATE
       GRANFEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       GRANFEM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -24,3 +26,4 @@ granfem_add_test_folder(verification granfem_solver)
 granfem_add_test_folder(regression granfem_pipelines)
 granfem_add_test_folder(render granfem_render)
 granfem_add_test_folder(pipelines granfem_pipelines)
+add_subdirectory(layers)
