@@ -1,5 +1,5 @@
 // What every benchmark prints beside its figures: the machine, the date, the
-// build, and a monotonic clock (STYLE.md 9).
+// build, and a monotonic clock (docs/CONVENTIONS.md, Benchmarks).
 #pragma once
 #include <chrono>
 #include <ctime>

@@ -1,7 +1,7 @@
 // The benchmark registry: each bench/*.cpp registers one subcommand of
 // build/granfem-bench with GRANFEM_BENCH(name, function, help). A benchmark
 // prints one JSON object per measurement on stdout (its figure of merit,
-// STYLE.md 9) and, given --out DIR, writes its results file there.
+// docs/CONVENTIONS.md, Benchmarks) and, given --out DIR, writes its results file there.
 #pragma once
 #include <functional>
 #include <string>

@@ -1,5 +1,5 @@
 // The frame data model: the one interface between solving and rendering
-// (DESIGN.md). A Frame is a snapshot of what render/ needs and nothing else:
+// (docs/ARCHITECTURE.md, Contracts). A Frame is a snapshot of what render/ needs and nothing else:
 // node positions, cell connectivity, named per-cell fields, body centroids,
 // per-body-pair contact resultants, wall geometry, time. No dependencies.
 //

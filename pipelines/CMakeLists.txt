@@ -1,6 +1,6 @@
 # granfem_pipelines: configs (JSON), the plan, the run, outputs, report.json,
 # caching, nightly; and the CLI build/granfem (pipelines/main.cpp).
-# nlohmann-json and CLI11 are used here and nowhere below (DESIGN.md layers).
+# nlohmann-json and CLI11 are used here and nowhere below (docs/ARCHITECTURE.md, Layers).
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 CONFIG QUIET)   # header-only; Debian ships CLI/CLI.hpp
 

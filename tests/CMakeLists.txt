@@ -1,5 +1,5 @@
 # One GoogleTest executable per test file, so that one suite's compile error
-# never hides another's results. Folders by kind of test (STYLE.md 8).
+# never hides another's results. Folders by kind of test (docs/CONVENTIONS.md, Tests).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 

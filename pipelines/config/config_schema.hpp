@@ -1,6 +1,6 @@
 // A JSON Schema (draft 2020-12) of the whole run config, generated from the
 // same key table the parser declares and configs/README.md lists
-// (document_keys(), STYLE.md 6): types, SI units in the descriptions,
+// (document_keys(), docs/CONVENTIONS.md, Configs): types, SI units in the descriptions,
 // defaults, enums, the exact minimum/maximum the parser enforces, and
 // additionalProperties false wherever the parser refuses unknown keys.
 // `granfem keys --schema` prints it; configs/schema.json is its output and

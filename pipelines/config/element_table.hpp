@@ -1,5 +1,5 @@
 // The element registry's keyword table: the only list of element keywords a
-// config may name (STYLE.md 5). Adding a kind = one kernel in solver/elements/
+// config may name (docs/CONVENTIONS.md, Registries). Adding a kind = one kernel in solver/elements/
 // + one row here.
 #pragma once
 #include <string>

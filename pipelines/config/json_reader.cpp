@@ -56,7 +56,8 @@ std::string JsonReader::escape(std::string_view token) {
 std::string JsonReader::show(const json& v) {
   if (v.is_number()) return format_number(v.get<double>());
   // Strings (paths, keywords) in full up to 200 characters; objects and
-  // arrays are cut at 60 so a message never dumps a document (STYLE.md 11).
+  // arrays are cut at 60 so a message never dumps a document
+  // (docs/CONVENTIONS.md, Patterns not to repeat).
   std::string s = v.dump();
   const std::size_t limit = v.is_string() ? 200 : 60;
   if (s.size() > limit) s = s.substr(0, limit - 3) + "...";

@@ -1,6 +1,6 @@
 // JsonReader: a view of one JSON object plus the JSON Pointer (RFC 6901) of
 // where it is, so that every error names the path, the value and what is
-// allowed (STYLE.md 6), e.g.
+// allowed (docs/CONVENTIONS.md, Configs), e.g.
 //   config error: /materials/steel/E = -2.1e+11: must be > 0 [Pa]
 //
 // The same reader code runs in two modes:

@@ -2,7 +2,7 @@
 // and doc string. It is not written by hand: the same reader functions that
 // parse a config run once in "document" mode (JsonReader(KeyTable&)) and
 // declare each key into this table (deal.II add_parameter + generated .prm
-// listing, STYLE.md 6). `granfem keys` prints it; configs/README.md is its
+// listing, docs/CONVENTIONS.md, Configs). `granfem keys` prints it; configs/README.md is its
 // output and a test checks that the file is current.
 #pragma once
 #include <optional>

@@ -1,5 +1,6 @@
 // The material keyword table: the only list of material models a config may
-// name in /materials/<name>/model (STYLE.md 5, LAMMPS gran_sub_mod_register).
+// name in /materials/<name>/model (docs/CONVENTIONS.md, Registries;
+// LAMMPS gran_sub_mod_register).
 // Adding a model = one struct in solver/materials/ + one alternative of
 // Material + one row here with its reader.
 #pragma once

@@ -1,5 +1,5 @@
 // The config's keys, declared once next to the typed structs they fill
-// (STYLE.md 6): each read_* function below is both the parser (read mode) and
+// (docs/CONVENTIONS.md, Configs): each read_* function below is both the parser (read mode) and
 // the key table's source (document mode, see json_reader.hpp).
 #include <algorithm>
 #include <fstream>

@@ -1,7 +1,7 @@
 // The unit table: physical values in a config are either a number in SI or a
 // string "value unit" ("12 in", "0.7 in/s", "210 GPa", "7850 kg/m^3",
 // "0.07 in^2", "5 s", "1 ms"). Conversion to SI happens once, here, at parsing
-// (DESIGN.md: internal units SI). Only units of the expected quantity are
+// (docs/ARCHITECTURE.md, Contracts: SI inside). Only units of the expected quantity are
 // accepted, so "12 s" for a length is an error, not a silent 12 m.
 #pragma once
 #include <optional>

@@ -1,6 +1,6 @@
 // VTU/PVD time series that ParaView opens (issue 5), written from frames as
 // VTK XML (UnstructuredGrid, ASCII) by hand: pipelines/ must not link VTK
-// (DESIGN.md layers), and the format is a few lines (VTK file formats,
+// (docs/ARCHITECTURE.md, Layers), and the format is a few lines (VTK file formats,
 // "XML File Formats", vtk.org/wp-content/uploads/2015/04/file-formats.pdf).
 #pragma once
 #include <filesystem>

@@ -1,4 +1,4 @@
-// Builds a frame::Frame (the one interface to render/, DESIGN.md) from the
+// Builds a frame::Frame (the one interface to render/, docs/ARCHITECTURE.md) from the
 // solver's current state: what the plan asked for at this step and nothing
 // more (von Mises only when the frame shows it, contacts only for chains).
 #pragma once

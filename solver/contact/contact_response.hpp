@@ -1,4 +1,5 @@
-// The contact law of one active contact, composed from parts (STYLE.md 5):
+// The contact law of one active contact, composed from parts (docs/CONVENTIONS.md,
+// Registries):
 // normal penalty + optional normal damping (fraction of critical) + Coulomb
 // friction with elastic slip. Shared by node-to-segment and node-to-wall
 // contacts, so both obey exactly the same law.

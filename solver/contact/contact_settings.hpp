@@ -1,6 +1,6 @@
 // Typed contact settings (filled by pipelines/ from JSON, or by tests).
 // The contact law is composed from parts: normal penalty + optional normal
-// damping + Coulomb friction with elastic slip (STYLE.md 5).
+// damping + Coulomb friction with elastic slip (docs/CONVENTIONS.md, Registries).
 #pragma once
 #include <vector>
 

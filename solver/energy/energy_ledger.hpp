@@ -1,4 +1,4 @@
-// The energy ledger (DESIGN.md): every term the balance needs, accumulated by
+// The energy ledger: every term the balance needs, accumulated by
 // the kernels and the time loop. The balance error is a first-class output and
 // an instability alarm.
 #pragma once

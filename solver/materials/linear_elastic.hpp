@@ -16,7 +16,7 @@ struct LinearElastic {
   Real rho = 7850.0;  // density [kg/m^3]
 };
 
-// The material registry (STYLE.md 5): a new kind is one struct here or in its
+// The material registry (docs/CONVENTIONS.md, Registries): a new kind is one struct here or in its
 // own file, one alternative in this variant, one row in the pipeline's table.
 using Material = std::variant<LinearElastic>;
 
@@ -35,7 +35,7 @@ inline PlaneLame plane_lame(const LinearElastic& m, PlaneMode mode) {
 }
 
 // Dilatational (P-)wave speed of the plane model [m/s]: sqrt((lambda+2mu)/rho).
-// Plane strain steel: 5,952 m/s (DESIGN.md reference numbers).
+// Plane strain steel: 5,952 m/s (docs/ARCHITECTURE.md, reference numbers).
 inline Real dilatational_wave_speed(const LinearElastic& m, PlaneMode mode) {
   const PlaneLame l = plane_lame(m, mode);
   return std::sqrt((l.lambda + 2 * l.mu) / m.rho);

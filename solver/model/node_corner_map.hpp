@@ -1,6 +1,6 @@
 // Node -> element-corner list in compressed sparse row form: the fixed-order
 // gather of the deterministic assembly (LULESH IntegrateStressForElems,
-// STYLE.md 3). Element kernels write corner forces without conflicts; each node
+// docs/CONVENTIONS.md, Deterministic assembly). Element kernels write corner forces without conflicts; each node
 // then sums its corners in the order stored here, so the result has the same
 // bits at any thread count.
 #pragma once

@@ -1,6 +1,6 @@
 // Bad input through the real CLI: each gets its documented message on
 // stderr, exit code 2, and NOTHING is written (the output folder is not even
-// created). Messages by exact text (STYLE.md 6).
+// created). Messages by exact text (docs/CONVENTIONS.md, Configs).
 #include "cli_helpers.hpp"
 
 using namespace granfem_test;

@@ -72,7 +72,7 @@ TEST(CliRuns, SmokeRunWritesEveryRequestedOutputAndTheReportContract) {
   ASSERT_EQ(r.code, 0) << r.err;
   const json rep = read_json(out / "report.json");
   EXPECT_EQ(rep["status"], "ok");
-  // DESIGN.md contract keys.
+  // report.json's contract keys (docs/ARCHITECTURE.md, Contracts).
   for (const char* k : {"particles", "elements", "nodes", "solid_fraction"}) EXPECT_TRUE(rep["scene"].contains(k)) << k;
   for (const char* k : {"steps", "dt", "t_end", "wall_seconds", "ns_per_element_step"})
     EXPECT_TRUE(rep["solver"].contains(k)) << k;

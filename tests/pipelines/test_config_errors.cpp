@@ -1,4 +1,4 @@
-// Every bad input gets its documented message (exact text, STYLE.md 6 / nlohmann
+// Every bad input gets its documented message (exact text, docs/CONVENTIONS.md, Configs; nlohmann
 // unit-diagnostics): the JSON pointer, the value and what is allowed.
 #include <gtest/gtest.h>
 

@@ -16,7 +16,7 @@ TEST(Units, PaperValuesConvertToSI) {
   EXPECT_NEAR(*parse_quantity("0.7 in/s", Quantity::velocity), 0.01778, 0.01778 * rel);
   EXPECT_NEAR(*parse_quantity("210 GPa", Quantity::stress), 210e9, 210e9 * rel);
   EXPECT_NEAR(*parse_quantity("7850 kg/m^3", Quantity::density), 7850, 7850 * rel);
-  // 0.07 in^2 = 4.516e-5 m^2 (DESIGN.md reference numbers, 4 digits there).
+  // 0.07 in^2 = 4.516e-5 m^2 (docs/ARCHITECTURE.md reference numbers, 4 digits there).
   EXPECT_NEAR(*parse_quantity("0.07 in^2", Quantity::area), 0.07 * 0.0254 * 0.0254, 4.5e-5 * rel);
   EXPECT_NEAR(*parse_quantity("5 s", Quantity::time), 5.0, 5 * rel);
   EXPECT_NEAR(*parse_quantity("1 ms", Quantity::time), 1e-3, 1e-3 * rel);

@@ -1,4 +1,4 @@
-// Reference-image handling for render regression tests (STYLE.md 8: baseline
+// Reference-image handling for render regression tests (docs/CONVENTIONS.md, Tests: baseline
 // PNG + threshold; keep the diff image on failure).
 //
 // Regenerate every reference image with

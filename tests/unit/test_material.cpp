@@ -21,7 +21,7 @@ TEST(LinearElastic, PlaneStressUniaxialStiffnessIsYoungsModulus) {
 }
 
 TEST(LinearElastic, PlaneStrainWaveSpeedOfSteel) {
-  // c = sqrt(E (1 - nu) / ((1 + nu)(1 - 2 nu) rho)) = 5,952 m/s (DESIGN.md table),
+  // c = sqrt(E (1 - nu) / ((1 + nu)(1 - 2 nu) rho)) = 5,952 m/s (docs/ARCHITECTURE.md table),
   // and the plane-stress one is the plate speed sqrt(E / (rho (1 - nu^2))).
   const LinearElastic steel;
   EXPECT_NEAR(dilatational_wave_speed(steel, PlaneMode::plane_strain), 5952.0, 1.0);

@@ -52,7 +52,7 @@ TEST(SceneBuilder, PapersFiftyTwoGrainsHaveSolidFraction0178) {
   // decimals (issue 4), and equal to grain area over cell area to rounding.
   EXPECT_NEAR(rep.solid_fraction, 0.178, 0.0005);
   EXPECT_NEAR(rep.solid_fraction, 52 * 0.07 / (12 * 1.7), 1e-12);
-  EXPECT_NEAR(rep.grain_diameter, 7.583e-3, 1e-6);  // DESIGN.md: d = 7.583 mm
+  EXPECT_NEAR(rep.grain_diameter, 7.583e-3, 1e-6);  // docs/ARCHITECTURE.md: d = 7.583 mm
 }
 
 TEST(SceneBuilder, RoundGrainsHaveSixtyFourElementsByDefault) {

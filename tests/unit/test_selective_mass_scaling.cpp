@@ -377,7 +377,7 @@ TEST(SelectiveMassScaling, HeadOnImpactKeepsMomentumAndReachesTheTarget) {
               s.energy().balance_error());
 }
 
-// Determinism (STYLE.md 3): the per-body split runs bodies in parallel with
+// Determinism (docs/CONVENTIONS.md, Deterministic assembly): the per-body split runs bodies in parallel with
 // serial sums inside each body, so two runs at 2 threads agree bit for bit.
 TEST(SelectiveMassScaling, TwoRunsAtTwoThreadsAgreeBitwise) {
   auto run = [] {

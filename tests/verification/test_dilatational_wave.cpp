@@ -45,7 +45,7 @@ void run_wave(ElementKind kind) {
 
   const LinearElastic steel;
   const Real c = std::sqrt(steel.E * (1 - steel.nu) / ((1 + steel.nu) * (1 - 2 * steel.nu) * steel.rho));
-  ASSERT_NEAR(c, 5952, 1);  // the number (DESIGN.md reference table)
+  ASSERT_NEAR(c, 5952, 1);  // docs/ARCHITECTURE.md reference table
   ASSERT_NEAR(dilatational_wave_speed(steel, PlaneMode::plane_strain), c, 1e-9 * c);
   const Real t_expected = spec.lx / c;
   const Index probe = spec.nx;  // bottom-right node, free end
