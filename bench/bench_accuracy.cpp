@@ -1,4 +1,4 @@
-// build/granfem-bench accuracy: time against error (issue 7). Problems with a
+// build/granfem-bench accuracy: time against error. Problems with a
 // known answer, each run over a grid of numerical choices; for each run the
 // error, the wall and CPU time; the Pareto front (error against CPU time) per
 // problem; a plot of the fronts; recommended defaults derived from them.

@@ -1,4 +1,4 @@
-// build/granfem-bench build-scene: time to build a large scene (issue 4: a
+// build/granfem-bench build-scene: time to build a large scene (a
 // 10,000-grain scene), whole build_scene and a per-phase split.
 //
 //   granfem-bench build-scene [--grains N] [--solid-fraction SF] [--shapes round|mixed]

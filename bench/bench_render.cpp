@@ -11,7 +11,7 @@
 // 12 in x 1.7 in cell, scaled so that the lattice holds about N cells, with a
 // von Mises field varying over the grains and in time, every frame moved a
 // little so that the encoder sees motion. Each frame is what a movie frame
-// is (issue 6): banded fringes, element edges, scalar bar, time stamp, global
+// is: banded fringes, element edges, scalar bar, time stamp, global
 // range, 1920 x 1080, then H.264 (libx264) encoding.
 //
 // Per measurement one JSON line: ms_render (FringeRenderer::render, readback
@@ -22,7 +22,7 @@
 // overlapping the next render); cpu_ms_per_frame (process CPU time, all
 // threads, per timed frame: with 2 cores, <= 2 x target_ms means the target
 // is reachable on an idle machine even when shared-machine load inflates the
-// wall times, whose 1-minute load_average is printed beside them); target_ms from issue 6 (40 ms at 6,000
+// wall times, whose 1-minute load_average is printed beside them); target_ms is the render budget (40 ms at 6,000
 // cells, 200 ms at 200,000) and meets_target on the larger of ms_total and
 // ms_wall_per_frame.
 #include <time.h>

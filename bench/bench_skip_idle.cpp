@@ -2,7 +2,7 @@
 // (Kabir & Lovell 2008 Fig. 3a: 12 x 1.7 in, R = 1 rough bottom wall at
 // U = 0.7 in/s, smooth stationary top, 16 grains at U, mu = 0.25), run twice
 // over the same window at the same settings: every element every step (the
-// reference), and with quiescent grains advanced rigidly (issue 8). Prints and
+// reference), and with quiescent grains advanced rigidly. Prints and
 // writes (--out DIR: DIR/skip_idle.json) the wall time of each, the speed-up,
 // and the skipping run's error against the reference:
 //  - error_velocity_profile: L2 of u/U over the bins (grain-centroid x

@@ -1,5 +1,5 @@
 // build/granfem-bench stability: a battery that tries to break the solver
-// (issue 7, "Stability stress tests"). Every case records whether it stayed
+// (the stability stress tests). Every case records whether it stayed
 // stable, how it was stopped if not (the guard's message: a StabilityError
 // must come before any non-finite value), the energy balance error and the
 // largest penetration (absolute and relative to the local element size).

@@ -1,4 +1,4 @@
-// Force-chain segments (issue 6). A chain segment joins the centroids of two
+// Force-chain segments. A chain segment joins the centroids of two
 // grains in contact, or a grain's centroid and its contact point on a wall
 // (frame.hpp: body_b < 0 is wall -body_b - 1), as in the force-chain
 // pictures of granular mechanics (e.g. Majmudar & Behringer, Nature 435

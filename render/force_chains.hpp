@@ -1,4 +1,4 @@
-// Force chains (issue 6): one segment per compressive contact, from the
+// Force chains: one segment per compressive contact, from the
 // centroid of body a to the centroid of body b, or to the contact point when b
 // is a wall; width and colour grow with the normal force; a threshold keeps
 // only the strong ones. Pure geometry, no VTK: the renderer draws the segments.

@@ -1,4 +1,4 @@
-// Fringe images of a Frame (issue 6): banded von Mises (or any cell field) on
+// Fringe images of a Frame: banded von Mises (or any cell field) on
 // the deformed mesh, element edges, walls, a scalar bar with title and unit,
 // a time stamp and title, and an optional force-chain overlay. One
 // FringeRenderer keeps its VTK pipeline (poly data, mapper, lookup table,

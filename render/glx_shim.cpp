@@ -1,4 +1,4 @@
-// GLX shim for headless VTK (issue 6, render/offscreen_context.hpp).
+// GLX shim for headless VTK (render/offscreen_context.hpp, DEVELOPERS.md).
 //
 // Debian 12's VTK 9.1 links the GLX flavour of GLEW. glewInit() asks
 // glXGetProcAddressARB for every entry point, then glxewInit() asks for

@@ -26,7 +26,7 @@ RgbImage read_png(const std::string& path);
 std::size_t count_distinct_colors(const RgbImage& img);
 
 // Throws RenderError("<what>: image is blank ...") when every pixel of img has
-// the same colour, or img is empty (issue 6: a flat frame is an error).
+// the same colour, or img is empty (a flat frame is what a broken context draws).
 // [in] what: names the image in the message (e.g. "frame 12 (t = 1e-3 s)").
 void require_not_flat(const RgbImage& img, const std::string& what);
 

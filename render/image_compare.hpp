@@ -1,4 +1,4 @@
-// Image regression comparison (issue 6). VTK's vtkRegressionTestImage default
+// Image regression comparison. VTK's vtkRegressionTestImage default
 // threshold 0.15 was seen to pass a frame with a fringe band recoloured, so
 // the comparison here is strict and simple: a pixel "differs" when the largest
 // of its three channel differences exceeds channel_tolerance, and two images

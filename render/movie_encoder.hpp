@@ -1,4 +1,4 @@
-// H.264 MP4 movies through libavcodec/libavformat (issue 6): frames are
+// H.264 MP4 movies through libavcodec/libavformat: frames are
 // converted RGB -> yuv420p (libswscale) and streamed to the encoder one by
 // one, so no pile of PNGs is needed. libx264 is used when libavcodec has it;
 // otherwise the built-in mpeg4 encoder, with a warning on stderr naming why.

@@ -1,5 +1,5 @@
-// A headless OpenGL context with a VTK render window drawing into it
-// (issue 6): OSMesa (the default) or EGL (a GPU's EGL device when one is
+// A headless OpenGL context with a VTK render window drawing into it:
+// OSMesa (the default) or EGL (a GPU's EGL device when one is
 // present, else Mesa's surfaceless platform). Works with DISPLAY unset.
 //
 // Make ONE per run and reuse it for every frame and plot: creating a context

@@ -1,4 +1,4 @@
-// Line plots through VTK charts, offscreen (issue 6): velocity profiles,
+// Line plots through VTK charts, offscreen: velocity profiles,
 // energy histories, a von Mises history, a solid-fraction profile. Series of
 // (x, y) with labels, axis titles with units, a legend, written as PNG beside
 // the CSV they show. Uses the run's OffscreenContext.

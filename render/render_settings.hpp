@@ -1,4 +1,4 @@
-// Typed settings of the render stage (issue 6). The pipeline fills these from
+// Typed settings of the render stage. The pipeline fills these from
 // the config (it owns the JSON keys and their validation); render/ only reads
 // them. Every default is the one a movie of the paper's shear cell wants.
 // No VTK and no JSON here, so that pipelines/ can include this header freely.
@@ -108,7 +108,7 @@ struct FringeSettings {
   int font_size = 0;               // text height [px]; 0 = height / 40
   ViewSettings view;
   ForceChainSettings force_chains;
-  // A frame whose pixels are all one colour is an error, not an image (issue 6):
+  // A frame whose pixels are all one colour is an error, not an image:
   // render() throws RenderError then. Off only for deliberately empty frames.
   bool reject_flat_image = true;
 };
@@ -119,7 +119,7 @@ struct MovieSettings {
   int crf = 20;                  // x264 constant rate factor: 0 lossless .. 51 worst; ~18 looks lossless
   // x264 speed preset (ultrafast .. veryslow). ultrafast: a 1080p frame in
   // ~18 ms of CPU against ~37 ms for veryfast (measured here), which the 40 ms
-  // per rendered-and-encoded frame budget of issue 6 needs on 2 cores; at the
+  // per rendered-and-encoded frame budget (bench/results/render.md) needs on 2 cores; at the
   // same crf the files are larger, not worse-looking, for flat fringe colours.
   std::string preset = "ultrafast";
   bool png_sequence = false;     // also write DIR/NAME_000000.png per frame

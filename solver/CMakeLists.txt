@@ -23,5 +23,5 @@ target_link_libraries(granfem_solver PRIVATE ${GMSH_LIBRARY})
 
 # The solver never reads errno after a math call: without errno, std::sqrt is one
 # instruction and the element and node loops vectorise. Values are unchanged
-# (IEEE sqrt either way), so results stay bitwise reproducible. (core, issue 2)
+# (IEEE sqrt either way), so results stay bitwise reproducible.
 target_compile_options(granfem_solver PRIVATE -fno-math-errno)

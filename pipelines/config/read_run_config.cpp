@@ -302,14 +302,16 @@ void read_solver(const JsonReader& s, SolverSettings& st) {
   s.integer("energy_check_interval", st.energy_check_interval, in_range(1, 1e9), "steps between energy-balance checks");
   s.number("mass_scaling_dt", st.mass_scaling_dt, Quantity::time, non_negative(),
            "uniform mass scaling to reach this step; 0 = off (the added mass is in report.json)");
-  const JsonReader ms = s.object("mass_scaling", "mass added so that the step reaches dt_target (issue 7)");
+  const JsonReader ms = s.object("mass_scaling",
+                                 "mass added so that the step reaches dt_target (trades accuracy for speed: "
+                                 "bench/results/accuracy.md)");
   ms.enum_of("kind", st.mass_scaling.kind, mass_scaling_keywords,
              "uniform: every nodal mass scaled; selective: each grain's deformation modes only, "
              "rigid translation and rotation inertia untouched (Olovsson et al. 2005)");
   ms.number("dt_target", st.mass_scaling.dt_target, Quantity::time, non_negative(),
             "step to reach (dt_safety x stable step raised to it); > 0 unless kind is none");
   ms.reject_unknown_keys();
-  const JsonReader a = s.object("activity", "quiescent grains advanced as rigid bodies (issue 8)");
+  const JsonReader a = s.object("activity", "quiescent grains advanced as rigid bodies, with no element update");
   a.boolean("enabled", st.activity.enabled, "skip the element update of grains that touch nothing and carry no stress");
   std::string vibration = st.activity.vibration == ActivitySettings::Vibration::modal ? "modal" : "drop";
   a.keyword("vibration", vibration, {"modal", "drop"},

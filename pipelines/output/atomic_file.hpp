@@ -1,7 +1,7 @@
 // Every file granfem writes goes through here: written to "<path>.tmp" in the
 // same folder, flushed, then renamed over the target (rename(2) is atomic on
 // POSIX file systems), so an interrupted run never leaves a truncated file
-// that looks whole (issue 5).
+// that looks whole.
 #pragma once
 #include <filesystem>
 #include <string_view>

@@ -1,5 +1,5 @@
 // A CSV table whose header names each column's quantity and unit, e.g.
-// "time [s],kinetic_energy [J/m]" (issue 5). Numbers are written with 17
+// "time [s],kinetic_energy [J/m]". Numbers are written with 17
 // significant digits so that a CSV round-trips the double bit for bit (the
 // regression and resume tests compare CSVs).
 #pragma once

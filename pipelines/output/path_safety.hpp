@@ -1,4 +1,4 @@
-// Output paths stay inside the output folder (issue 5): a config that tries
+// Output paths stay inside the output folder: a config that tries
 // to write elsewhere (an absolute path, a ".." component) is refused at
 // validation, before anything is written.
 #pragma once

@@ -1,4 +1,4 @@
-// VTU/PVD time series that ParaView opens (issue 5), written from frames as
+// VTU/PVD time series that ParaView opens, written from frames as
 // VTK XML (UnstructuredGrid, ASCII) by hand: pipelines/ must not link VTK
 // (docs/ARCHITECTURE.md, Layers), and the format is a few lines (VTK file formats,
 // "XML File Formats", vtk.org/wp-content/uploads/2015/04/file-formats.pdf).

@@ -1,4 +1,4 @@
-// Cache keys (issue 5): solver results are kept under a key = hash of the
+// Cache keys: solver results are kept under a key = hash of the
 // solver-relevant config and granfem's version, so that re-rendering with a
 // new colour map does not re-solve; the render key adds what only changes
 // images. Both are FNV-1a 64-bit hashes of canonical JSON text (nlohmann's

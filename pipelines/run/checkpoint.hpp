@@ -1,4 +1,4 @@
-// Checkpoints (issue 5): a binary dump of the state the run has reached, from
+// Checkpoints: a binary dump of the state the run has reached, from
 // which --resume RESTARTS (no replay): the model's public arrays the
 // continuation reads (node positions, velocities and forces -- a ledger pass
 // at the checkpoint step leaves f^n computed and the next step reuses it --

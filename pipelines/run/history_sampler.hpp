@@ -1,4 +1,4 @@
-// Time histories (issue 5): the energy ledger, the kinetic energy of the cell
+// Time histories: the energy ledger, the kinetic energy of the cell
 // and of chosen grains (the paper's Fig. 9-10), von Mises of chosen elements
 // by id, by nearest point, or as a grain's maximum (Fig. 8). Von Mises is
 // evaluated only at the samples' elements (ExplicitSolver::von_mises_of), so a

@@ -1,6 +1,6 @@
 // The plan: from the requested outputs (OutputsSpec) decide what the solver
 // computes and keeps, what is recorded and what is rendered; everything else
-// is skipped and listed, with its reason, in report.json (issue 5).
+// is skipped and listed, with its reason, in report.json.
 //  - von Mises: the whole field only at frames that show it (fringe images,
 //    movie, VTU); otherwise only at the history samples' elements.
 //  - contact pair forces: only at frames that draw force chains.

@@ -1,5 +1,5 @@
 // Profiles across the gap, averaged over the samples of a time window
-// (issue 5; the paper's Fig. 4 velocity profile u/U against y/H, and the
+// (the paper's Fig. 4 velocity profile u/U against y/H, and the
 // solid-fraction profile of Fig. 11b):
 //  - velocity: per bin of y, the mass-weighted mean x velocity of the nodes
 //    in the bin (node velocities at t - dt/2), over U = the largest wall speed;

@@ -1,4 +1,4 @@
-// Progress on stderr (issue 5): a one-line bar redrawn in place when stderr is
+// Progress on stderr: a one-line bar redrawn in place when stderr is
 // a terminal (simulated time, steps per second, ETA); plain lines every 10 %
 // (or 30 s) otherwise, for CI logs; nothing with --quiet.
 #pragma once

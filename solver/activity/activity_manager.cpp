@@ -344,7 +344,7 @@ Real ActivityManager::quiescent_kinetic_energy() const {
 
 }  // namespace granfem
 
-// ---- checkpoints (issue 5) ---------------------------------------------------
+// ---- checkpoints ------------------------------------------------------------
 #include "solver/core/state_blob.hpp"
 
 namespace granfem {

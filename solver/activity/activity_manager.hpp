@@ -1,4 +1,4 @@
-// Per-grain activity (issue 8). A grain is quiescent when no other body can
+// Per-grain activity. A grain is quiescent when no other body can
 // come within `reach` of it before its next check (bounding circles, closing
 // speeds bounded from above) and its elastic energy is small against its
 // rigid-body kinetic energy. A quiescent grain is advanced as a rigid body,
@@ -87,7 +87,7 @@ class ActivityManager {
   Index n_wakes() const { return n_wakes_; }
   Real reach() const { return reach_; }
 
-  // Checkpoints (issue 5): the activity state (which grains sleep, their rigid
+  // Checkpoints: the activity state (which grains sleep, their rigid
   // motions, t_safe, the speed bound, counters, generation). [out] out: a
   // section is appended. restore_state() on a manager built from the same
   // model and settings continues bitwise; it throws Error on a blob of another
@@ -116,7 +116,7 @@ class ActivityManager {
   // kStaticRefreshChecks checks to tighten it); and the bound against active
   // bodies (speed <= s_max only), recomputed at every call. A full pass is
   // O(N^2); the partial one O(quiescent x active) -- with 2 of 52 grains awake
-  // that was 10 % of a skipping step before (perf, issue 8).
+  // that was 10 % of a skipping step before.
   // [in] circles: every body's bounding circle now, when the caller has them
   // (nullptr: computed here).
   void recompute_safe_times(const Model& model, Real t, Real s_max, bool full,

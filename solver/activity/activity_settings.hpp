@@ -1,4 +1,4 @@
-// Typed settings of grain activity tracking (issue 8): quiescent grains are
+// Typed settings of grain activity tracking: quiescent grains are
 // advanced as rigid bodies with no element kernel, and the step may jump
 // between contacts when no grain is active.
 #pragma once

@@ -1,5 +1,5 @@
 // Free vibration of a quiescent grain in its own (co-rotating) frame, carried
-// exactly by its normal modes instead of element updates (issue 8).
+// exactly by its normal modes instead of element updates.
 //
 // A grain that touches nothing but rings after a collision is, to first order
 // in its strain (~1e-6 for steel grains at these speeds), a linear system in

@@ -5,7 +5,7 @@
 // A grain that touches nothing moves as a rigid body exactly (no forces act:
 // linear and angular momentum are constant, so c(t) = c0 + V t and
 // theta(t) = theta0 + omega t). solver/activity/ uses this to advance
-// quiescent grains without any element kernel (issue 8).
+// quiescent grains without any element kernel.
 #pragma once
 #include <span>
 

@@ -80,7 +80,7 @@ class ContactSystem {
   Index n_boundary_segments() const;
   Index n_boundary_nodes() const;
 
-  // Checkpoints (issue 5): everything add_forces depends on besides the model
+  // Checkpoints: everything add_forces depends on besides the model
   // and the settings: the candidate lists of the last broad-phase build and the
   // positions it was built at (a forced rebuild would change the candidate sets
   // and the rebuild schedule, hence the bits), the elastic-slip (tangential)

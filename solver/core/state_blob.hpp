@@ -1,4 +1,4 @@
-// A small versioned binary writer/reader for checkpoint state (issue 5):
+// A small versioned binary writer/reader for checkpoint state:
 // opaque blobs that a solver component writes with save_state() and reads back
 // with restore_state(). Layout of one section:
 //   magic (8 bytes, names the component), version (uint32), payload size

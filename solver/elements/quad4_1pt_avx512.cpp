@@ -3,7 +3,7 @@
 // the fused node pass). The compiler's own vector loop over the separate x and
 // y arrays emulates each gather with 8 scalar loads and inserts per register
 // and spills most of its registers; here each corner's 8 coordinate pairs are
-// 8 16-byte loads and two permutes (issue 2: the element phase went from
+// 8 16-byte loads and two permutes (the element phase went from
 // about 6.2 to 5.0 ns per element at 1e5 elements, 1 thread, in a standalone
 // comparison on the same data).
 //

@@ -19,7 +19,7 @@ struct NodeCornerMap {
   // than kPaddedWidth corners (grain meshes: at most 4); empty otherwise. A
   // fixed trip count removes the data-dependent inner-loop branch, which
   // mispredicts on unstructured valences (O-grid disks: 2, 3 and 4 mixed) and
-  // cost more than the element kernel in the 52-grain cell (perf, issue 8).
+  // cost more than the element kernel in the 52-grain cell.
   // The padding adds +0.0 after the real corners, so the sums have the CSR
   // loop's bits (up to the sign of a zero sum).
   static constexpr int kPaddedWidth = 4;

@@ -1,6 +1,6 @@
 // Deformable (meshed) walls: an elastic strip behind a top or bottom wall
-// line, met by the grains through the ordinary body-to-body contact (issue 3,
-// item 2; the solver-level check is tests/verification/test_deformable_wall.cpp).
+// line, met by the grains through the ordinary body-to-body contact (the
+// solver-level check is tests/verification/test_deformable_wall.cpp).
 //
 // Geometry. The strip is a structured rectangle of quads (or tri3 pairs)
 // x in [0, L], bottom wall: y in [-t, 0], top wall: y in [gap, gap + t]. Its

@@ -6,8 +6,8 @@
 // along the wall line) between neighbouring half-disks is s = R d, so the
 // asperity pitch is p = 2 r_a + R d. R = 1: a whole grain fits between two
 // asperities; R = 0: the wall is smooth (no asperities at all, by convention,
-// as the paper's "zero roughness" cell). This is the wording of granfem's
-// issue 4 for the roughness of Kabir & Lovell, Tribol. Lett. 29 (2008) 85,
+// as the paper's "zero roughness" cell). This is granfem's wording
+// of the roughness of Kabir & Lovell, Tribol. Lett. 29 (2008) 85,
 // who take it from Lun & Bent (J. Fluid Mech. 258, 1994) and Lun (Phys.
 // Fluids 8, 1996), in the bumpy-wall geometry of Jenkins & Richman (J. Fluid
 // Mech. 171, 1986). In Jenkins & Richman's terms the wall's bumpiness angle is

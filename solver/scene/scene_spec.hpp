@@ -7,7 +7,7 @@
 // x = 0 (normal +x) and x = length (normal -x) close the cell. Rough walls
 // carry half-disk asperities centred on the wall line (rough_wall.hpp), which
 // protrude into the cell; the solid fraction is always grain area over
-// length x gap (issue 4: 52 x 0.07 in^2 / (12 in x 1.7 in) = 0.178, where the
+// length x gap (the paper's cell: 52 x 0.07 in^2 / (12 in x 1.7 in) = 0.178, where the
 // paper states 0.55), asperities not subtracted.
 //
 // Every field below: meaning [unit], default. The geometric defaults are the

@@ -42,7 +42,7 @@ class ExplicitSolver {
 
   Real time() const;
 
-  // Quiescent grains (SolverSettings::activity, issue 8). A jump between
+  // Quiescent grains (SolverSettings::activity). A jump between
   // contacts ends at the first step time at or after the next stop (an
   // output's sample time), as a step would [s].
   void set_next_stop(Real t);
@@ -115,7 +115,7 @@ class ExplicitSolver {
   // (SolverSettings::coordinate_mirror; since construction or restore, not saved).
   Step mirror_element_passes() const;
 
-  // Opaque state for checkpoints (issue 5): everything the continuation depends
+  // Opaque state for checkpoints: everything the continuation depends
   // on that is not public in Model (time base, step, dt, ledger and its running
   // sums, counters, corner-force validity, activity state, the contact system's
   // history). restore_state() on a solver built from the same model and

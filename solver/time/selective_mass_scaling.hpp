@@ -1,4 +1,4 @@
-// Selective mass scaling per body (issue 7): mass is added to each body's
+// Selective mass scaling per body: mass is added to each body's
 // deformation modes only, so that the stable step reaches a target while the
 // body's rigid-body translation and rotation inertia are untouched.
 //

@@ -5,7 +5,7 @@
 
 namespace granfem {
 
-// Mass scaling kinds (issue 7): none; uniform (every nodal mass times f, as
+// Mass scaling kinds: none; uniform (every nodal mass times f, as
 // commercial explicit codes do); selective (mass added to each body's
 // deformation modes only, solver/time/selective_mass_scaling.hpp).
 enum class MassScalingKind { none, uniform, selective };
@@ -33,22 +33,22 @@ struct SolverSettings {
   // default safety factor; an unstable one grows ~12x per step at 1.2x the
   // critical step (amplification |lambda| = 3.5).
   Real energy_growth_alarm = 100;
-  // Stability sweeps only (issue 7): accept a dt_fixed above the stable step, so
+  // Stability sweeps only: accept a dt_fixed above the stable step, so
   // that the blow-up itself is what the guards must catch. Never in production.
   bool allow_step_above_stable = false;
   // Quiescent grains advanced as rigid bodies, steps that jump between
-  // contacts (issue 8); off by default: the brute-force run is the reference.
+  // contacts; off by default: the brute-force run is the reference.
   ActivitySettings activity;
-  // Uniform mass scaling (issue 7): > 0 scales every nodal mass so that the
+  // Uniform mass scaling: > 0 scales every nodal mass so that the
   // step dt_safety x stable reaches this target [s]; 0 = off. The mass added
   // is reported (ExplicitSolver::added_mass_fraction, report.json).
   Real mass_scaling_dt = 0;
-  // Mass scaling by kind (issue 7). kind uniform with dt_target is the same as
+  // Mass scaling by kind. kind uniform with dt_target is the same as
   // mass_scaling_dt = dt_target; setting both is refused.
   MassScaling mass_scaling;
   // Where the CPU has AVX-512, the quad4_1pt kernel reads (x, y) pairs that the
   // fused node pass also writes (a coordinate mirror: one 16-byte load per
-  // corner instead of two gathers; issue 2). The same bits either way (test
+  // corner instead of two gathers). The same bits either way (test
   // SolverMirror.GivesTheBitsOfTheSeparateArrays); off only for that comparison.
   bool coordinate_mirror = true;
 };

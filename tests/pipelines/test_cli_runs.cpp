@@ -263,7 +263,7 @@ TEST(CliRuns, ResumeAfterAKilledRunMatchesTheUninterruptedRunBitForBit) {
   EXPECT_GE(compared, 10 + 2);  // 10 checkpoints (every 0.5 ms of 5 ms) and 2 VTU files at least
 }
 
-// Jumps between contacts (solver.activity.jumps, issue 8) skip the steps in
+// Jumps between contacts (solver.activity.jumps) skip the steps in
 // which no grain is active, and must change nothing else: the histories,
 // sampled on the same steps, are the same bytes as without jumps (17-digit
 // CSVs), in fewer steps taken. The tiny scene's two grains launched at 1 m/s

@@ -1,6 +1,6 @@
 // The image comparison used by render regression tests must be strict: a
 // reference with one fringe band recoloured to its neighbour's colour FAILS
-// (issue 6: VTK 9.1's vtkRegressionTestImage default threshold 0.15 passed
+// (VTK 9.1's vtkRegressionTestImage default threshold 0.15 passed
 // such an image), while an identical image and a few stray pixels pass.
 #include <gtest/gtest.h>
 

@@ -55,7 +55,7 @@ TEST(DiskMesh, ElementCountScalesWithRefineSquared) {
 }
 
 TEST(DiskMesh, AreaWithinHalfPercentAndExactUnderRefinement) {
-  // Issue 4 asks 0.5 %. By construction (outer nodes on the radius that makes
+  // The requirement is 0.5 %. By construction (outer nodes on the radius that makes
   // the boundary polygon's area exact) the error is rounding only: 1e-12 leaves
   // room for ~1e3 ulp of summation over 64 r^2 shoelace terms.
   for (int r = 1; r <= 4; ++r) {

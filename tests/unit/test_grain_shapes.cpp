@@ -103,7 +103,7 @@ TEST(GrainShapes, RegularPolygonOutlineHasTheArea) {
   }
 }
 
-// Issue 4: "each mixed shape of equal area". All six kinds at the paper's
+// Mixed shapes of equal area (the paper's Fig. 3b). All six kinds at the paper's
 // area, through the same dispatcher the scene builder uses, quads and tri3.
 TEST(GrainShapes, EveryShapeOfAMixHasTheSameArea) {
   std::vector<GrainKindSpec> kinds(6);

@@ -1,4 +1,4 @@
-// Uniform mass scaling (issue 7): the step reaches the target, the mass added
+// Uniform mass scaling: the step reaches the target, the mass added
 // is reported, and the dynamics are slowed exactly as the scaling says.
 #include <gtest/gtest.h>
 

@@ -187,7 +187,7 @@ TEST(ContactStableStep, DefaultPenaltyShrinksStableStepByAFewPercent) {
   const Real boundary_ratio = with.contact()->stable_step_limit(b) / without.stable_dt();
   std::printf("stable step with contact / without = %.4f; contact bound / elements' step = %.4f (penalty_scale 0.1)\n",
               ratio, boundary_ratio);
-  // "A few percent" (issue 3): at most 5 %.
+  // Contact may shorten the stable step by "a few percent": at most 5 %.
   EXPECT_GE(ratio, 0.95);
   EXPECT_LE(ratio, 1.0);
   EXPECT_GE(boundary_ratio, 0.95);

@@ -1,5 +1,5 @@
-// Any simple polygon meshed by Gmsh (issue 4: "an L-shape and a star outline
-// mesh with positive Jacobians everywhere"): the paper's claim that the
+// Any simple polygon meshed by Gmsh ("an L-shape and a star outline mesh with
+// positive Jacobians everywhere"): the paper's claim that the
 // method takes any grain shape.
 #include <gtest/gtest.h>
 
@@ -32,7 +32,7 @@ void expect_valid_mesh(const GrainMesh& m, int npe, const char* what) {
   ASSERT_GT(m.n_elements(), 0) << what;
   EXPECT_EQ(m.nodes_per_element, npe) << what;
   const MeshQuality q = measure_mesh_quality(m);
-  // The issue's requirement: every corner Jacobian positive.
+  // The requirement: every corner Jacobian positive.
   EXPECT_GT(q.min_jacobian_rel, 0) << what << ": element " << q.min_jacobian_element;
   // And the default limits the scene builder enforces.
   const MeshQualityLimits lim;

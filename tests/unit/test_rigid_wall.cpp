@@ -47,7 +47,7 @@ TEST(RigidWall, DistanceToLineAndAsperity) {
   EXPECT_NEAR(d.phi, 0.5e-3, 1e-15);
 }
 
-// The circle clearance used by the activity manager (issue 8): exact against
+// The circle clearance used by the activity manager: exact against
 // line and asperities, across the periodic seam, never above the cap.
 TEST(RigidWall, CircleClearanceIsExactAgainstLineAndAsperities) {
   const RigidWall w = rough_bottom();  // r_a = 1 mm at x = 0, 5, 10, 15 mm

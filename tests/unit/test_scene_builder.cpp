@@ -49,7 +49,7 @@ TEST(SceneBuilder, PapersFiftyTwoGrainsHaveSolidFraction0178) {
   EXPECT_EQ(rep.particles, 52);
   EXPECT_EQ(m.n_bodies(), 52);
   // 52 x 0.07 in^2 / (12 in x 1.7 in) = 3.64 / 20.4 = 0.17843: 0.178 to three
-  // decimals (issue 4), and equal to grain area over cell area to rounding.
+  // decimals, and equal to grain area over cell area to rounding.
   EXPECT_NEAR(rep.solid_fraction, 0.178, 0.0005);
   EXPECT_NEAR(rep.solid_fraction, 52 * 0.07 / (12 * 1.7), 1e-12);
   EXPECT_NEAR(rep.grain_diameter, 7.583e-3, 1e-6);  // docs/ARCHITECTURE.md: d = 7.583 mm

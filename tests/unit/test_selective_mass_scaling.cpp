@@ -1,4 +1,4 @@
-// Selective mass scaling (issue 7; solver/time/selective_mass_scaling.hpp):
+// Selective mass scaling (solver/time/selective_mass_scaling.hpp):
 // the step reaches the target, the rigid modes (translation, rotation and the
 // centripetal acceleration of a spin) are untouched, every deformation
 // frequency drops by sqrt(beta), momentum is exact, and the energy ledger

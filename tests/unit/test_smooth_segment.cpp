@@ -260,7 +260,7 @@ TEST(SmoothSegment, GapGradientIsExactAndMomentFree) {
 }
 
 TEST(SmoothSegment, FrictionlessWorkEqualsBookedEnergyChange) {
-  // Reproduction (issue 3): depth 0.2 mm ~ the impact's deepest penetration
+  // The failing case, reproduced: depth 0.2 mm ~ the impact's deepest penetration
   // scale x 100, fixed polygon first. 20000 midpoint steps: the quadrature
   // error of a C1 energy along the path is O(h^2) ~ 1e-8 relative, far
   // below the 1e-5 bound; the averaged-normal law misses by > 1e-2.

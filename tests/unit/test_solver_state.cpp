@@ -1,4 +1,4 @@
-// Checkpoint state of the solver (issue 5): ExplicitSolver::save_state /
+// Checkpoint state of the solver: ExplicitSolver::save_state /
 // restore_state with the model's public arrays must continue BITWISE as the
 // uninterrupted run. A small contact scene (two grains in an oblique impact with
 // friction, one falling onto a moving smooth floor with friction, one in free

@@ -1,4 +1,4 @@
-// The coordinate mirror of the quad4_1pt AVX-512 kernel (issue 2): where the
+// The coordinate mirror of the quad4_1pt AVX-512 kernel: where the
 // CPU has AVX-512 the element pass reads (x, y) pairs that the fused node pass
 // writes beside the separate x and y arrays. It is a copy, so a run must have
 // the bits of the run without it, through every event that writes positions

@@ -1,4 +1,4 @@
-// A meshed deformable wall (issue 3, item 2, solver level): an elastic strip
+// A meshed deformable wall (solver level): an elastic strip
 // whose outer face has prescribed nodal velocities (here: fixed) and whose
 // inner face meets grains through the ordinary body-to-body contact. A grain
 // dropped onto it must (1) bounce as from the rigid wall in the stiff-strip

@@ -67,7 +67,7 @@ void run_wave(ElementKind kind) {
   // driven end really moved at v0 (the prescribed velocity held).
   ASSERT_GT(t_expected / solver.dt(), 100);
   ASSERT_DOUBLE_EQ(model.nodes.vx[0], v0);
-  // 1 %: the tolerance; dispersion of 400 elements shifts the half-level
+  // 1 %: the required tolerance; dispersion of 400 elements shifts the half-level
   // crossing by well under one element (0.25 % of the length).
   EXPECT_NEAR(t_arrival / t_expected, 1.0, 0.01)
       << "arrival " << t_arrival << " s, expected " << t_expected << " s";

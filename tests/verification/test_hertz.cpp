@@ -214,18 +214,18 @@ TEST(Hertz2D, HalfWidthPeakPressureAndSubsurfaceStressConverge) {
     ASSERT_LT(r->ke_over_ie, 1e-3);
     ASSERT_LT(r->a_hertz, 1.6 * a_design);
   }
-  // The finest mesh resolves the half-width by >= 10 elements (issue 3).
+  // The finest mesh resolves the half-width by >= 10 elements.
   ASSERT_GE(fine.a_hertz / fine.h, 10.0);
 
   const Real ea_c = std::abs(coarse.a_fe / coarse.a_hertz - 1), ea_f = std::abs(fine.a_fe / fine.a_hertz - 1);
   const Real ep_c = std::abs(coarse.p0_fe / coarse.p0_hertz - 1), ep_f = std::abs(fine.p0_fe / fine.p0_hertz - 1);
-  // 5 % at the finest mesh (issue 3), and the error shrinks under refinement.
+  // 5 % at the finest mesh, and the error shrinks under refinement.
   EXPECT_LT(ea_f, 0.05);
   EXPECT_LT(ep_f, 0.05);
   EXPECT_LT(ea_f, ea_c);
   EXPECT_LT(ep_f, ep_c);
 
-  // Subsurface von Mises maximum against the closed form, 10 % (issue 3):
+  // Subsurface von Mises maximum against the closed form, 10 %:
   // the one-point elements give element-centre values, so the depth carries
   // up to h/2 = 0.04 a of location error on the finest mesh.
   Real depth = 0;

@@ -124,7 +124,7 @@ TEST(HeadOnImpact, MomentumRestitutionAndHertzContactDuration) {
   // transit 2R/c) and a half-width far below the radius.
   ASSERT_GT(t_hertz, 5 * 2 * R / 5952.0);
   ASSERT_LT(hz.half_width(p_peak), 0.05 * R);
-  // 20 %: the tolerance. The 16-sided disk cannot resolve the
+  // 20 %: the required tolerance. The 16-sided disk cannot resolve the
   // microscopic Hertz zone (half-width ~1e-3 R), so the local compliance is
   // that of the penalty spring and the first ring of elements instead of the
   // log term; measured 12 % short (penalty_scale 0.1).

@@ -1,5 +1,5 @@
-// Oblique impact of two spinning steel grains, frictionless (issue 3's
-// energy finding): the bench case that tripped the energy alarm (balance
+// Oblique impact of two spinning steel grains, frictionless: the
+// bench case that tripped the energy alarm (balance
 // error 0.127 with the former averaged-normal law, bench/results/stability.md)
 // must conserve energy up to the explicit integration error, and the contact
 // pair forces must conserve angular momentum (they are moment-free by

@@ -1,4 +1,4 @@
-// Quiescent grains advanced as rigid bodies (issue 8, solver/activity/): the
+// Quiescent grains advanced as rigid bodies (solver/activity/): the
 // skipping run must reproduce the all-active run where the physics is the
 // same, close its energy ledger with the deactivation term, and prove by
 // counters that it skipped element updates.
@@ -137,14 +137,14 @@ TEST(SkipIdle, HeadOnImpactOfQuiescentGrainsMatchesAllActiveRun) {
   // Preconditions: the grains collided and the skipping run woke both.
   ASSERT_GT(all.peak_force, 0);
   ASSERT_GE(skip.wakes, 2);
-  // 0.5 %: the issue's tolerance. Woken grains are stress-free with their
+  // 0.5 %: the required tolerance. Woken grains are stress-free with their
   // rigid velocity field, exactly the all-active state before contact (a
   // free grain in the element run carries no stress either), so only the
   // steps at which contact starts may differ by the step phase.
   EXPECT_NEAR(skip.restitution / all.restitution, 1.0, 0.005);
   EXPECT_NEAR(skip.peak_force / all.peak_force, 1.0, 0.005);
   // The ledger closes with the deactivation term (same bound as the impact
-  // test of issue 3: O(dt^2) work of the stiff penalty spring).
+  // test: O(dt^2) work of the stiff penalty spring).
   EXPECT_LT(skip.balance, 1e-3);
   EXPECT_LT(skip.element_updates, all.element_updates);
   std::printf("head-on: e %.6f vs %.6f, peak %.6e vs %.6e N/m, balance %.2e, element updates %lld vs %lld\n",
@@ -236,7 +236,7 @@ TEST(SkipIdle, GrainBetweenAsperitiesSleepsAndIsWokenBeforeTheAsperityArrives) {
   // It slept through most of the approach (~18 ms of the ~19 ms run):
   // fewer than half the element updates. The band test gave equal counts.
   EXPECT_LT(skip.element_updates, all.element_updates / 2);
-  // 0.5 %: the issue's tolerance for a woken grain's collision (see the
+  // 0.5 %: the required tolerance for a woken grain's collision (see the
   // head-on test: a woken grain is the all-active grain before contact).
   EXPECT_NEAR(skip.vx / all.vx, 1.0, 0.005);
   EXPECT_NEAR(skip.vy / all.vy, 1.0, 0.005);
@@ -311,7 +311,7 @@ TEST(SkipIdle, GrainFallingOnADeformableStripSleepsUntilItsImpact) {
   // The strip (72 quads) stays awake; the grain (64 quads) slept through most
   // of the ~38 ms fall: well under the all-active count.
   EXPECT_LT(skip.element_updates, 0.75 * all.element_updates);
-  // 0.5 %: the issue's tolerance for a woken grain's collision.
+  // 0.5 %: the required tolerance for a woken grain's collision.
   EXPECT_NEAR(skip.vy / all.vy, 1.0, 0.005);
   EXPECT_LT(skip.balance, 1e-3);
   std::printf("drop on a strip: vy %.6f vs %.6f m/s, element updates %lld vs %lld, balance %.2e\n", skip.vy,

@@ -90,7 +90,7 @@ TEST(Sliding, TangentialForceIsMuNAndDissipationIsMuNSlip) {
   Real worst = 0;
   for (int n = 0; n < 10000; ++n) {
     rig.step(0, -load_n, V);
-    // 2 % (the tolerance); the cap makes it exact up to the normal
+    // 2 % (the required tolerance); the cap makes it exact up to the normal
     // force's residual bounce.
     worst = std::max(worst, std::abs(-rig.fcx / (mu * load_n) - 1));
   }
