@@ -13,7 +13,9 @@ function(granfem_layer_include_root target folder)
   set(root ${GRANFEM_INCLUDE_ROOTS}/${folder})
   file(MAKE_DIRECTORY ${root})
   file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${root}/${folder} SYMBOLIC)
-  target_include_directories(${target} PUBLIC ${root})
+  # Build tree only: the links are no path to export from an install, which
+  # names its own include folder (INSTALL_INTERFACE).
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${root}>)
 endfunction()
 
 # nlohmann-json and CLI11 sit in /usr/include, on every compiler's default

@@ -5,13 +5,17 @@
 # compiles. The allowed cases are the controls: a "rejects" test cannot pass
 # because the command itself is broken.
 #
-# Tried by hand: with a layer exporting the repository root again (its
-# include path before cmake/GranfemLayers.cmake), layers.solver.rejects.render_image_hpp
-# fails with `#include "render/image.hpp" compiles in the layer of
-# .../solver/core/errors.cpp`; and `#include "render/image.hpp"` added to
-# solver/core/errors.cpp stops the build with "render/image.hpp: No such file
-# or directory", as `#include <nlohmann/json.hpp>` there stops it with
-# "<nlohmann/json.hpp> is forbidden in this layer".
+# Tried by hand. With granfem_solver exporting the repository root again (its
+# include path before cmake/GranfemLayers.cmake),
+# layers.solver.rejects.render_image_hpp fails: `#include "render/image.hpp"
+# compiles in the layer of .../solver/core/errors.cpp`, and
+# layers.solver.rejects.pipelines_run_plan_hpp fails because plan.hpp is found
+# and only something it includes is not ("failed to compile, but not because
+# the header is out of reach"). With the layers as they are,
+# `#include "render/image.hpp"` added to solver/core/errors.cpp fails to
+# compile with "render/image.hpp: No such file or directory", and
+# `#include <nlohmann/json.hpp>` there with "<nlohmann/json.hpp> is forbidden
+# in this layer".
 set(GRANFEM_LAYER_PROBES ${CMAKE_CURRENT_BINARY_DIR}/probes)
 file(MAKE_DIRECTORY ${GRANFEM_LAYER_PROBES})
 
