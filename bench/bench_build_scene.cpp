@@ -1,4 +1,4 @@
-// build/granfem-bench build-scene: time to build a large scene (issue 4: a
+// build/granfem-bench build-scene: time to build a large scene (a
 // 10,000-grain scene), whole build_scene and a per-phase split.
 //
 //   granfem-bench build-scene [--grains N] [--solid-fraction SF] [--shapes round|mixed]
@@ -23,7 +23,7 @@
 
 #include "bench/bench_common.hpp"
 #include "bench/bench_registry.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/scene/grain_shapes.hpp"
 #include "solver/scene/packing.hpp"
 #include "solver/scene/scene_spec.hpp"

@@ -1,5 +1,5 @@
 # granfem_render: headless VTK (OSMesa or EGL) + libav*. Reads frames only
-# (solver/frame/frame.hpp): no solver internals, no JSON. Its public headers
+# (frame/frame.hpp): no solver internals, no JSON. Its public headers
 # are VTK-free (pimpl), so VTK and libav* are PRIVATE dependencies.
 file(GLOB GRANFEM_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 # The GLX shim is compiled into every executable that links granfem_render
@@ -28,7 +28,8 @@ if(NOT EXISTS ${GRANFEM_FONT_FILE})
 endif()
 
 add_library(granfem_render STATIC ${GRANFEM_RENDER_SOURCES})
-target_include_directories(granfem_render PUBLIC ${PROJECT_SOURCE_DIR})
+granfem_layer_include_root(granfem_render render)
+granfem_forbid_pipeline_headers(granfem_render)
 target_compile_definitions(granfem_render PRIVATE GRANFEM_FONT_FILE="${GRANFEM_FONT_FILE}")
 target_link_libraries(granfem_render
   PUBLIC granfem_frame

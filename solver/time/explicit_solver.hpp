@@ -12,7 +12,7 @@
 #include "solver/contact/contact_settings.hpp"
 #include "solver/contact/contact_system.hpp"
 #include "solver/energy/energy_ledger.hpp"
-#include "solver/mesh/model.hpp"
+#include "solver/model/model.hpp"
 #include "solver/time/solver_settings.hpp"
 
 namespace granfem {
@@ -43,7 +43,7 @@ class ExplicitSolver {
 
   Real time() const;
 
-  // Quiescent grains (SolverSettings::activity, issue 8). A jump between
+  // Quiescent grains (SolverSettings::activity). A jump between
   // contacts ends at the first step time at or after the next stop (an
   // output's sample time), as a step would [s].
   void set_next_stop(Real t);
@@ -119,7 +119,7 @@ class ExplicitSolver {
   // (SolverSettings::coordinate_mirror; since construction or restore, not saved).
   Step mirror_element_passes() const;
 
-  // Opaque state for checkpoints (issue 5): everything the continuation depends
+  // Opaque state for checkpoints: everything the continuation depends
   // on that is not public in Model (time base, step, dt, ledger and its running
   // sums, counters, corner-force validity, activity state, the contact system's
   // history). restore_state() on a solver built from the same model and

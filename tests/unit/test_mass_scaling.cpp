@@ -1,11 +1,11 @@
-// Uniform mass scaling (issue 7): the step reaches the target, the mass added
+// Uniform mass scaling: the step reaches the target, the mass added
 // is reported, and the dynamics are slowed exactly as the scaling says.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "solver/mesh/structured_mesh.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/time/explicit_solver.hpp"
 
 namespace granfem {

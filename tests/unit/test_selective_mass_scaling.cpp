@@ -1,4 +1,4 @@
-// Selective mass scaling (issue 7; solver/time/selective_mass_scaling.hpp):
+// Selective mass scaling (solver/time/selective_mass_scaling.hpp):
 // the step reaches the target, the rigid modes (translation, rotation and the
 // centripetal acceleration of a spin) are untouched, every deformation
 // frequency drops by sqrt(beta), momentum is exact, and the energy ledger
@@ -10,7 +10,7 @@
 
 #include "solver/contact/contact_system.hpp"
 #include "solver/core/errors.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/time/explicit_solver.hpp"
 #include "solver/time/selective_mass_scaling.hpp"
 
@@ -377,7 +377,7 @@ TEST(SelectiveMassScaling, HeadOnImpactKeepsMomentumAndReachesTheTarget) {
               s.energy().balance_error());
 }
 
-// Determinism (STYLE.md 3): the per-body split runs bodies in parallel with
+// Determinism (docs/CONVENTIONS.md, Deterministic assembly): the per-body split runs bodies in parallel with
 // serial sums inside each body, so two runs at 2 threads agree bit for bit.
 TEST(SelectiveMassScaling, TwoRunsAtTwoThreadsAgreeBitwise) {
   auto run = [] {
