@@ -8,12 +8,15 @@
 
 #include "pipelines/config/config_schema.hpp"
 #include "pipelines/config/run_config.hpp"
+#include "pipelines/run/init_command.hpp"
 #include "pipelines/run/run_command.hpp"
 
 int main(int argc, char** argv) {
   using granfem::run::RunOptions;
-  CLI::App app{"granfem: explicit finite elements for granular flows of deformable grains"};
+  // Named here, so that the help (and the man page made from it) never shows argv[0]'s path.
+  CLI::App app{"granfem: explicit finite elements for granular flows of deformable grains", "granfem"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("granfem ") + GRANFEM_VERSION);
   app.footer(
       "Examples:\n"
       "  granfem run configs/default.json --out out/default\n"
@@ -21,7 +24,10 @@ int main(int argc, char** argv) {
       "  granfem run configs/default.json --set solver.t_end=\"2 ms\" --steps 100\n"
       "  granfem validate configs/paper/fig11_couette.json\n"
       "  granfem nightly configs/paper --out out/nightly\n"
-      "  granfem keys > configs/README.md");
+      "  granfem init my-figures\n"
+      "  granfem keys > configs/README.md\n"
+      "Installed, the shipped configs are in PREFIX/share/granfem/configs;\n"
+      "a config names one of them as \"extends\": \"granfem:paper/fig6_round.json\".");
 
   RunOptions opt;
   std::string config;
@@ -61,6 +67,12 @@ int main(int argc, char** argv) {
   nightly->add_flag("--quiet", opt.quiet, "no progress output");
   nightly->footer("Example:\n  granfem nightly configs/paper --out out/nightly");
 
+  std::string init_dir;
+  CLI::App* init = app.add_subcommand(
+      "init", "write a starter folder: a config extending a shipped paper config, a README, a .gitignore");
+  init->add_option("DIR", init_dir, "new or empty folder")->required();
+  init->footer("Example:\n  granfem init my-figures && cd my-figures && granfem nightly configs --out out");
+
   bool schema = false;
   CLI::App* keys =
       app.add_subcommand("keys", "print the config key table (Markdown; configs/README.md is its output)");
@@ -73,6 +85,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return 2;  // bad command line = bad input
@@ -82,6 +96,7 @@ int main(int argc, char** argv) {
     if (*run) return granfem::run::run_command(config, opt);
     if (*validate) return granfem::run::validate_command(config, validate_sets);
     if (*nightly) return granfem::run::nightly_command(dir, opt);
+    if (*init) return granfem::run::init_command(init_dir);
     std::cout << (schema ? granfem::config::config_schema_json() : granfem::config::keys_markdown());
     return 0;
   } catch (const std::exception& e) {

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "pipelines/config/config_error.hpp"
+#include "pipelines/config/installed_configs.hpp"
 #include "pipelines/config/json_reader.hpp"
 
 namespace granfem::config {
@@ -77,10 +78,15 @@ json load_recursive(const fs::path& path, std::set<std::string>& chain) {
       throw ConfigError("/extends = " + JsonReader::show(ext) +
                         ": must be a path (string) relative to " + path.string());
     doc.erase("extends");
-    const fs::path base = path.parent_path() / ext.get<std::string>();
+    const std::string name = ext.get<std::string>();
+    const fs::path base = resolve_extends(name, path.parent_path());
     if (!fs::exists(base))
       throw ConfigError("/extends = " + JsonReader::show(ext) + ": file not found (" +
-                        base.lexically_normal().string() + ")");
+                        base.lexically_normal().string() + ")" +
+                        (name.rfind(kInstalledConfigPrefix, 0) == 0
+                             ? "; shipped configs are in PREFIX/share/granfem/configs (PREFIX: the folder"
+                               " above granfem's bin/), or in $GRANFEM_CONFIG_DIR"
+                             : ""));
     doc = merge(load_recursive(base, chain), doc);
   }
   chain.erase(key);

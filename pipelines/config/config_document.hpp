@@ -5,8 +5,8 @@
 //
 // Merge rule (documented in configs/README.md): objects merge key by key,
 // recursively; arrays and values of the extending file replace the base's.
-// `extends` is a path relative to the file that names it; chains are allowed,
-// cycles are an error.
+// `extends` is a path relative to the file that names it, or "granfem:NAME", a
+// shipped config (installed_configs.hpp); chains are allowed, cycles are an error.
 #pragma once
 #include <filesystem>
 #include <string>

@@ -488,7 +488,7 @@ void read_all(const JsonReader& root, RunConfig& c) {
   root.enum_of("display_units", c.display_units, display_keywords,
                "units of labels: SI (Pa, m) or inch (psi, in)");
   root.declare("extends", {"", "string", "", "", "a config file",
-                           "inherit this config (relative path); objects merge, arrays and values replace"});
+                           "inherit this config (relative path, or granfem:NAME for a shipped one); objects merge, arrays and values replace"});
   root.declare("sweep", {"", "object or array", "", "",
                          "{\"key\": \"/json/pointer\", \"values\": [...], \"name\": \"...\"}",
                          "one run per value (several: cartesian product), each in its own folder"});

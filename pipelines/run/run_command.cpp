@@ -102,7 +102,7 @@ int nightly_command(const fs::path& config_dir, const RunOptions& opt) {
       configs.push_back(e.path());
   std::sort(configs.begin(), configs.end());
   int exit_code = 0;
-  json summary = {{"configs", json::array()}};
+  json summary = {{"granfem_version", GRANFEM_VERSION}, {"configs", json::array()}};
   for (const auto& cfg : configs) {
     fs::path relp = fs::relative(cfg, config_dir);
     relp.replace_extension();

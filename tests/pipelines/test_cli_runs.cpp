@@ -72,6 +72,7 @@ TEST(CliRuns, SmokeRunWritesEveryRequestedOutputAndTheReportContract) {
   ASSERT_EQ(r.code, 0) << r.err;
   const json rep = read_json(out / "report.json");
   EXPECT_EQ(rep["status"], "ok");
+  EXPECT_EQ(rep["granfem_version"], GRANFEM_VERSION);  // the project's one version
   // DESIGN.md contract keys.
   for (const char* k : {"particles", "elements", "nodes", "solid_fraction"}) EXPECT_TRUE(rep["scene"].contains(k)) << k;
   for (const char* k : {"steps", "dt", "t_end", "wall_seconds", "ns_per_element_step"})
@@ -161,6 +162,7 @@ TEST(CliRuns, NightlyReSolvesNothingTheSecondTimeAndReRendersOnlyAfterARenderCha
   ASSERT_EQ(r.code, 0) << r.err;
   json n = read_json(out / "nightly.json");
   EXPECT_EQ(n["configs"].size(), 2u);  // _base.json is a base, not a run
+  EXPECT_EQ(n["granfem_version"], GRANFEM_VERSION);
   EXPECT_EQ(n["solved"], 2);
   EXPECT_TRUE(fs::exists(out / "a/report.json"));
   EXPECT_TRUE(fs::exists(out / "sub/b/report.json"));
