@@ -1,11 +1,13 @@
 # granfem: the two commands a new user types are `make run` and `make test`.
 # Each installs what is missing (scripts/install_deps.sh), configures a
-# Release build in build/, builds, then runs.
+# Release build in build/, builds, then runs. `make install PREFIX=DIR` and
+# `make package` (a Debian package in build/) ship it (cmake/install.cmake).
 BUILD ?= build
+PREFIX ?= /usr/local
 JOBS  ?= $(shell nproc)
 OUT   ?= out/default
 
-.PHONY: all deps configure build run test bench figures clean
+.PHONY: all deps configure build run test bench figures install package clean
 
 all: build
 
@@ -34,6 +36,13 @@ figures: build
 	@for c in configs/paper/*.json; do \
 	  echo "granfem: $$c"; $(BUILD)/granfem run $$c --out out/figures/$$(basename $$c .json) || exit $$?; \
 	done
+
+install: build
+	cmake --install $(BUILD) --prefix $(PREFIX)
+
+package: build
+	cd $(BUILD) && cpack -G DEB
+	@echo "granfem: the package is $$(ls $(BUILD)/granfem_*.deb) (apt-get install ./PATH installs it)"
 
 clean:
 	rm -rf $(BUILD)
