@@ -126,6 +126,7 @@ package)
     || fail "the installed paper config"
   (cd "$tmp" && env -i PATH=/usr/bin:/bin granfem run /usr/share/granfem/configs/default.json --out "$tmp/usr_out" \
      --steps 20 --quiet) || fail "/usr/bin/granfem run"
+  [ "$(json_version "$tmp/usr_out/report.json")" = "$version" ] || fail "report.json of /usr/bin/granfem: version"
   [ -f /usr/share/man/man1/granfem.1 ] || fail "no man page"
   echo "apt-get install $(basename "$deb"): /usr/bin/granfem --version: granfem $version"
   ;;
