@@ -32,7 +32,7 @@ Scenes that granfem runs each night and on every change. Each
 `configs/*.json` is one run (a file whose name starts with `_` is a base for
 `extends`, not a run). `configs/shear_cell.json` extends a config shipped with
 granfem (`"extends": "granfem:paper/fig6_round.json"`, found in the installed
-granfem's share/granfem/configs) and overrides a few keys.
+granfem's share/granfem/configs); a key set in it overrides the shipped value.
 
     granfem validate configs/shear_cell.json
     granfem run configs/shear_cell.json --out out/shear_cell --steps 20   # a quick look
