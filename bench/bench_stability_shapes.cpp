@@ -35,9 +35,9 @@
 #include "bench/bench_stability.hpp"
 #include "solver/contact/smooth_segment.hpp"
 #include "solver/core/errors.hpp"
-#include "solver/scene/grain_mesh.hpp"
+#include "solver/mesh/grain_mesh.hpp"
 #include "solver/scene/grain_shapes.hpp"
-#include "solver/scene/mesh_quality.hpp"
+#include "solver/mesh/mesh_quality.hpp"
 #include "solver/scene/scene_spec.hpp"
 #include "solver/time/explicit_solver.hpp"
 
