@@ -196,8 +196,10 @@ class Plate {
       {
         Index b, e;
         chunk(nn, omp_get_thread_num(), threads, b, e);
-        gather_and_update(b, e, map_, cf_.data(), false, cd, fx.data(), fy.data(), inv_mass_.data(),
-                          vx.data(), vy.data(), x.data(), y.data(), mirror_ ? xy.data() : nullptr,
+        gather_and_update(b, e, map_, cf_.data(), false, cd,
+                          NodeArrays{.fx = fx.data(), .fy = fy.data(), .inv_mass = inv_mass_.data(),
+                                     .vx = vx.data(), .vy = vy.data(), .x = x.data(), .y = y.data(),
+                                     .xy = mirror_ ? xy.data() : nullptr},
                           mirror_);
       }
       auto tc = Clock::now();

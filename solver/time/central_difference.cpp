@@ -61,24 +61,51 @@ void gather_corner_forces(Index begin, Index end, const NodeCornerMap& map, cons
   }
 }
 
+namespace {
+
+// |a| < inf: false for +-inf and NaN. The scalar form of simd::finite_lanes
+// (a comparison vectorises; std::isfinite may not).
+[[gnu::always_inline]] inline bool finite_lanes(Real a) {
+  return std::fabs(a) < std::numeric_limits<Real>::infinity();
+}
+
+// One node's step on value type V (Real, or simd::Real8 for eight nodes):
+// v^{n+1/2} = c_old v^{n-1/2} + c_force f^n / m, x^{n+1} = x^n + dt v^{n+1/2}
+// (eq. (3), (4)), in place. Returns the lanes whose new velocity and position
+// are finite (a bool for Real, a lane mask for Real8): the finiteness check of
+// every node pass.
+template <class V>
+[[gnu::always_inline]] inline auto update_node(CentralDifferenceCoefficients k, V f_x,
+                                               V f_y, V inv_m, V& vx, V& vy, V& x, V& y) {
+  vx = next_velocity(k, vx, f_x, inv_m);
+  vy = next_velocity(k, vy, f_y, inv_m);
+  x = x + k.dt * vx;
+  y = y + k.dt * vy;
+  return finite_lanes(x) & finite_lanes(y) & finite_lanes(vx) & finite_lanes(vy);
+}
+
+// update_node on node i of the arrays (the scalar loops). Returns 1 when a new
+// value is not finite.
+[[gnu::always_inline]] inline int update_node_at(Index i, CentralDifferenceCoefficients k,
+                                                 Real f_x, Real f_y, const Real* inv_mass,
+                                                 Real* vx, Real* vy, Real* x, Real* y) {
+  Real u = vx[i], w = vy[i], p = x[i], q = y[i];
+  const int ok = update_node(k, f_x, f_y, inv_mass[i], u, w, p, q);
+  vx[i] = u;
+  vy[i] = w;
+  x[i] = p;
+  y[i] = q;
+  return !ok;
+}
+
+}  // namespace
+
 GRANFEM_KERNEL_CLONES
-int central_difference_update(Index begin, Index end, const CentralDifferenceCoefficients& k,
-                              const Real* __restrict fx, const Real* __restrict fy,
-                              const Real* __restrict inv_mass, Real* __restrict vx,
-                              Real* __restrict vy, Real* __restrict x, Real* __restrict y) {
-  const Real dt = k.dt, c_old = k.c_old, c_force = k.c_force;
-  constexpr Real inf = std::numeric_limits<Real>::infinity();
+int central_difference_update(Index begin, Index end, const CentralDifferenceCoefficients& coef,
+                              const NodeArrays a) {
+  const CentralDifferenceCoefficients k = coef;  // a local: hoisted out of the loop
   int bad = 0;
-  for (Index i = begin; i < end; ++i) {
-    const Real vxn = c_old * vx[i] + c_force * fx[i] * inv_mass[i];
-    const Real vyn = c_old * vy[i] + c_force * fy[i] * inv_mass[i];
-    const Real xn = x[i] + dt * vxn, yn = y[i] + dt * vyn;
-    // |value| < inf is false for +-inf and NaN; a comparison vectorises, isfinite may not.
-    bad |= !(std::fabs(xn) < inf) | !(std::fabs(yn) < inf) | !(std::fabs(vxn) < inf) |
-           !(std::fabs(vyn) < inf);
-    vx[i] = vxn; vy[i] = vyn;
-    x[i] = xn; y[i] = yn;
-  }
+  for (Index i = begin; i < end; ++i) bad |= update_node_at(i, k, a.fx[i], a.fy[i], a.inv_mass, a.vx, a.vy, a.x, a.y);
   return bad;
 }
 
@@ -88,18 +115,16 @@ namespace {
 // vectorisable with gathers, no data-dependent branch).
 // Always inlined, so that each target clone of gather_and_update compiles it
 // for its own ISA (an out-of-line template would be the baseline SSE2 copy).
-// The update lines repeat the CSR loop's below on purpose: one loop taking
-// the corner sum as a lambda lost the __restrict guarantees and with them the
+// The arrays come in as __restrict locals: a loop reading them through a
+// lambda's captures lost the __restrict guarantees and with them the
 // vectorisation (a skipping step of the paper cell went 2.96 -> 3.50 us, perf).
 template <bool Accumulate>
-[[gnu::always_inline]] inline int gather_and_update_padded(Index begin, Index end, const Index* __restrict pad, std::size_t nn,
-                             const Real* __restrict cf,
-                             const CentralDifferenceCoefficients& k, Real* __restrict fx,
-                             Real* __restrict fy, const Real* __restrict inv_mass,
-                             Real* __restrict vx, Real* __restrict vy, Real* __restrict x,
-                             Real* __restrict y) {
-  const Real dt = k.dt, c_old = k.c_old, c_force = k.c_force;
-  constexpr Real inf = std::numeric_limits<Real>::infinity();
+[[gnu::always_inline]] inline int gather_and_update_padded(Index begin, Index end,
+                                                           const Index* __restrict pad,
+                                                           std::size_t nn,
+                                                           const Real* __restrict cf,
+                                                           const CentralDifferenceCoefficients k,
+                                                           const NodeArrays a) {
   int bad = 0;
   for (Index i = begin; i < end; ++i) {
     Real sx = 0, sy = 0;
@@ -109,17 +134,11 @@ template <bool Accumulate>
       sx += cf[2 * s];
       sy += cf[2 * s + 1];
     }
-    const Real f_x = Accumulate ? fx[i] + sx : sx;
-    const Real f_y = Accumulate ? fy[i] + sy : sy;
-    fx[i] = f_x;
-    fy[i] = f_y;
-    const Real vxn = c_old * vx[i] + c_force * f_x * inv_mass[i];
-    const Real vyn = c_old * vy[i] + c_force * f_y * inv_mass[i];
-    const Real xn = x[i] + dt * vxn, yn = y[i] + dt * vyn;
-    bad |= !(std::fabs(xn) < inf) | !(std::fabs(yn) < inf) | !(std::fabs(vxn) < inf) |
-           !(std::fabs(vyn) < inf);
-    vx[i] = vxn; vy[i] = vyn;
-    x[i] = xn; y[i] = yn;
+    const Real f_x = Accumulate ? a.fx[i] + sx : sx;
+    const Real f_y = Accumulate ? a.fy[i] + sy : sy;
+    a.fx[i] = f_x;
+    a.fy[i] = f_y;
+    bad |= update_node_at(i, k, f_x, f_y, a.inv_mass, a.vx, a.vy, a.x, a.y);
   }
   return bad;
 }
@@ -153,21 +172,19 @@ template <class Update>
 // gather_and_update_padded for 8 nodes per iteration in AVX-512: the 4 corner
 // pairs of 8 nodes are 2 x 4 16-byte loads split into the fx and fy lanes by
 // one permute each (simd::load_pairs8). Every lane does the portable loop's
-// operations in its order (0 + c_0 + c_1 + c_2 + c_3, then the update; with
+// operations in its order (0 + c_0 + c_1 + c_2 + c_3, then update_node; with
 // -ffp-contract=off nothing is fused), so the bits agree. With Mirror, the new
-// positions are also stored as (x, y) pairs in xy, and with check_xy the pairs
-// found there first must have the bits of x, y (bit 2 of the result if not).
-// The tail (< 8 nodes) runs the portable loop.
+// positions are also stored as (x, y) pairs in a.xy, and with check_xy the
+// pairs found there first must have the bits of x, y (bit 2 of the result if
+// not). The tail (< 8 nodes) runs the portable loop.
 template <bool Accumulate, bool Mirror>
-GRANFEM_AVX512 int gather_and_update_padded_x8(
-    Index begin, Index end, const Index* __restrict pad, std::size_t nn, const Real* __restrict cf,
-    const CentralDifferenceCoefficients& k, Real* __restrict fx, Real* __restrict fy,
-    const Real* __restrict inv_mass, Real* __restrict vx, Real* __restrict vy, Real* __restrict x,
-    Real* __restrict y, Real* __restrict xy, bool check_xy) {
+GRANFEM_AVX512 int gather_and_update_padded_x8(Index begin, Index end, const Index* __restrict pad,
+                                               std::size_t nn, const Real* __restrict cf,
+                                               const CentralDifferenceCoefficients k,
+                                               const NodeArrays a, bool check_xy) {
   using simd::Real8;
   using simd::load8;
   using simd::store8;
-  const Real dt = k.dt, c_old = k.c_old, c_force = k.c_force;
   __mmask8 finite = 0xFF;
   bool mirror_ok = true;
   Index i = begin;
@@ -179,29 +196,25 @@ GRANFEM_AVX512 int gather_and_update_padded_x8(
       sx = sx + cx;
       sy = sy + cy;
     }
-    const Real8 f_x = Accumulate ? load8(fx + i) + sx : sx;
-    const Real8 f_y = Accumulate ? load8(fy + i) + sy : sy;
-    store8(fx + i, f_x);
-    store8(fy + i, f_y);
-    const Real8 im = load8(inv_mass + i), x0 = load8(x + i), y0 = load8(y + i);
-    const Real8 vxn = c_old * load8(vx + i) + c_force * f_x * im;
-    const Real8 vyn = c_old * load8(vy + i) + c_force * f_y * im;
-    const Real8 xn = x0 + dt * vxn, yn = y0 + dt * vyn;
-    finite &= simd::finite_lanes(xn) & simd::finite_lanes(yn) & simd::finite_lanes(vxn) &
-              simd::finite_lanes(vyn);
-    store8(vx + i, vxn);
-    store8(vy + i, vyn);
-    store8(x + i, xn);
-    store8(y + i, yn);
+    const Real8 f_x = Accumulate ? load8(a.fx + i) + sx : sx;
+    const Real8 f_y = Accumulate ? load8(a.fy + i) + sy : sy;
+    store8(a.fx + i, f_x);
+    store8(a.fy + i, f_y);
+    const Real8 x0 = load8(a.x + i), y0 = load8(a.y + i);
+    Real8 u = load8(a.vx + i), w = load8(a.vy + i), p = x0, q = y0;
+    finite &= update_node(k, f_x, f_y, load8(a.inv_mass + i), u, w, p, q);
+    store8(a.vx + i, u);
+    store8(a.vy + i, w);
+    store8(a.x + i, p);
+    store8(a.y + i, q);
     if constexpr (Mirror) {
-      if (check_xy) mirror_ok &= simd::same_pairs8(xy + 2 * static_cast<std::size_t>(i), x0, y0);
-      simd::store_pairs8(xy + 2 * static_cast<std::size_t>(i), xn, yn);
+      if (check_xy) mirror_ok &= simd::same_pairs8(a.xy + 2 * static_cast<std::size_t>(i), x0, y0);
+      simd::store_pairs8(a.xy + 2 * static_cast<std::size_t>(i), p, q);
     }
   }
   const int bad = (finite != 0xFF) | (mirror_ok ? 0 : 2);
-  return bad | with_mirror(i, end, x, y, Mirror ? xy : nullptr, check_xy, [&]() __attribute__((always_inline)) {
-           return gather_and_update_padded<Accumulate>(i, end, pad, nn, cf, k, fx, fy, inv_mass, vx,
-                                                       vy, x, y);
+  return bad | with_mirror(i, end, a.x, a.y, Mirror ? a.xy : nullptr, check_xy, [&]() __attribute__((always_inline)) {
+           return gather_and_update_padded<Accumulate>(i, end, pad, nn, cf, k, a);
          });
 }
 #endif
@@ -209,13 +222,10 @@ GRANFEM_AVX512 int gather_and_update_padded_x8(
 // The fused pass with the CSR map (nodes of more than kPaddedWidth corners).
 GRANFEM_KERNEL_CLONES
 int gather_and_update_csr(Index begin, Index end, const NodeCornerMap& map, const Real* cf,
-                          bool accumulate, const CentralDifferenceCoefficients& k,
-                          Real* __restrict fx, Real* __restrict fy, const Real* __restrict inv_mass,
-                          Real* __restrict vx, Real* __restrict vy, Real* __restrict x,
-                          Real* __restrict y) {
+                          bool accumulate, const CentralDifferenceCoefficients k,
+                          const NodeArrays a) {
   const Index* __restrict off = map.offset.data();
   const Index* __restrict cor = map.corner.data();
-  const Real dt = k.dt, c_old = k.c_old, c_force = k.c_force;
   int bad = 0;
   for (Index i = begin; i < end; ++i) {
     Real sx = 0, sy = 0;
@@ -223,16 +233,11 @@ int gather_and_update_csr(Index begin, Index end, const NodeCornerMap& map, cons
       sx += cf[2 * cor[c]];
       sy += cf[2 * cor[c] + 1];
     }
-    const Real f_x = accumulate ? fx[i] + sx : sx;
-    const Real f_y = accumulate ? fy[i] + sy : sy;
-    fx[i] = f_x;
-    fy[i] = f_y;
-    const Real vxn = c_old * vx[i] + c_force * f_x * inv_mass[i];
-    const Real vyn = c_old * vy[i] + c_force * f_y * inv_mass[i];
-    const Real xn = x[i] + dt * vxn, yn = y[i] + dt * vyn;
-    bad |= !std::isfinite(xn) | !std::isfinite(yn) | !std::isfinite(vxn) | !std::isfinite(vyn);
-    vx[i] = vxn; vy[i] = vyn;
-    x[i] = xn; y[i] = yn;
+    const Real f_x = accumulate ? a.fx[i] + sx : sx;
+    const Real f_y = accumulate ? a.fy[i] + sy : sy;
+    a.fx[i] = f_x;
+    a.fy[i] = f_y;
+    bad |= update_node_at(i, k, f_x, f_y, a.inv_mass, a.vx, a.vy, a.x, a.y);
   }
   return bad;
 }
@@ -241,22 +246,20 @@ int gather_and_update_csr(Index begin, Index end, const NodeCornerMap& map, cons
 
 int gather_and_update_padded_avx512(Index begin, Index end, const NodeCornerMap& map,
                                     const Real* cf, bool accumulate,
-                                    const CentralDifferenceCoefficients& k, Real* fx, Real* fy,
-                                    const Real* inv_mass, Real* vx, Real* vy, Real* x, Real* y,
-                                    Real* xy, bool check_xy) {
+                                    const CentralDifferenceCoefficients& k, const NodeArrays a,
+                                    bool check_xy) {
 #if GRANFEM_HAVE_AVX512_LOOPS
   if (cpu_has_avx512_loops() && !map.padded.empty()) {
     const std::size_t nn = static_cast<std::size_t>(map.n_nodes());
     const Index* pad = map.padded.data();
-    if (xy)
-      return accumulate ? gather_and_update_padded_x8<true, true>(begin, end, pad, nn, cf, k, fx, fy, inv_mass, vx, vy, x, y, xy, check_xy)
-                        : gather_and_update_padded_x8<false, true>(begin, end, pad, nn, cf, k, fx, fy, inv_mass, vx, vy, x, y, xy, check_xy);
-    return accumulate ? gather_and_update_padded_x8<true, false>(begin, end, pad, nn, cf, k, fx, fy, inv_mass, vx, vy, x, y, nullptr, false)
-                      : gather_and_update_padded_x8<false, false>(begin, end, pad, nn, cf, k, fx, fy, inv_mass, vx, vy, x, y, nullptr, false);
+    if (a.xy)
+      return accumulate ? gather_and_update_padded_x8<true, true>(begin, end, pad, nn, cf, k, a, check_xy)
+                        : gather_and_update_padded_x8<false, true>(begin, end, pad, nn, cf, k, a, check_xy);
+    return accumulate ? gather_and_update_padded_x8<true, false>(begin, end, pad, nn, cf, k, a, false)
+                      : gather_and_update_padded_x8<false, false>(begin, end, pad, nn, cf, k, a, false);
   }
 #else
-  (void)begin, (void)end, (void)map, (void)cf, (void)accumulate, (void)k, (void)fx, (void)fy;
-  (void)inv_mass, (void)vx, (void)vy, (void)x, (void)y, (void)xy, (void)check_xy;
+  (void)begin, (void)end, (void)map, (void)cf, (void)accumulate, (void)k, (void)a, (void)check_xy;
 #endif
   return -1;
 }
@@ -264,51 +267,40 @@ int gather_and_update_padded_avx512(Index begin, Index end, const NodeCornerMap&
 GRANFEM_KERNEL_CLONES
 int gather_and_update_padded_portable(Index begin, Index end, const NodeCornerMap& map,
                                       const Real* cf, bool accumulate,
-                                      const CentralDifferenceCoefficients& k, Real* fx, Real* fy,
-                                      const Real* inv_mass, Real* vx, Real* vy, Real* x, Real* y,
-                                      Real* xy, bool check_xy) {
+                                      const CentralDifferenceCoefficients& k, const NodeArrays a,
+                                      bool check_xy) {
   const std::size_t nn = static_cast<std::size_t>(map.n_nodes());
   const Index* pad = map.padded.data();
-  return with_mirror(begin, end, x, y, xy, check_xy, [&]() __attribute__((always_inline)) {
-    return accumulate
-               ? gather_and_update_padded<true>(begin, end, pad, nn, cf, k, fx, fy, inv_mass, vx, vy, x, y)
-               : gather_and_update_padded<false>(begin, end, pad, nn, cf, k, fx, fy, inv_mass, vx, vy, x, y);
+  return with_mirror(begin, end, a.x, a.y, a.xy, check_xy, [&]() __attribute__((always_inline)) {
+    return accumulate ? gather_and_update_padded<true>(begin, end, pad, nn, cf, k, a)
+                      : gather_and_update_padded<false>(begin, end, pad, nn, cf, k, a);
   });
 }
 
 int gather_and_update(Index begin, Index end, const NodeCornerMap& map, const Real* cf,
-                      bool accumulate, const CentralDifferenceCoefficients& k,
-                      Real* __restrict fx, Real* __restrict fy, const Real* __restrict inv_mass,
-                      Real* __restrict vx, Real* __restrict vy, Real* __restrict x,
-                      Real* __restrict y, Real* xy, bool check_xy) {
+                      bool accumulate, const CentralDifferenceCoefficients& k, const NodeArrays a,
+                      bool check_xy) {
   if (!map.padded.empty()) {
     if (cpu_has_avx512_loops())
-      return gather_and_update_padded_avx512(begin, end, map, cf, accumulate, k, fx, fy, inv_mass,
-                                             vx, vy, x, y, xy, check_xy);
-    return gather_and_update_padded_portable(begin, end, map, cf, accumulate, k, fx, fy, inv_mass,
-                                             vx, vy, x, y, xy, check_xy);
+      return gather_and_update_padded_avx512(begin, end, map, cf, accumulate, k, a, check_xy);
+    return gather_and_update_padded_portable(begin, end, map, cf, accumulate, k, a, check_xy);
   }
-  return with_mirror(begin, end, x, y, xy, check_xy, [&]() __attribute__((always_inline)) {
-    return gather_and_update_csr(begin, end, map, cf, accumulate, k, fx, fy, inv_mass, vx, vy, x, y);
+  return with_mirror(begin, end, a.x, a.y, a.xy, check_xy, [&]() __attribute__((always_inline)) {
+    return gather_and_update_csr(begin, end, map, cf, accumulate, k, a);
   });
 }
 
-int central_difference_update_damped(Index begin, Index end, const CentralDifferenceCoefficients& k,
-                                     const Real* fx, const Real* fy, const Real* mass,
-                                     const Real* inv_mass, Real* vx, Real* vy, Real* x, Real* y,
+int central_difference_update_damped(Index begin, Index end,
+                                     const CentralDifferenceCoefficients& coef, const NodeArrays a,
                                      Real* mvv) {
-  const Real dt = k.dt, c_old = k.c_old, c_force = k.c_force;
+  const CentralDifferenceCoefficients k = coef;
   int bad = 0;
   Real sum = 0;
   for (Index i = begin; i < end; ++i) {
-    const Real vxn = c_old * vx[i] + c_force * fx[i] * inv_mass[i];
-    const Real vyn = c_old * vy[i] + c_force * fy[i] * inv_mass[i];
-    const Real bx = 0.5 * (vx[i] + vxn), by = 0.5 * (vy[i] + vyn);
-    sum += mass[i] * (bx * bx + by * by);
-    const Real xn = x[i] + dt * vxn, yn = y[i] + dt * vyn;
-    bad |= !std::isfinite(xn) | !std::isfinite(yn) | !std::isfinite(vxn) | !std::isfinite(vyn);
-    vx[i] = vxn; vy[i] = vyn;
-    x[i] = xn; y[i] = yn;
+    const Real vx0 = a.vx[i], vy0 = a.vy[i];
+    bad |= update_node_at(i, k, a.fx[i], a.fy[i], a.inv_mass, a.vx, a.vy, a.x, a.y);
+    const Real bx = 0.5 * (vx0 + a.vx[i]), by = 0.5 * (vy0 + a.vy[i]);
+    sum += a.mass[i] * (bx * bx + by * by);
   }
   *mvv += sum;
   return bad;

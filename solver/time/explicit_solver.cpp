@@ -148,7 +148,7 @@ struct ExplicitSolver::Impl {
   std::unique_ptr<SelectiveMassScaling> sms;
   std::vector<Real> sms_fx, sms_fy;  // [N]
   // The forces the update divides by the lumped mass: physical, or M a_s.
-  const Real* update_fx() {
+  Real* update_fx() {
     if (!sms) return model.nodes.fx.data();
     sms->effective_forces(model, dt, model.nodes.fx.data(), model.nodes.fy.data(), sms_fx, sms_fy, threads);
     return sms_fx.data();
@@ -163,8 +163,8 @@ struct ExplicitSolver::Impl {
     const size_t n = nd.mass.size();
     std::vector<Real> px(n), py(n), bx(n), by(n);
     for (size_t i = 0; i < n; ++i) {
-      px[i] = cd.c_old * nd.vx[i] + cd.c_force * ufx[i] * inv_mass[i];
-      py[i] = cd.c_old * nd.vy[i] + cd.c_force * ufy[i] * inv_mass[i];
+      px[i] = next_velocity(cd, nd.vx[i], ufx[i], inv_mass[i]);
+      py[i] = next_velocity(cd, nd.vy[i], ufy[i], inv_mass[i]);
       bx[i] = 0.5 * (nd.vx[i] + px[i]);
       by[i] = 0.5 * (nd.vy[i] + py[i]);
     }
@@ -445,8 +445,8 @@ struct ExplicitSolver::Impl {
       Index begin, end;
       chunk(r.end - r.begin, t, T, begin, end);
       for (Index i = r.begin + begin; i < r.begin + end; ++i) {
-        const Real vxp = cd.c_old * nd.vx[i] + cd.c_force * ufx[i] * inv_mass[i];
-        const Real vyp = cd.c_old * nd.vy[i] + cd.c_force * ufy[i] * inv_mass[i];
+        const Real vxp = next_velocity(cd, nd.vx[i], ufx[i], inv_mass[i]);
+        const Real vyp = next_velocity(cd, nd.vy[i], ufy[i], inv_mass[i]);
         k += 0.5 * nd.mass[i] * (nd.vx[i] * vxp + nd.vy[i] * vyp);
         const Real bx = 0.5 * (nd.vx[i] + vxp), by = 0.5 * (nd.vy[i] + vyp);
         km += 0.5 * nd.mass[i] * (bx * bx + by * by);
@@ -478,8 +478,8 @@ struct ExplicitSolver::Impl {
     for (const Fix& f : fixes) {
       const Index i = f.node;
       const Real m = nd.mass[i];
-      const Real vp[2] = {cd.c_old * nd.vx[i] + cd.c_force * nd.fx[i] * inv_mass[i],
-                          cd.c_old * nd.vy[i] + cd.c_force * nd.fy[i] * inv_mass[i]};
+      const Real vp[2] = {next_velocity(cd, nd.vx[i], nd.fx[i], inv_mass[i]),
+                          next_velocity(cd, nd.vy[i], nd.fy[i], inv_mass[i])};
       const Real vm[2] = {nd.vx[i], nd.vy[i]};
       const Real fo[2] = {nd.fx[i], nd.fy[i]};
       const bool fixed[2] = {f.fx, f.fy};
@@ -615,13 +615,22 @@ struct ExplicitSolver::Impl {
     std::vector<Real>& mvv = step_mvv;
     bad.assign(T, 0);
     mvv.assign(T, 0);
-    const Real* ufx = fused ? nullptr : update_fx();
-    const Real* ufy = sms ? sms_fy.data() : nd.fy.data();
+    Real* ufx = fused ? nullptr : update_fx();
+    Real* ufy = sms ? sms_fy.data() : nd.fy.data();
     std::vector<Real> sms_v0x, sms_v0y;  // v^{n-1/2}: damping of the added mass
     if (sms && damped) {
       sms_v0x = nd.vx;
       sms_v0y = nd.vy;
     }
+    const NodeArrays arrays{.fx = fused ? nd.fx.data() : ufx,
+                           .fy = fused ? nd.fy.data() : ufy,
+                           .mass = nd.mass.data(),
+                           .inv_mass = inv_mass.data(),
+                           .vx = nd.vx.data(),
+                           .vy = nd.vy.data(),
+                           .x = nd.x.data(),
+                           .y = nd.y.data(),
+                           .xy = write_xy ? xy.data() : nullptr};
     for_each_thread(T, [&](const int t) {
       for (const IndexRange& r : node_ranges) {
         Index begin, end;
@@ -629,17 +638,11 @@ struct ExplicitSolver::Impl {
         begin += r.begin;
         end += r.begin;
         if (fused)
-          bad[t] |= gather_and_update(begin, end, map, cf.data(), with_contact, cd,
-                                     nd.fx.data(), nd.fy.data(), inv_mass.data(), nd.vx.data(),
-                                     nd.vy.data(), nd.x.data(), nd.y.data(),
-                                     write_xy ? xy.data() : nullptr, read_xy);
+          bad[t] |= gather_and_update(begin, end, map, cf.data(), with_contact, cd, arrays, read_xy);
         else if (damped)
-          bad[t] |= central_difference_update_damped(begin, end, cd, ufx, ufy,
-                                                    nd.mass.data(), inv_mass.data(), nd.vx.data(),
-                                                    nd.vy.data(), nd.x.data(), nd.y.data(), &mvv[t]);
+          bad[t] |= central_difference_update_damped(begin, end, cd, arrays, &mvv[t]);
         else
-          bad[t] |= central_difference_update(begin, end, cd, ufx, ufy, inv_mass.data(),
-                                             nd.vx.data(), nd.vy.data(), nd.x.data(), nd.y.data());
+          bad[t] |= central_difference_update(begin, end, cd, arrays);
       }
     });
     Real mvv_sum = 0;
