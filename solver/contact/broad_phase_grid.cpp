@@ -10,10 +10,7 @@
 namespace granfem {
 
 void BroadPhaseGrid::build(const Model& model, const BoundarySurface& surf, Real skin, SegmentCandidates& out) {
-  out.slot_node.clear();
-  out.slot_body.clear();
-  out.slot_begin.assign(1, 0);
-  out.seg.clear();
+  out.clear();
   const Index ns = surf.n_segments();
   const Index nbn = surf.n_nodes();
   if (ns == 0 || nbn == 0) return;
@@ -111,16 +108,16 @@ void BroadPhaseGrid::build(const Model& model, const BoundarySurface& surf, Real
       const Index a = surf.seg_a[s], b = surf.seg_b[s];
       if (distance_to_segment(xn, ys, X[a], Y[a], X[b], Y[b]) > skin) continue;
       if (sb != open_body) {  // segments are grouped by body: a new body opens a new slot
-        if (open_body >= 0) out.slot_begin.push_back(static_cast<Index>(out.seg.size()));
+        if (open_body >= 0) out.slot_begin.push_back(static_cast<Index>(out.item.size()));
         out.slot_node.push_back(bn);
         out.slot_body.push_back(sb);
         open_body = sb;
       }
-      out.seg.push_back(s);
+      out.item.push_back(s);
     }
-    if (open_body >= 0) out.slot_begin.push_back(static_cast<Index>(out.seg.size()));
+    if (open_body >= 0) out.slot_begin.push_back(static_cast<Index>(out.item.size()));
   }
-  stats_.n_candidate_pairs = static_cast<Index>(out.seg.size());
+  stats_.n_candidate_pairs = static_cast<Index>(out.item.size());
 }
 
 }  // namespace granfem

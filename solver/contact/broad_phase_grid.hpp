@@ -16,21 +16,16 @@
 #include <vector>
 
 #include "solver/contact/boundary_extraction.hpp"
+#include "solver/contact/candidate_slots.hpp"
 #include "solver/core/types.hpp"
 #include "solver/mesh/model.hpp"
 
 namespace granfem {
 
-// Candidates: slot s pairs slave boundary node slot_node[s] (an index into
-// BoundarySurface::node) with master body slot_body[s]; its candidate segments
-// are seg[slot_begin[s] .. slot_begin[s+1]).
-struct SegmentCandidates {
-  std::vector<Index> slot_node;
-  std::vector<Index> slot_body;
-  std::vector<Index> slot_begin;  // n_slots + 1
-  std::vector<Index> seg;
-  Index n_slots() const { return static_cast<Index>(slot_node.size()); }
-};
+// Node-to-segment candidates (candidate_slots.hpp): slot s pairs slave
+// boundary node slot_node[s] with master body slot_body[s]; its candidate
+// segments are item[slot_begin[s] .. slot_begin[s+1]).
+using SegmentCandidates = CandidateSlots;
 
 struct GridStats {
   Index n_cells_x = 0, n_cells_y = 0;

@@ -3,27 +3,25 @@
 // the skin), the node-to-segment narrow phase both ways between every pair of
 // bodies (single surface) against each master segment's smooth C1 curve
 // (smooth_segment.hpp: the force is the exact gradient of the booked penalty
-// energy), node-to-rigid-wall contact, the composed contact
-// law (penalty + damping + Coulomb elastic slip), the energy terms, the
-// guards (penetration, pass-through) and the per-body-pair resultants.
+// energy), node-to-rigid-wall and asperity-to-chord contact, the composed
+// contact law (penalty + damping + Coulomb elastic slip), the energy terms,
+// the guards (penetration, pass-through) and the per-body-pair resultants.
 //
-// Determinism: every candidate slot is evaluated by exactly one thread into
-// its own output record; forces, energies and statistics are then gathered
-// serially in slot order. The result is the same bits at any thread count.
+// A step (add_forces) is: rebuild the candidate lists when due, evaluate the
+// three slot lists (segment_slots.cpp, wall_slots.cpp, asperity_slots.cpp;
+// each slot by one thread into its own record), then gather serially in slot
+// order (contact_gather.cpp). The result is the same bits at any thread count.
 #include "solver/contact/contact_system.hpp"
 
 #include <omp.h>
 
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
-#include <cstdio>
+#include <cstdint>
 #include <string>
 #include <variant>
 
-#include "solver/contact/boundary_extraction.hpp"
-#include "solver/contact/broad_phase_grid.hpp"
-#include "solver/contact/contact_response.hpp"
+#include "solver/contact/contact_system_impl.hpp"
 #include "solver/contact/node_to_segment.hpp"
 #include "solver/contact/rigid_wall_contact.hpp"
 #include "solver/contact/smooth_segment.hpp"
@@ -31,132 +29,6 @@
 #include "solver/elements/element_reference.hpp"
 
 namespace granfem {
-namespace {
-
-// One candidate slot's result for this step (written by one thread only).
-struct SlotResult {
-  Real fx = 0, fy = 0;    // contact force on the slave node [N/m]
-  Real fn = 0, ft = 0;    // normal and tangential parts [N/m]
-  Real px = 0, py = 0;    // contact point [m]
-  Real xi = 0;            // master segment coordinate (body contacts) [-]
-  Real stored = 0, friction = 0, damping = 0;  // [J/m]
-  Real penetration = 0, penetration_rel = 0;   // [m], [-]
-  Index master = -1;      // master segment (body contact) or asperity (wall; -1 = line)
-  Real w[4] = {0, 0, 0, 0}; // master weights of (prev, a, b, next) (smooth_segment.hpp) [-]
-  char active = 0;        // 1 = force applied
-  char deep = 0;          // 1 = node beyond the pass-through depth
-};
-
-// Fraction of the master element size beyond which a node inside a body is
-// no longer a contact but a pass-through (the nearest face would push it the
-// wrong way through a thin part): half an element. Detection relies on the
-// crossed face being the nearest one, so it holds for parts more than one
-// element thick (every grain); a node past the middle of a one-element-thick
-// part is indistinguishable from one entering through the far face. The
-// default skin (half a boundary segment, 0.74 mm on a 64-quad grain) exceeds
-// this depth (0.42 mm there), so the crossed face stays a candidate.
-constexpr Real pass_through_depth = 0.5;
-
-// What every kind of touching slot records alike: the response resolved along
-// the contact normal n and tangent t = (-ny, nx), the contact point, the
-// energies and the penetration (absolute, and relative to the local size).
-inline void set_touching(SlotResult& r, const ContactResponse& cr, Real nx, Real ny, Real px, Real py, Real pen,
-                         Real size) {
-  r.active = 1;
-  r.fn = cr.fn;
-  r.ft = cr.ft;
-  r.fx = cr.fn * nx + cr.ft * -ny;
-  r.fy = cr.fn * ny + cr.ft * nx;
-  r.px = px;
-  r.py = py;
-  r.stored = cr.stored;
-  r.friction = cr.friction_dissipated;
-  r.damping = cr.damping_dissipated;
-  r.penetration = pen;
-  r.penetration_rel = pen / size;
-}
-
-// The flag byte of a slot's result: nonzero when the gather must read it.
-inline std::uint8_t slot_flag(const SlotResult& r) {
-  return static_cast<std::uint8_t>((r.active ? 1 : 0) | (r.deep ? 2 : 0));
-}
-// Tolerance on the projection coordinate so that a node exactly at a vertex
-// is seen by both segments (the nearer-face choice then picks one).
-constexpr Real xi_tolerance = 1e-9;
-
-// Runs slot(i) for i in [0, n): across threads for many slots, else serially
-// without entering any OpenMP construct (even a region with a false `if`
-// clause wakes the team, a syscall per step). Each slot writes only its own
-// output record, so the result is the same at any thread count.
-template <class Slot>
-void for_each_slot(int threads, Index n, Slot&& slot) {
-  if (threads > 1 && n > 256) {
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (Index i = 0; i < n; ++i) slot(i);
-  } else {
-    for (Index i = 0; i < n; ++i) slot(i);
-  }
-}
-
-}  // namespace
-
-struct ContactSystem::Impl {
-  ContactSettings settings;
-  ContactStats stats;
-  std::vector<PairResultant> pairs;
-
-  BoundarySurface surf;
-  BroadPhaseGrid grid;
-  SegmentCandidates seg_cand, seg_cand_old;
-  WallCandidates wall_cand, wall_cand_old;
-  AsperityCandidates asp_cand, asp_cand_old;   // rough walls: asperity against grain chords
-  std::vector<Real> asp_hist, asp_hist_old;    // per asperity slot [N/m]
-  std::vector<Real> seg_hist, seg_hist_old;    // elastic-slip force per body slot [N/m]
-  std::vector<Real> wall_hist, wall_hist_old;  // per wall slot [N/m]
-  // Per slot of this step: a flag byte (kSlotActive | kSlotDeep), written for
-  // every slot, and the full result, written only where a flag is set. The
-  // full 144-byte result for every slot was 80 MB written and read back per
-  // step at 20,000 grains (558k slots, ~0.5 % of them touching): the
-  // superlinear part of the contact-scaling benchmark.
-  std::vector<SlotResult> seg_out, wall_out, asp_out;
-  std::vector<std::uint8_t> seg_flag, wall_flag, asp_flag;
-  std::vector<Real> x_build, y_build;          // boundary node positions at the last build [m]
-  std::vector<Real> wall_ux_build, wall_uy_build;
-  std::vector<char> deep_prev, deep_now;       // per boundary node: beyond the pass-through depth
-  bool built = false;
-  Real skin = 0;
-  Real max_segment_length = 0;  // longest boundary segment (reference, x 1.25 for stretch) [m]
-  // Smooth master surface (smooth_segment.hpp): per segment, whether its
-  // start vertex a is a sharp corner (fixed from the reference geometry), and
-  // the broad-phase padding and the rebuild travel that cover the curve's
-  // departure from the chord (update_curve_pad).
-  std::vector<char> vertex_sharp;
-  Real curve_pad = 0;       // added to the skin of the segment candidates [m]
-  Real rebuild_travel = 0;  // a node or wall moving farther than this since the build triggers a rebuild [m]
-  Real offset_bound = 0;    // bound of any curve's offset from its chord until the next rebuild [m]
-  void update_curve_pad(const Model& model);
-  // OpenMP threads of the slot loops (results do not depend on it: the gather
-  // is serial in slot order). The solver sets its own count.
-  int threads = 1;
-
-  // Active bodies (issue 8): nullptr = all. Boundary-node ranges of the active
-  // bodies, so the per-step rebuild check visits active nodes only.
-  const std::vector<std::uint8_t>* active = nullptr;
-  std::vector<std::pair<Index, Index>> active_node_ranges;
-  void filter_inactive(const Model& model);
-
-  // Friction per pair of groups (LAMMPS init_one style table, built once).
-  Index n_groups = 0;
-  std::vector<FrictionLaw> law;
-  std::vector<char> has_law;
-
-  // Scratch for the active-pair count.
-  std::vector<Index> stamp, dir_begin, dir_master;
-
-  void rebuild(const Model& model);
-  bool needs_rebuild(const Model& model) const;
-  Index group_pair(Index ga, Index gb) const { return ga * n_groups + gb; }
-};
 
 ContactSystem::ContactSystem(const Model& model, const ContactSettings& settings)
     : impl_(std::make_unique<Impl>()) {
@@ -323,8 +195,8 @@ void ContactSystem::Impl::rebuild(const Model& model) {
   asp_flag.resize(asp_cand.n_slots());
   built = true;
   ++stats.broad_phase_rebuilds;
-  stats.candidate_pairs = static_cast<Index>(seg_cand.seg.size()) + wall_cand.n_slots() +
-                          static_cast<Index>(asp_cand.seg.size());
+  stats.candidate_pairs = static_cast<Index>(seg_cand.item.size()) + wall_cand.n_slots() +
+                          static_cast<Index>(asp_cand.item.size());
 }
 
 // Broad phase for the smooth surface (smooth_segment.hpp). A node that is no
@@ -361,36 +233,35 @@ void ContactSystem::Impl::update_curve_pad(const Model& model) {
                              : 0.5 * skin;
 }
 
+namespace {
+
+// The slots i of list `in` with keep(i), in order, every column carried.
+template <class Keep>
+CandidateSlots kept_slots(const CandidateSlots& in, Keep keep) {
+  CandidateSlots f;
+  f.clear();
+  const std::pair<const std::vector<Index>*, std::vector<Index>*> columns[] = {
+      {&in.slot_node, &f.slot_node}, {&in.slot_body, &f.slot_body}, {&in.slot_wall, &f.slot_wall},
+      {&in.slot_asperity, &f.slot_asperity}, {&in.slot_gid, &f.slot_gid}};
+  for (Index i = 0; i < in.n_slots(); ++i) {
+    if (!keep(i)) continue;
+    for (const auto& [from, to] : columns)
+      if (!from->empty()) to->push_back((*from)[i]);
+    for (Index c = in.slot_begin[i]; c < in.slot_begin[i + 1]; ++c) f.item.push_back(in.item[c]);
+    f.slot_begin.push_back(static_cast<Index>(f.item.size()));
+  }
+  return f;
+}
+
+}  // namespace
+
 // Drops the candidate slots that involve an inactive body (slave node's body,
 // or the master body of a segment slot), keeping the lists sorted.
 void ContactSystem::Impl::filter_inactive(const Model& model) {
   const std::vector<std::uint8_t>& on = *active;
   auto node_on = [&](Index bn) { return on[model.nodes.body[surf.node[bn]]] != 0; };
-  {
-    SegmentCandidates f;
-    f.slot_begin.push_back(0);
-    for (Index i = 0; i < seg_cand.n_slots(); ++i) {
-      if (!node_on(seg_cand.slot_node[i]) || !on[seg_cand.slot_body[i]]) continue;
-      f.slot_node.push_back(seg_cand.slot_node[i]);
-      f.slot_body.push_back(seg_cand.slot_body[i]);
-      for (Index c = seg_cand.slot_begin[i]; c < seg_cand.slot_begin[i + 1]; ++c) f.seg.push_back(seg_cand.seg[c]);
-      f.slot_begin.push_back(static_cast<Index>(f.seg.size()));
-    }
-    seg_cand = std::move(f);
-  }
-  {
-    WallCandidates f;
-    f.slot_begin.push_back(0);
-    for (Index i = 0; i < wall_cand.n_slots(); ++i) {
-      if (!node_on(wall_cand.slot_node[i])) continue;
-      f.slot_node.push_back(wall_cand.slot_node[i]);
-      f.slot_wall.push_back(wall_cand.slot_wall[i]);
-      for (Index c = wall_cand.slot_begin[i]; c < wall_cand.slot_begin[i + 1]; ++c)
-        f.asperity.push_back(wall_cand.asperity[c]);
-      f.slot_begin.push_back(static_cast<Index>(f.asperity.size()));
-    }
-    wall_cand = std::move(f);
-  }
+  seg_cand = kept_slots(seg_cand, [&](Index i) { return node_on(seg_cand.slot_node[i]) && on[seg_cand.slot_body[i]]; });
+  wall_cand = kept_slots(wall_cand, [&](Index i) { return node_on(wall_cand.slot_node[i]); });
 }
 
 void ContactSystem::set_threads(int threads) { impl_->threads = std::max(1, threads); }
@@ -412,6 +283,25 @@ void ContactSystem::set_active_bodies(const std::vector<std::uint8_t>* mask) {
   I.built = false;  // the candidate lists follow the active set
 }
 
+SlotContext ContactSystem::Impl::slot_context(const Model& model, Real dt) const {
+  return {model,
+          surf,
+          model.nodes.x.data(),
+          model.nodes.y.data(),
+          model.nodes.vx.data(),
+          model.nodes.vy.data(),
+          model.nodes.mass.data(),
+          model.periodic_x,
+          model.x_max - model.x_min,
+          dt,
+          settings.damping_ratio,
+          settings.tangential_scale,
+          n_groups,
+          law.data(),
+          has_law.data(),
+          threads};
+}
+
 void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real& friction_dissipated,
                                Real& damping_dissipated, Real& wall_work) {
   Impl& I = *impl_;
@@ -419,389 +309,12 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
   stored_energy = 0;
   if (!I.settings.enabled || I.surf.n_nodes() == 0) return;
   if (I.needs_rebuild(model)) I.rebuild(model);
-
-  const BoundarySurface& S = I.surf;
-  const Real* X = model.nodes.x.data();
-  const Real* Y = model.nodes.y.data();
-  const Real* VX = model.nodes.vx.data();
-  const Real* VY = model.nodes.vy.data();
-  const Real* M = model.nodes.mass.data();
-  const bool periodic = model.periodic_x;
-  const Real period = model.x_max - model.x_min;
-  const Real zeta = I.settings.damping_ratio;
-  const Real tscale = I.settings.tangential_scale;
-  // The response of one touching slot of any kind: penetration pen [m],
-  // penalty k [N/m], unit normal (nx, ny) towards the slave, slave-minus-master
-  // velocity (vrx, vry) [m/s], effective mass [kg], the two contact groups;
-  // the slot's friction history h (elastic slip force) is updated.
-  const auto respond = [&](Real pen, Real k, Real nx, Real ny, Real vrx, Real vry, Real m_eff,
-                           Index group_a, Index group_b, Real& h) {
-    const Real tx = -ny, ty = nx;
-    const Real vn = vrx * nx + vry * ny, vt = vrx * tx + vry * ty;
-    const Index gp = I.group_pair(group_a, group_b);
-    const ContactResponse cr =
-        contact_response(pen, k, tscale * k, vn, vt, m_eff, zeta, I.law[gp], I.has_law[gp], h, dt);
-    h = cr.ft;
-    return cr;
-  };
-  // Every slot kind: contact(i) gives slot i's result (across threads); then
-  // an open contact forgets its elastic slip (tested first: most slots are
-  // open and already 0, and an unchanged line is not written back), the flag
-  // byte is always written, the full result only when the flag is set.
-  const auto run_slots = [&](Index n, SlotResult* out, std::uint8_t* flag, Real* hist,
-                             const auto& contact) {
-    for_each_slot(I.threads, n, [&](Index i) {
-      const SlotResult r = contact(i);
-      if (!r.active && hist[i] != 0) hist[i] = 0;
-      flag[i] = slot_flag(r);
-      if (flag[i]) out[i] = r;
-    });
-  };
-
-  // ---- Node-to-segment contacts, both ways (each slot is one slave node
-  // against one master body; the nearest face of that body decides).
-  {
-    const SegmentCandidates& C = I.seg_cand;
-    Real* hist = I.seg_hist.data();
-    run_slots(C.n_slots(), I.seg_out.data(), I.seg_flag.data(), hist, [&](Index i) {
-      SlotResult r;
-      const Index bn = C.slot_node[i];
-      const Index ns = S.node[bn];
-      Real best_abs = 1e300;
-      CurveProjection best;
-      Index best_seg = -1;
-      Real best_shift = 0;
-      // Closest point on candidate s's smooth curve (smooth_segment.hpp),
-      // started from the chord projection xi0; keeps the nearest by |gap|.
-      auto try_segment = [&](Index s, Real shift, Real xi0) {
-        const Index id[4] = {S.seg_a[S.seg_prev[s]], S.seg_a[s], S.seg_b[s], S.seg_b[S.seg_next[s]]};
-        const Real px[4] = {X[id[0]], X[id[1]], X[id[2]], X[id[3]]};
-        const Real py[4] = {Y[id[0]], Y[id[1]], Y[id[2]], Y[id[3]]};
-        const CurveProjection p = project_on_curve(X[ns] + shift, Y[ns], px, py, I.vertex_sharp[s] != 0,
-                                                   I.vertex_sharp[S.seg_next[s]] != 0, std::clamp(xi0, Real(0), Real(1)));
-        if (!p.ok || p.t < -xi_tolerance || p.t > 1 + xi_tolerance) return;
-        if (std::abs(p.gap) < best_abs) { best_abs = std::abs(p.gap); best = p; best_seg = s; best_shift = shift; }
-      };
-      // Cheap bounds from the chord: the curve's offset from the chord along
-      // its normal lies in [lo, hi] (curve_offset_range, smooth_segment.hpp),
-      // so an accepted closest point has |gap| >= the distance from the chord
-      // gap to [lo, hi], and a negative gap needs chord gap < hi (the curve
-      // normal stays within 90 degrees of the chord's). The closest-point iteration then runs only when some
-      // candidate can touch, and only on candidates that can beat the best so
-      // far, in increasing order of the bound (the result is the nearest
-      // face, as without the bounds). A node beyond a chord's ends by half a
-      // segment has its closest point on a neighbouring piece.
-      constexpr int max_near = 16;
-      struct Near { Real lb, xi, shift; Index s; };
-      Near near[max_near];
-      int n_near = 0;
-      bool may_touch = false, overflow = false;
-      for (Index c = C.slot_begin[i]; c < C.slot_begin[i + 1]; ++c) {
-        const Index s = C.seg[c];
-        const Index a = S.seg_a[s], b = S.seg_b[s];
-        const Real shift = periodic ? nearest_image(X[ns] - X[a], period) - (X[ns] - X[a]) : 0;
-        const SegmentProjection q = project_on_segment(X[ns] + shift, Y[ns], X[a], Y[a], X[b], Y[b]);
-        if (q.xi < -0.5 || q.xi > 1.5) continue;
-        if (q.gap >= I.offset_bound) {  // far outside: cannot touch; a weaker bound, no neighbour loads
-          if (n_near == max_near) { overflow = true; continue; }
-          near[n_near++] = {q.gap - I.offset_bound, q.xi, shift, s};
-          continue;
-        }
-        const Index ip = S.seg_a[S.seg_prev[s]], in = S.seg_b[S.seg_next[s]];
-        const Real px[4] = {X[ip], X[a], X[b], X[in]};
-        const Real py[4] = {Y[ip], Y[a], Y[b], Y[in]};
-        Real lo, hi;
-        curve_offset_range(px, py, I.vertex_sharp[s] != 0, I.vertex_sharp[S.seg_next[s]] != 0, q.nx, q.ny, lo, hi);
-        may_touch = may_touch || q.gap < hi;
-        if (n_near == max_near) { overflow = true; continue; }
-        near[n_near++] = {std::max({Real(0), q.gap - hi, lo - q.gap}), q.xi, shift, s};
-      }
-      if (may_touch && overflow) {  // many candidates (a very fine master): all of them, in id order
-        for (Index c = C.slot_begin[i]; c < C.slot_begin[i + 1]; ++c) {
-          const Index s = C.seg[c];
-          const Index a = S.seg_a[s], b = S.seg_b[s];
-          const Real shift = periodic ? nearest_image(X[ns] - X[a], period) - (X[ns] - X[a]) : 0;
-          const SegmentProjection q = project_on_segment(X[ns] + shift, Y[ns], X[a], Y[a], X[b], Y[b]);
-          if (q.xi >= -0.5 && q.xi <= 1.5) try_segment(s, shift, q.xi);
-        }
-      } else if (may_touch) {
-        for (;;) {
-          int k = -1;
-          for (int j = 0; j < n_near; ++j)
-            if (near[j].lb < best_abs && (k < 0 || near[j].lb < near[k].lb)) k = j;
-          if (k < 0) break;
-          try_segment(near[k].s, near[k].shift, near[k].xi);
-          near[k].lb = 1e300;  // done
-        }
-      }
-      if (best_seg >= 0 && best.gap < 0) {
-        const Real pen = -best.gap;
-        if (pen > pass_through_depth * S.seg_size[best_seg]) {
-          r.deep = 1;
-          r.master = best_seg;
-          r.penetration = pen;
-          r.penetration_rel = pen / S.seg_size[best_seg];
-        } else {
-          const Index a = S.seg_a[best_seg], b = S.seg_b[best_seg];
-          const Index ip = S.seg_a[S.seg_prev[best_seg]], in = S.seg_b[S.seg_next[best_seg]];
-          const Real xi = std::clamp(best.t, Real(0), Real(1));
-          // LS-DYNA uses the master segment's stiffness; the smaller of
-          // master and slave keeps a fine slave mesh stable against a coarse
-          // master (stable_step_limit bounds it with the slave's own k).
-          const Real k = std::min(S.seg_stiffness[best_seg], S.node_stiffness[bn]);
-          // Contact direction: the normal of the smooth surface at the
-          // closest point, the exact gradient of the gap (smooth_segment.hpp).
-          const Real nx = best.nx, ny = best.ny;
-          const Real* w = best.w;
-          const Real vrx = VX[ns] - (w[0] * VX[ip] + w[1] * VX[a] + w[2] * VX[b] + w[3] * VX[in]);
-          const Real vry = VY[ns] - (w[0] * VY[ip] + w[1] * VY[a] + w[2] * VY[b] + w[3] * VY[in]);
-          const Real mm = (1 - xi) * M[a] + xi * M[b];
-          const Real m_eff = (M[ns] > 0 && mm > 0) ? M[ns] * mm / (M[ns] + mm) : 0;
-          const ContactResponse cr =
-              respond(pen, k, nx, ny, vrx, vry, m_eff, model.bodies[model.nodes.body[ns]].group,
-                      model.bodies[S.seg_body[best_seg]].group, hist[i]);
-          r.master = best_seg;
-          r.xi = xi;
-          for (int j = 0; j < 4; ++j) r.w[j] = w[j];
-          // The point on the master surface, in the slave's image.
-          set_touching(r, cr, nx, ny, best.cx - best_shift, best.cy, pen, S.seg_size[best_seg]);
-        }
-      }
-      return r;
-    });
-  }
-
-  // ---- Node-to-rigid-wall contacts (the wall obstacle is the master).
-  {
-    const WallCandidates& C = I.wall_cand;
-    Real* hist = I.wall_hist.data();
-    run_slots(C.n_slots(), I.wall_out.data(), I.wall_flag.data(), hist, [&](Index i) {
-      SlotResult r;
-      const Index bn = C.slot_node[i];
-      const Index ns = S.node[bn];
-      const RigidWall& w = model.walls[C.slot_wall[i]];
-      // The line only: the asperities meet the grain's chords (below).
-      const WallDistance d = wall_distance(w, wall_wraps(model, w), period, X[ns], Y[ns], nullptr, 0);
-      if (d.phi < 0) {
-        const Real pen = -d.phi;
-        const ContactResponse cr =
-            respond(pen, S.node_stiffness[bn], d.nx, d.ny, VX[ns] - w.vx, VY[ns] - w.vy, M[ns],
-                    model.bodies[model.nodes.body[ns]].group, w.group, hist[i]);
-        // A half-plane has no wrong side to push towards, so a deep node is
-        // still pushed out, and reported.
-        r.deep = pen > pass_through_depth * S.node_size[bn];
-        r.master = d.asperity;
-        set_touching(r, cr, d.nx, d.ny, X[ns] + pen * d.nx, Y[ns] + pen * d.ny, pen, S.node_size[bn]);
-      }
-      return r;
-    });
-  }
-
-  // ---- Asperity-to-chord contacts (rough walls; the grain's boundary is the
-  // master, rigid_wall_contact.hpp: asperity_to_segments).
-  {
-    const AsperityCandidates& C = I.asp_cand;
-    Real* hist = I.asp_hist.data();
-    run_slots(C.n_slots(), I.asp_out.data(), I.asp_flag.data(), hist, [&](Index i) {
-      SlotResult r;
-      const RigidWall& w = model.walls[C.slot_wall[i]];
-      const AsperityPoint q = asperity_to_segments(w, wall_wraps(model, w), period, C.slot_asperity[i], X, Y,
-                                                   S.seg_a.data(), S.seg_b.data(), C.seg.data() + C.slot_begin[i],
-                                                   C.slot_begin[i + 1] - C.slot_begin[i]);
-      if (q.seg >= 0 && q.phi < 0) {
-        const Real pen = -q.phi;
-        const Index a = S.seg_a[q.seg], b = S.seg_b[q.seg];
-        const Real xi = q.xi;
-        // The chord's own penalty stiffness (constant along it: the force is
-        // the gradient of (1/2) k pen^2, test_asperity_tip.cpp).
-        const Real k = S.seg_stiffness[q.seg];
-        const Real vrx = (1 - xi) * VX[a] + xi * VX[b] - w.vx, vry = (1 - xi) * VY[a] + xi * VY[b] - w.vy;
-        const Real m_eff = (1 - xi) * M[a] + xi * M[b];  // against a rigid (infinitely heavy) wall
-        const ContactResponse cr = respond(pen, k, q.nx, q.ny, vrx, vry, m_eff,
-                                           model.bodies[C.slot_body[i]].group, w.group, hist[i]);
-        r.deep = pen > pass_through_depth * S.seg_size[q.seg];
-        r.master = q.seg;
-        r.xi = xi;
-        set_touching(r, cr, q.nx, q.ny, q.px, q.py, pen, S.seg_size[q.seg]);
-      }
-      return r;
-    });
-  }
-
-  // ---- Serial gather in slot order: forces, energies, statistics.
-  Real* FX = model.nodes.fx.data();
-  Real* FY = model.nodes.fy.data();
-  Real stored = 0, fric = 0, damp = 0, work = 0, pen_max = 0, pen_rel_max = 0;
-  Index n_active = 0;
-  const bool record = I.settings.record_pair_forces;
-  I.pairs.clear();
-  struct PairEntry { std::int64_t key; Real fn, ft, wx, wy; };
-  std::vector<PairEntry> entries;
-  const Index nb = model.n_bodies();
-  // Pair key a * key_base + b, b = body id or nb + wall id.
-  const std::int64_t key_base = static_cast<std::int64_t>(nb) + static_cast<std::int64_t>(model.walls.size()) + 1;
-  // Directed (slave body -> master) pairs, unique per slave body, for the count.
-  I.stamp.assign(nb + model.walls.size(), -1);
-  I.dir_begin.assign(nb + 1, 0);
-  I.dir_master.clear();
-  Index cur_body = 0;
-  auto note_directed = [&](Index slave_body, Index master) {
-    while (cur_body < slave_body) I.dir_begin[++cur_body] = static_cast<Index>(I.dir_master.size());
-    if (I.stamp[master] != slave_body) { I.stamp[master] = slave_body; I.dir_master.push_back(master); }
-  };
-  auto note_deep = [&](Index bn, Index ns, const SlotResult& r, const std::string& where) {
-    I.deep_now[bn] = 1;
-    if (!I.deep_prev[bn]) {
-      ++I.stats.pass_through_events;
-      char buf[96];
-      std::snprintf(buf, sizeof buf, " by %.3e m (%.2f element sizes)", r.penetration, r.penetration_rel);
-      I.stats.last_pass_through = "contact call " + std::to_string(I.stats.calls) + ": node " + std::to_string(ns) +
-                                  " (body " + std::to_string(model.nodes.body[ns]) + ") " + where + buf;
-    }
-  };
-  std::fill(I.deep_now.begin(), I.deep_now.end(), 0);
-
-  // Slots of both lists are sorted by slave node; merge them so the directed
-  // pairs arrive grouped by slave body.
-  const SegmentCandidates& SC = I.seg_cand;
-  const WallCandidates& WC = I.wall_cand;
-  const AsperityCandidates& AC = I.asp_cand;
-  Index i = 0, j = 0, q = 0;
-  // An asperity slot's forces and pair, in body order with the node slots
-  // (the directed-pair count needs slave bodies in increasing order).
-  auto asperity_slot = [&](Index k) {
-    if (!I.asp_flag[k]) return;
-    const SlotResult& r = I.asp_out[k];
-    const Index body = AC.slot_body[k], w = AC.slot_wall[k];
-    const Index a = S.seg_a[r.master], b = S.seg_b[r.master];
-    if (r.deep) {
-      const Index bn = static_cast<Index>(std::lower_bound(S.node.begin(), S.node.end(), a) - S.node.begin());
-      note_deep(bn, a, r, "has asperity " + std::to_string(AC.slot_asperity[k]) + " of wall " + std::to_string(w) +
-                              " (" + model.walls[w].name + ") inside beyond segment " + std::to_string(r.master));
-    }
-    if (!r.active) return;
-    FX[a] += (1 - r.xi) * r.fx; FY[a] += (1 - r.xi) * r.fy;
-    FX[b] += r.xi * r.fx; FY[b] += r.xi * r.fy;
-    work += (r.fx * model.walls[w].vx + r.fy * model.walls[w].vy) * dt;
-    stored += r.stored; fric += r.friction; damp += r.damping;
-    pen_max = std::max(pen_max, r.penetration);
-    pen_rel_max = std::max(pen_rel_max, r.penetration_rel);
-    ++n_active;
-    note_directed(body, nb + w);
-    if (record)
-      entries.push_back({static_cast<std::int64_t>(body) * key_base + nb + w, r.fn, std::abs(r.ft), r.fn * r.px,
-                         r.fn * r.py});
-  };
-  while (i < SC.n_slots() || j < WC.n_slots()) {
-    const bool take_seg = j >= WC.n_slots() || (i < SC.n_slots() && SC.slot_node[i] <= WC.slot_node[j]);
-    if (q < AC.n_slots()) {
-      const Index bn_next = take_seg ? SC.slot_node[i] : WC.slot_node[j];
-      const Index body_next = model.nodes.body[S.node[bn_next]];
-      while (q < AC.n_slots() && AC.slot_body[q] <= body_next) asperity_slot(q++);
-    }
-    if (take_seg) {
-      if (!I.seg_flag[i]) { ++i; continue; }
-      const SlotResult& r = I.seg_out[i];
-      const Index bn = SC.slot_node[i];
-      const Index ns = S.node[bn];
-      if (r.deep)
-        note_deep(bn, ns, r, "is inside body " + std::to_string(S.seg_body[r.master]) + " beyond segment " +
-                                 std::to_string(r.master) + " (pass-through)");
-      if (r.active) {
-        // Reaction on the master's four curve nodes with the curve weights
-        // (the exact gradient of the gap, smooth_segment.hpp).
-        const Index id[4] = {S.seg_a[S.seg_prev[r.master]], S.seg_a[r.master], S.seg_b[r.master],
-                             S.seg_b[S.seg_next[r.master]]};
-        FX[ns] += r.fx; FY[ns] += r.fy;
-        for (int q = 0; q < 4; ++q) { FX[id[q]] -= r.w[q] * r.fx; FY[id[q]] -= r.w[q] * r.fy; }
-        stored += r.stored; fric += r.friction; damp += r.damping;
-        pen_max = std::max(pen_max, r.penetration);
-        pen_rel_max = std::max(pen_rel_max, r.penetration_rel);
-        ++n_active;
-        const Index ba = model.nodes.body[ns], bb = S.seg_body[r.master];
-        note_directed(ba, bb);
-        if (record)
-          entries.push_back({static_cast<std::int64_t>(std::min(ba, bb)) * key_base + std::max(ba, bb), r.fn,
-                             std::abs(r.ft), r.fn * r.px, r.fn * r.py});
-      }
-      ++i;
-    } else {
-      if (!I.wall_flag[j]) { ++j; continue; }
-      const SlotResult& r = I.wall_out[j];
-      const Index bn = WC.slot_node[j];
-      const Index ns = S.node[bn];
-      const Index w = WC.slot_wall[j];
-      if (r.deep) note_deep(bn, ns, r, "is behind wall " + std::to_string(w) + " (" + model.walls[w].name + ")");
-      if (r.active) {
-        FX[ns] += r.fx; FY[ns] += r.fy;
-        // Power of the wall on the grains: F . v_wall (the wall is driven).
-        work += (r.fx * model.walls[w].vx + r.fy * model.walls[w].vy) * dt;
-        stored += r.stored; fric += r.friction; damp += r.damping;
-        pen_max = std::max(pen_max, r.penetration);
-        pen_rel_max = std::max(pen_rel_max, r.penetration_rel);
-        ++n_active;
-        const Index ba = model.nodes.body[ns];
-        note_directed(ba, nb + w);
-        // Wall pairs sort after all body pairs of the same body: key (a, nb + w).
-        if (record)
-          entries.push_back({static_cast<std::int64_t>(ba) * key_base + nb + w, r.fn, std::abs(r.ft), r.fn * r.px,
-                             r.fn * r.py});
-      }
-      ++j;
-    }
-  }
-  while (q < AC.n_slots()) asperity_slot(q++);
-  while (cur_body < nb) I.dir_begin[++cur_body] = static_cast<Index>(I.dir_master.size());
-
-  // Undirected active pairs: A-B counted once whether A's nodes touch B, B's
-  // touch A, or both; body-wall pairs once each.
-  Index active_pairs = 0;
-  for (Index a = 0; a < nb; ++a)
-    for (Index d = I.dir_begin[a]; d < I.dir_begin[a + 1]; ++d) {
-      const Index m = I.dir_master[d];
-      if (m >= nb || a < m) { ++active_pairs; continue; }
-      bool seen = false;  // A > B: counted already if B's list holds A
-      for (Index e = I.dir_begin[m]; e < I.dir_begin[m + 1] && !seen; ++e) seen = I.dir_master[e] == a;
-      if (!seen) ++active_pairs;
-    }
-
-  if (record && !entries.empty()) {
-    std::stable_sort(entries.begin(), entries.end(), [](const PairEntry& p, const PairEntry& q) { return p.key < q.key; });
-    for (std::size_t e = 0; e < entries.size();) {
-      PairResultant pr;
-      const std::int64_t key = entries[e].key;
-      const Index a = static_cast<Index>(key / key_base), b = static_cast<Index>(key % key_base);
-      Real wx = 0, wy = 0, fn = 0, ft = 0;
-      std::size_t f = e;
-      for (; f < entries.size() && entries[f].key == key; ++f) {
-        fn += entries[f].fn; ft += entries[f].ft; wx += entries[f].wx; wy += entries[f].wy;
-      }
-      pr.body_a = a;
-      pr.body_b = b < nb ? b : -(b - nb) - 1;
-      pr.fn = fn;
-      pr.ft = ft;
-      // Force-weighted contact point; an all-zero-force pair (damping
-      // clamped) has no meaningful point and is dropped.
-      if (!(fn > 0)) { e = f; continue; }
-      pr.px = wx / fn;
-      pr.py = wy / fn;
-      I.pairs.push_back(pr);
-      e = f;
-    }
-  }
-
-  std::swap(I.deep_prev, I.deep_now);
-  stored_energy = stored;
-  friction_dissipated += fric;
-  damping_dissipated += damp;
-  wall_work += work;
-  I.stats.penetration_now = pen_max;
-  I.stats.penetration_rel_now = pen_rel_max;
-  I.stats.max_penetration = std::max(I.stats.max_penetration, pen_max);
-  I.stats.max_penetration_rel = std::max(I.stats.max_penetration_rel, pen_rel_max);
-  I.stats.active_contacts = n_active;
-  I.stats.active_pairs = active_pairs;
-  I.stats.max_active_pairs = std::max(I.stats.max_active_pairs, active_pairs);
+  const SlotContext c = I.slot_context(model, dt);
+  segment_slots(c, I.seg_cand, I.vertex_sharp.data(), I.offset_bound,
+                {I.seg_out.data(), I.seg_flag.data(), I.seg_hist.data()});
+  wall_slots(c, I.wall_cand, {I.wall_out.data(), I.wall_flag.data(), I.wall_hist.data()});
+  asperity_slots(c, I.asp_cand, {I.asp_out.data(), I.asp_flag.data(), I.asp_hist.data()});
+  I.gather(model, dt, stored_energy, friction_dissipated, damping_dissipated, wall_work);
 }
 
 Real ContactSystem::stable_step_limit(const Model& model) const {
@@ -852,7 +365,7 @@ Index ContactSystem::n_boundary_nodes() const { return impl_->surf.n_nodes(); }
 
 }  // namespace granfem
 
-// ---- checkpoints (issue 5) ---------------------------------------------------
+// ---- checkpoints ---------------------------------------------------
 #include "solver/core/state_blob.hpp"
 
 namespace granfem {
@@ -871,10 +384,10 @@ void ContactSystem::save_state(std::vector<char>& out) const {
   w.put(I.n_groups);
   // Candidate lists of the last build and what they were built at.
   w.put(static_cast<std::uint8_t>(I.built));
-  for (const auto* v : {&I.seg_cand.slot_node, &I.seg_cand.slot_body, &I.seg_cand.slot_begin, &I.seg_cand.seg,
+  for (const auto* v : {&I.seg_cand.slot_node, &I.seg_cand.slot_body, &I.seg_cand.slot_begin, &I.seg_cand.item,
                         &I.wall_cand.slot_node, &I.wall_cand.slot_wall, &I.wall_cand.slot_begin,
-                        &I.wall_cand.asperity, &I.asp_cand.slot_body, &I.asp_cand.slot_wall,
-                        &I.asp_cand.slot_asperity, &I.asp_cand.slot_gid, &I.asp_cand.slot_begin, &I.asp_cand.seg})
+                        &I.wall_cand.item, &I.asp_cand.slot_body, &I.asp_cand.slot_wall,
+                        &I.asp_cand.slot_asperity, &I.asp_cand.slot_gid, &I.asp_cand.slot_begin, &I.asp_cand.item})
     w.put_vector(*v);
   w.put_vector(I.seg_hist);
   w.put_vector(I.wall_hist);
@@ -908,6 +421,28 @@ void ContactSystem::save_state(std::vector<char>& out) const {
   w.put_string(st.last_pass_through);
 }
 
+// The candidate slots index into the boundary: refuse any out of range (a
+// corrupt blob must not become an out-of-bounds read in add_forces).
+void ContactSystem::Impl::check_restored_slots() const {
+  for (const auto* v : {&seg_cand.slot_node, &wall_cand.slot_node})
+    for (Index n : *v)
+      if (n < 0 || n >= surf.n_nodes())
+        throw Error("contact state: a candidate slot names boundary node " + std::to_string(n) + ", out of range");
+  for (const auto* v : {&seg_cand.item, &asp_cand.item})
+    for (Index s : *v)
+      if (s < 0 || s >= surf.n_segments())
+        throw Error("contact state: a candidate names segment " + std::to_string(s) + ", out of range");
+  for (Index k = 0; k < asp_cand.n_slots(); ++k) {
+    const Index wl = asp_cand.slot_wall[k];
+    if (wl < 0 || wl >= static_cast<Index>(wall_ux_build.size()) || asp_cand.slot_asperity[k] < 0 ||
+        asp_cand.slot_body[k] < 0 || asp_cand.slot_body[k] >= static_cast<Index>(surf.body_node_begin.size()))
+      throw Error("contact state: asperity slot " + std::to_string(k) + " names a wall, asperity or body out of range");
+  }
+  for (const auto* v : {&seg_cand.slot_begin, &wall_cand.slot_begin, &asp_cand.slot_begin})
+    for (std::size_t k = 1; k < v->size(); ++k)
+      if ((*v)[k] < (*v)[k - 1]) throw Error("contact state: candidate offsets out of order (corrupt)");
+}
+
 void ContactSystem::restore_state(const std::vector<char>& in) {
   Impl& I = *impl_;
   StateReader r(in, kContactMagic, kContactVersion, "contact state");
@@ -916,20 +451,23 @@ void ContactSystem::restore_state(const std::vector<char>& in) {
   r.expect(I.skin, "broad-phase skin");
   r.expect(I.n_groups, "contact group count");
   I.built = r.get<std::uint8_t>() != 0;
+  // Each list's slot count is the length of its first column (n_slots()
+  // counts the offsets, read after it).
+  const auto n_of = [](const std::vector<Index>& v) { return static_cast<std::int64_t>(v.size()); };
   r.get_vector(I.seg_cand.slot_node, "segment slots");
-  r.get_vector(I.seg_cand.slot_body, "segment slot bodies", I.seg_cand.n_slots());
-  r.get_vector(I.seg_cand.slot_begin, "segment slot offsets", I.seg_cand.n_slots() + 1);
-  r.get_vector(I.seg_cand.seg, "segment candidates");
+  r.get_vector(I.seg_cand.slot_body, "segment slot bodies", n_of(I.seg_cand.slot_node));
+  r.get_vector(I.seg_cand.slot_begin, "segment slot offsets", n_of(I.seg_cand.slot_node) + 1);
+  r.get_vector(I.seg_cand.item, "segment candidates");
   r.get_vector(I.wall_cand.slot_node, "wall slots");
-  r.get_vector(I.wall_cand.slot_wall, "wall slot walls", I.wall_cand.n_slots());
-  r.get_vector(I.wall_cand.slot_begin, "wall slot offsets", I.wall_cand.n_slots() + 1);
-  r.get_vector(I.wall_cand.asperity, "wall candidates");
+  r.get_vector(I.wall_cand.slot_wall, "wall slot walls", n_of(I.wall_cand.slot_node));
+  r.get_vector(I.wall_cand.slot_begin, "wall slot offsets", n_of(I.wall_cand.slot_node) + 1);
+  r.get_vector(I.wall_cand.item, "wall candidates");
   r.get_vector(I.asp_cand.slot_body, "asperity slots");
-  r.get_vector(I.asp_cand.slot_wall, "asperity slot walls", I.asp_cand.n_slots());
-  r.get_vector(I.asp_cand.slot_asperity, "asperity slot asperities", I.asp_cand.n_slots());
-  r.get_vector(I.asp_cand.slot_gid, "asperity slot ids", I.asp_cand.n_slots());
-  r.get_vector(I.asp_cand.slot_begin, "asperity slot offsets", I.asp_cand.n_slots() + 1);
-  r.get_vector(I.asp_cand.seg, "asperity candidates");
+  r.get_vector(I.asp_cand.slot_wall, "asperity slot walls", n_of(I.asp_cand.slot_body));
+  r.get_vector(I.asp_cand.slot_asperity, "asperity slot asperities", n_of(I.asp_cand.slot_body));
+  r.get_vector(I.asp_cand.slot_gid, "asperity slot ids", n_of(I.asp_cand.slot_body));
+  r.get_vector(I.asp_cand.slot_begin, "asperity slot offsets", n_of(I.asp_cand.slot_body) + 1);
+  r.get_vector(I.asp_cand.item, "asperity candidates");
   r.get_vector(I.seg_hist, "segment slip history", I.seg_cand.n_slots());
   r.get_vector(I.wall_hist, "wall slip history", I.wall_cand.n_slots());
   r.get_vector(I.asp_hist, "asperity slip history", I.asp_cand.n_slots());
@@ -960,25 +498,7 @@ void ContactSystem::restore_state(const std::vector<char>& in) {
   r.get(st.calls);
   st.last_pass_through = r.get_string("last pass-through");
   r.finish();
-  // The candidate slots index into the boundary: refuse any out of range
-  // (a corrupt blob must not become an out-of-bounds read in add_forces).
-  for (const auto* v : {&I.seg_cand.slot_node, &I.wall_cand.slot_node})
-    for (Index n : *v)
-      if (n < 0 || n >= I.surf.n_nodes())
-        throw Error("contact state: a candidate slot names boundary node " + std::to_string(n) + ", out of range");
-  for (const auto* v : {&I.seg_cand.seg, &I.asp_cand.seg})
-    for (Index s : *v)
-      if (s < 0 || s >= I.surf.n_segments())
-        throw Error("contact state: a candidate names segment " + std::to_string(s) + ", out of range");
-  for (Index k = 0; k < I.asp_cand.n_slots(); ++k) {
-    const Index wl = I.asp_cand.slot_wall[k];
-    if (wl < 0 || wl >= static_cast<Index>(I.wall_ux_build.size()) || I.asp_cand.slot_asperity[k] < 0 ||
-        I.asp_cand.slot_body[k] < 0 || I.asp_cand.slot_body[k] >= static_cast<Index>(I.surf.body_node_begin.size()))
-      throw Error("contact state: asperity slot " + std::to_string(k) + " names a wall, asperity or body out of range");
-  }
-  for (const auto* v : {&I.seg_cand.slot_begin, &I.wall_cand.slot_begin, &I.asp_cand.slot_begin})
-    for (std::size_t k = 1; k < v->size(); ++k)
-      if ((*v)[k] < (*v)[k - 1]) throw Error("contact state: candidate offsets out of order (corrupt)");
+  I.check_restored_slots();
   // Per-slot scratch of this step (written before it is read).
   I.seg_out.assign(I.seg_cand.n_slots(), SlotResult{});
   I.wall_out.assign(I.wall_cand.n_slots(), SlotResult{});

@@ -9,10 +9,7 @@ namespace granfem {
 void build_wall_candidates(const Model& model, const BoundarySurface& surf, Real skin, WallCandidates& out,
                            Real asperity_reach) {
   if (!(asperity_reach > 0)) asperity_reach = skin;
-  out.slot_node.clear();
-  out.slot_wall.clear();
-  out.slot_begin.assign(1, 0);
-  out.asperity.clear();
+  out.clear();
   const Index nw = static_cast<Index>(model.walls.size());
   if (nw == 0) return;
   const Real period = model.x_max - model.x_min;
@@ -64,20 +61,15 @@ void build_wall_candidates(const Model& model, const BoundarySurface& surf, Real
       if (h > skin && found.empty()) continue;
       out.slot_node.push_back(bn);
       out.slot_wall.push_back(w);
-      out.asperity.insert(out.asperity.end(), found.begin(), found.end());
-      out.slot_begin.push_back(static_cast<Index>(out.asperity.size()));
+      out.item.insert(out.item.end(), found.begin(), found.end());
+      out.slot_begin.push_back(static_cast<Index>(out.item.size()));
     }
   }
 }
 
 void build_asperity_candidates(const Model& model, const BoundarySurface& surf, const WallCandidates& nodes,
                                AsperityCandidates& out) {
-  out.slot_body.clear();
-  out.slot_wall.clear();
-  out.slot_asperity.clear();
-  out.slot_gid.clear();
-  out.slot_begin.assign(1, 0);
-  out.seg.clear();
+  out.clear();
   const Index nw = static_cast<Index>(model.walls.size());
   std::vector<Index> gid0(nw + 1, 0);  // first global asperity id of each wall
   for (Index w = 0; w < nw; ++w) gid0[w + 1] = gid0[w] + static_cast<Index>(model.walls[w].asperity_s.size());
@@ -100,7 +92,7 @@ void build_asperity_candidates(const Model& model, const BoundarySurface& surf, 
     const Index body = model.nodes.body[surf.node[bn]];
     const Index w = nodes.slot_wall[i];
     for (Index c = nodes.slot_begin[i]; c < nodes.slot_begin[i + 1]; ++c) {
-      const Index g = gid0[w] + nodes.asperity[c];
+      const Index g = gid0[w] + nodes.item[c];
       for (const Index sg : {seg_in[bn], seg_out[bn]})
         if (sg >= 0) e.push_back({body, g, sg});
     }
@@ -110,18 +102,18 @@ void build_asperity_candidates(const Model& model, const BoundarySurface& surf, 
   });
   for (std::size_t k = 0; k < e.size(); ++k) {
     if (k > 0 && e[k].body == e[k - 1].body && e[k].gid == e[k - 1].gid) {
-      if (e[k].seg != e[k - 1].seg) out.seg.push_back(e[k].seg);
+      if (e[k].seg != e[k - 1].seg) out.item.push_back(e[k].seg);
       continue;
     }
-    if (k > 0) out.slot_begin.push_back(static_cast<Index>(out.seg.size()));
+    if (k > 0) out.slot_begin.push_back(static_cast<Index>(out.item.size()));
     const Index w = static_cast<Index>(std::upper_bound(gid0.begin(), gid0.end(), e[k].gid) - gid0.begin()) - 1;
     out.slot_body.push_back(e[k].body);
     out.slot_wall.push_back(w);
     out.slot_asperity.push_back(e[k].gid - gid0[w]);
     out.slot_gid.push_back(e[k].gid);
-    out.seg.push_back(e[k].seg);
+    out.item.push_back(e[k].seg);
   }
-  if (!e.empty()) out.slot_begin.push_back(static_cast<Index>(out.seg.size()));
+  if (!e.empty()) out.slot_begin.push_back(static_cast<Index>(out.item.size()));
 }
 
 }  // namespace granfem

@@ -18,21 +18,16 @@
 #include <vector>
 
 #include "solver/contact/boundary_extraction.hpp"
+#include "solver/contact/candidate_slots.hpp"
 #include "solver/core/types.hpp"
 #include "solver/mesh/model.hpp"
 
 namespace granfem {
 
-// Candidates: slot s pairs slave boundary node slot_node[s] with wall
-// slot_wall[s] (line always tested); its candidate asperities are
-// asperity[slot_begin[s] .. slot_begin[s+1]) (indices into asperity_s).
-struct WallCandidates {
-  std::vector<Index> slot_node;
-  std::vector<Index> slot_wall;
-  std::vector<Index> slot_begin;  // n_slots + 1
-  std::vector<Index> asperity;
-  Index n_slots() const { return static_cast<Index>(slot_node.size()); }
-};
+// Node-to-wall candidates (candidate_slots.hpp): slot s pairs slave boundary
+// node slot_node[s] with wall slot_wall[s] (line always tested); its candidate
+// asperities are item[slot_begin[s] .. slot_begin[s+1]) (indices into asperity_s).
+using WallCandidates = CandidateSlots;
 
 // Whether asperity images wrap with the period (wall parallel to x in an
 // x-periodic scene).
@@ -54,15 +49,10 @@ void build_wall_candidates(const Model& model, const BoundarySurface& surface, R
 // of its own radius, 9 % of an element, against contact penetrations of
 // microns: tests/verification/test_asperity_tip.cpp). Slot s pairs asperity
 // slot_asperity[s] of wall slot_wall[s] with body slot_body[s]; its candidate
-// segments are seg[slot_begin[s] .. slot_begin[s+1]). Slots are sorted by
+// segments are item[slot_begin[s] .. slot_begin[s+1]). Slots are sorted by
 // (body, wall, asperity); slot_gid is the asperity's id over all walls
 // (the key of the friction history across rebuilds).
-struct AsperityCandidates {
-  std::vector<Index> slot_body, slot_wall, slot_asperity, slot_gid;
-  std::vector<Index> slot_begin;  // n_slots + 1
-  std::vector<Index> seg;
-  Index n_slots() const { return static_cast<Index>(slot_body.size()); }
-};
+using AsperityCandidates = CandidateSlots;
 
 // From the node candidates (their asperity lists): one slot per (body, wall,
 // asperity) with the boundary segments at those nodes.

@@ -67,11 +67,11 @@ void expect_grid_equals_brute_force(bool periodic) {
         EXPECT_TRUE(std::make_pair(c.slot_node[i - 1], c.slot_body[i - 1]) < std::make_pair(c.slot_node[i], c.slot_body[i]));
       }
       for (Index k = c.slot_begin[i]; k < c.slot_begin[i + 1]; ++k) {
-        EXPECT_EQ(s.seg_body[c.seg[k]], c.slot_body[i]);
+        EXPECT_EQ(s.seg_body[c.item[k]], c.slot_body[i]);
         if (k > c.slot_begin[i]) {
-          EXPECT_LT(c.seg[k - 1], c.seg[k]);
+          EXPECT_LT(c.item[k - 1], c.item[k]);
         }
-        got.insert({c.slot_node[i], c.seg[k]});
+        got.insert({c.slot_node[i], c.item[k]});
       }
     }
     const PairSet want = brute_force(m, s, skin);

@@ -47,7 +47,7 @@ TEST(RigidWall, DistanceToLineAndAsperity) {
   EXPECT_NEAR(d.phi, 0.5e-3, 1e-15);
 }
 
-// The circle clearance used by the activity manager (issue 8): exact against
+// The circle clearance used by the activity manager: exact against
 // line and asperities, across the periodic seam, never above the cap.
 TEST(RigidWall, CircleClearanceIsExactAgainstLineAndAsperities) {
   const RigidWall w = rough_bottom();  // r_a = 1 mm at x = 0, 5, 10, 15 mm
@@ -86,7 +86,7 @@ TEST(RigidWall, AsperityImageAcrossPeriodicBoundary) {
   build_wall_candidates(m, s, 1e-4, c);
   bool found_image = false;
   for (Index i = 0; i < c.n_slots(); ++i)
-    for (Index k = c.slot_begin[i]; k < c.slot_begin[i + 1]; ++k) found_image |= c.asperity[k] == 0;
+    for (Index k = c.slot_begin[i]; k < c.slot_begin[i + 1]; ++k) found_image |= c.item[k] == 0;
   EXPECT_TRUE(found_image);
   const Index all[] = {0, 1, 2, 3};
   const WallDistance d = wall_distance(m.walls[0], wall_wraps(m, m.walls[0]), 20e-3, 20e-3, 0.95e-3, all, 4);

@@ -1,0 +1,152 @@
+// One step's evaluation of a candidate slot list (candidate_slots.hpp): what
+// every contact kind shares. A slot's result is written by exactly one thread
+// into its own record; forces, energies and statistics are gathered serially
+// in slot order afterwards (contact_gather.cpp), so the result is the same bits
+// at any thread count.
+//
+// The three slot bodies have their files: node-to-segment (segment_slots.cpp),
+// node-to-wall (wall_slots.cpp), asperity-to-chord (asperity_slots.cpp).
+#pragma once
+
+#include <cstdint>
+
+#include "solver/contact/boundary_extraction.hpp"
+#include "solver/contact/candidate_slots.hpp"
+#include "solver/contact/contact_response.hpp"
+#include "solver/contact/contact_settings.hpp"
+#include "solver/core/types.hpp"
+#include "solver/mesh/model.hpp"
+
+namespace granfem {
+
+// One candidate slot's result for this step (written by one thread only).
+struct SlotResult {
+  Real fx = 0, fy = 0;    // contact force on the slave node [N/m]
+  Real fn = 0, ft = 0;    // normal and tangential parts [N/m]
+  Real px = 0, py = 0;    // contact point [m]
+  Real xi = 0;            // master segment coordinate (body contacts) [-]
+  Real stored = 0, friction = 0, damping = 0;  // [J/m]
+  Real penetration = 0, penetration_rel = 0;   // [m], [-]
+  Index master = -1;      // master segment (body contact) or asperity (wall; -1 = line)
+  Real w[4] = {0, 0, 0, 0}; // master weights of (prev, a, b, next) (smooth_segment.hpp) [-]
+  char active = 0;        // 1 = force applied
+  char deep = 0;          // 1 = node beyond the pass-through depth
+};
+
+// Fraction of the master element size beyond which a node inside a body is
+// no longer a contact but a pass-through (the nearest face would push it the
+// wrong way through a thin part): half an element. Detection relies on the
+// crossed face being the nearest one, so it holds for parts more than one
+// element thick (every grain); a node past the middle of a one-element-thick
+// part is indistinguishable from one entering through the far face. The
+// default skin (half a boundary segment, 0.74 mm on a 64-quad grain) exceeds
+// this depth (0.42 mm there), so the crossed face stays a candidate.
+constexpr Real pass_through_depth = 0.5;
+
+// Tolerance on the projection coordinate so that a node exactly at a vertex
+// is seen by both segments (the nearer-face choice then picks one).
+constexpr Real xi_tolerance = 1e-9;
+
+// What every kind of touching slot records alike: the response resolved along
+// the contact normal n and tangent t = (-ny, nx), the contact point, the
+// energies and the penetration (absolute, and relative to the local size).
+inline void set_touching(SlotResult& r, const ContactResponse& cr, Real nx, Real ny, Real px, Real py, Real pen,
+                         Real size) {
+  r.active = 1;
+  r.fn = cr.fn;
+  r.ft = cr.ft;
+  r.fx = cr.fn * nx + cr.ft * -ny;
+  r.fy = cr.fn * ny + cr.ft * nx;
+  r.px = px;
+  r.py = py;
+  r.stored = cr.stored;
+  r.friction = cr.friction_dissipated;
+  r.damping = cr.damping_dissipated;
+  r.penetration = pen;
+  r.penetration_rel = pen / size;
+}
+
+// The flag byte of a slot's result: nonzero when the gather must read it.
+inline std::uint8_t slot_flag(const SlotResult& r) {
+  return static_cast<std::uint8_t>((r.active ? 1 : 0) | (r.deep ? 2 : 0));
+}
+
+// What a slot reads this step: the boundary, the node state, the composed
+// contact law (penalty + damping + Coulomb elastic slip, contact_response.hpp)
+// with its per-group-pair friction table.
+struct SlotContext {
+  const Model& model;
+  const BoundarySurface& surf;
+  const Real* X;  // node positions [m]
+  const Real* Y;
+  const Real* VX;  // node velocities [m/s]
+  const Real* VY;
+  const Real* M;  // nodal masses [kg]
+  bool periodic;
+  Real period;  // [m]
+  Real dt;      // [s]
+  Real zeta;    // damping ratio [-]
+  Real tscale;  // tangential penalty / normal penalty [-]
+  Index n_groups;
+  const FrictionLaw* law;  // [n_groups^2]
+  const char* has_law;
+  int threads;  // of the slot loops
+
+  // The response of one touching slot of any kind: penetration pen [m],
+  // penalty k [N/m], unit normal (nx, ny) towards the slave, slave-minus-master
+  // velocity (vrx, vry) [m/s], effective mass [kg], the two contact groups;
+  // the slot's friction history h (elastic slip force) is updated.
+  ContactResponse respond(Real pen, Real k, Real nx, Real ny, Real vrx, Real vry, Real m_eff, Index group_a,
+                          Index group_b, Real& h) const {
+    const Real tx = -ny, ty = nx;
+    const Real vn = vrx * nx + vry * ny, vt = vrx * tx + vry * ty;
+    const Index gp = group_a * n_groups + group_b;
+    const ContactResponse cr = contact_response(pen, k, tscale * k, vn, vt, m_eff, zeta, law[gp], has_law[gp], h, dt);
+    h = cr.ft;
+    return cr;
+  }
+  Index group_of_node(Index node) const { return model.bodies[model.nodes.body[node]].group; }
+};
+
+// Where a slot list's results go: per slot the full result (written only when
+// its flag is set), the flag byte (always written), the friction history.
+struct SlotOutput {
+  SlotResult* out;
+  std::uint8_t* flag;
+  Real* hist;  // elastic-slip force per slot [N/m]
+};
+
+// Runs contact(i) for every slot i in [0, n) and stores its result: across
+// threads for many slots, else serially without entering any OpenMP construct
+// (even a region with a false `if` clause wakes the team, a syscall per step).
+// An open contact forgets its elastic slip (tested first: most slots are open
+// and already 0, and an unchanged line is not written back).
+template <class Contact>
+void run_slots(int threads, Index n, SlotOutput o, const Contact& contact) {
+  const auto slot = [&](Index i) {
+    const SlotResult r = contact(i);
+    if (!r.active && o.hist[i] != 0) o.hist[i] = 0;
+    o.flag[i] = slot_flag(r);
+    if (o.flag[i]) o.out[i] = r;
+  };
+  if (threads > 1 && n > 256) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (Index i = 0; i < n; ++i) slot(i);
+  } else {
+    for (Index i = 0; i < n; ++i) slot(i);
+  }
+}
+
+// The three narrow phases, each over its whole slot list.
+// Node-to-segment, both ways between bodies (each slot one slave node against
+// one master body; the nearest face of that body's smooth surface decides).
+// [in] vertex_sharp: per segment, whether its start vertex is a sharp corner;
+// offset_bound: bound of any curve's offset from its chord [m].
+void segment_slots(const SlotContext& c, const CandidateSlots& slots, const char* vertex_sharp, Real offset_bound,
+                   SlotOutput o);
+// Node-to-rigid-wall (the wall's line; the wall is the master).
+void wall_slots(const SlotContext& c, const CandidateSlots& slots, SlotOutput o);
+// Asperity-to-chord (rough walls; the grain's boundary is the master).
+void asperity_slots(const SlotContext& c, const CandidateSlots& slots, SlotOutput o);
+
+}  // namespace granfem
