@@ -42,6 +42,13 @@ class BroadPhaseGrid {
   const GridStats& stats() const { return stats_; }
 
  private:
+  struct GridLayout;
+  static GridLayout grid_layout(const Model& model, Index ns, Real extent, Real x_lo, Real x_hi, Real y_lo,
+                                Real y_hi);
+  GridLayout pad_segment_boxes(const Model& model, const BoundarySurface& surface, Real skin);
+  void node_slots(const Model& model, const BoundarySurface& surface, Real skin, Index bn, Index cell,
+                  SegmentCandidates& out) const;
+
   GridStats stats_;
   // Reused buffers (no allocation per rebuild once warm).
   std::vector<Index> cell_count_, cell_begin_, cell_items_;
