@@ -115,9 +115,12 @@ namespace {
 // vectorisable with gathers, no data-dependent branch).
 // Always inlined, so that each target clone of gather_and_update compiles it
 // for its own ISA (an out-of-line template would be the baseline SSE2 copy).
-// The arrays come in as __restrict locals: a loop reading them through a
-// lambda's captures lost the __restrict guarantees and with them the
-// vectorisation (a skipping step of the paper cell went 2.96 -> 3.50 us, perf).
+// The arrays come in a NodeArrays by value (__restrict fields): a loop reading
+// them through a lambda's captures lost the __restrict guarantees and with
+// them the vectorisation (a skipping step of the paper cell went 2.96 -> 3.50
+// us, perf). update_node_at takes plain pointers: given __restrict parameters
+// of its own or the NodeArrays, GCC 12 vectorises fewer of the clones' loops
+// (-fopt-info-vec).
 template <bool Accumulate>
 [[gnu::always_inline]] inline int gather_and_update_padded(Index begin, Index end,
                                                            const Index* __restrict pad,
