@@ -1,0 +1,50 @@
+// The running sums behind the energy ledger (explicit_solver.cpp has the
+// exact discrete balance): the damping and prescribed-velocity work summed
+// over the steps with their start tails, the contact terms, the energy
+// dropped by quiescent grains; record() turns them and one pass's state terms
+// into the ledger, and alarm() says whether it shows an instability.
+#pragma once
+#include <string>
+
+#include "solver/core/types.hpp"
+#include "solver/elements/corotational_kernel.hpp"
+#include "solver/energy/energy_ledger.hpp"
+#include "solver/mesh/model.hpp"
+#include "solver/time/solver_settings.hpp"
+
+namespace granfem {
+
+struct EnergyAccumulators {
+  EnergyLedger ledger;
+  bool ledger_started = false;
+  Real damping_sum = 0, damping_tail0 = 0;    // mass-proportional damping [J]
+  Real reaction_sum = 0, reaction_tail0 = 0;  // prescribed-velocity work [J]
+  Real contact_friction = 0, contact_damping = 0, wall_work = 0;  // from contact [J]
+  Step last_ledger_step = -1;
+  Real deactivation_sum = 0;  // elastic energy dropped by deactivations [J]
+  // Below this stored energy the growth and balance alarms stay silent: 1e-18 M c^2, the
+  // energy of a strain of ~1e-9 in the whole model. A run that starts at rest
+  // (a jammed packing, a lone element) has a budget of round-off, and its
+  // round-off energies are not an instability; a real one grows ~12x per step
+  // and passes this floor within a few steps of reaching any physical level.
+  Real growth_floor = 0;  // [J]
+  void set_growth_floor(const Model& model);
+
+  // The ledger at step n from one pass's terms: the kinetic energy (central-
+  // difference form) and its step-mean form, the damping and reaction tails
+  // dt/2 g_n . v^{n-1/2} [J], the element energies and the contact energy
+  // stored now. The first pass fixes the start tails and the initial total.
+  void record(Real kinetic, Real kinetic_mean, Real damping_tail, Real reaction_tail,
+              const corotational::Energies& elements, Real contact_stored, Step n);
+
+  // An alarm of the ledger as it stands: a term not finite, unstable growth,
+  // or a balance error above the alarm (SolverSettings). Empty when none;
+  // with_body: the caller should name the body that holds the most kinetic energy.
+  struct Alarm {
+    std::string what;
+    bool with_body = false;
+  };
+  Alarm alarm(const SolverSettings& settings, Real dt) const;
+};
+
+}  // namespace granfem

@@ -1,0 +1,234 @@
+// The forces of a state and the energy ledger pass (explicit_solver_impl.hpp).
+//
+// Energy ledger (exact discrete balance of central differences). With
+//   E_n = 1/2 v^{n-1/2} M v^{n+1/2} + W(x^n)
+// a linear undamped system conserves E_n exactly, and a non-conservative nodal
+// force g (damping -alpha M v_bar, constraint reactions) does the work
+//   E_{n+1} - E_n = dt/2 v^{n+1/2} . (g_n + g_{n+1}).
+// Summed over steps: sum_k dt/2 g_k . (v^{k-1/2} + v^{k+1/2}) - tail_0 + tail_N,
+// tail_n = dt/2 g_n . v^{n-1/2}. The step loop accumulates the sum; a ledger
+// pass adds the tails. The kinetic term uses the product of the two half-step
+// velocities around t_n (v^{n+1/2} predicted from f^n without changing the state).
+// For the non-linear co-rotational forces the balance then closes to O(dt^2).
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "solver/core/errors.hpp"
+#include "solver/core/printf_format.hpp"
+#include "solver/elements/element_kernels.hpp"
+#include "solver/time/explicit_solver_impl.hpp"
+
+namespace granfem {
+
+void ExplicitSolver::Impl::fail(const std::string& what) const { throw StabilityError(step, time(), what); }
+
+// The forces the update divides by the lumped mass: physical, or with
+// selective mass scaling the effective forces M a_s (selective_mass_scaling.hpp)
+// in sms_fx/fy (nodes.fx/fy stay physical).
+Real* ExplicitSolver::Impl::update_fx() {
+  if (!control.sms) return model.nodes.fx.data();
+  control.sms->effective_forces(model, control.dt, model.nodes.fx.data(), model.nodes.fy.data(), sms_fx, sms_fy,
+                                threads);
+  return sms_fx.data();
+}
+
+// Ledger terms of the added mass dM at state n (selective_mass_scaling.hpp):
+// returns 1/2 v^{n-1/2} dM v^{n+1/2} (v^{n+1/2} predicted from the effective
+// forces ufx, ufy [N]); adds 1/2 v_bar dM v_bar to kinetic_mean and the
+// damping tail dt/2 alpha v_bar dM v^{n-1/2} to d_tail [J] (the damping
+// -alpha M_s v_bar that the update applies to the scaled modes).
+Real ExplicitSolver::Impl::sms_ledger_kinetic(const Real* ufx, const Real* ufy, Real& kinetic_mean, Real& d_tail) {
+  const Nodes& nd = model.nodes;
+  const CentralDifferenceCoefficients& cd = control.cd;
+  const SelectiveMassScaling& sms = *control.sms;
+  const size_t n = nd.mass.size();
+  std::vector<Real> px(n), py(n), bx(n), by(n);
+  for (size_t i = 0; i < n; ++i) {
+    px[i] = next_velocity(cd, nd.vx[i], ufx[i], inv_mass[i]);
+    py[i] = next_velocity(cd, nd.vy[i], ufy[i], inv_mass[i]);
+    bx[i] = 0.5 * (nd.vx[i] + px[i]);
+    by[i] = 0.5 * (nd.vy[i] + py[i]);
+  }
+  kinetic_mean += sms.added_kinetic_energy(model, bx.data(), by.data(), bx.data(), by.data());
+  if (settings.damping_alpha != 0)
+    d_tail += control.dt * settings.damping_alpha *
+              sms.added_kinetic_energy(model, bx.data(), by.data(), nd.vx.data(), nd.vy.data());
+  return sms.added_kinetic_energy(model, nd.vx.data(), nd.vy.data(), px.data(), py.data());
+}
+
+// The element forces of the active elements into the corner arrays (with
+// energy: the strain and hourglass energies, summed in chunk order); from the
+// coordinate mirror for the quad4_1pt blocks when it holds the positions.
+void ExplicitSolver::Impl::element_pass(bool with_energy, bool from_mirror) {
+  const Real* x = model.nodes.x.data();
+  const Real* y = model.nodes.y.data();
+  const int T = threads;
+  std::vector<int> bad(T, 0);
+  std::vector<corotational::Energies> en(static_cast<size_t>(T));
+  for_each_thread(T, [&](const int t) {
+    for (size_t b = 0; b < refs.size(); ++b) {
+      Real* block_cf = corner_forces(b);
+      for (const IndexRange& r : elem_ranges[b]) {
+        Index begin, end;
+        chunk(r.end - r.begin, t, T, begin, end);
+        if (from_mirror && refs[b].kind == ElementKind::quad4_1pt)
+          bad[t] |= quad4_1pt_forces_from_pairs(refs[b], mirror.pairs(), r.begin + begin, r.begin + end,
+                                                block_cf) != 0;
+        else
+          bad[t] |= element_forces(refs[b], x, y, r.begin + begin, r.begin + end, block_cf,
+                                   with_energy ? &en[t] : nullptr);
+      }
+    }
+  });
+  counters.element_updates += n_active_elements;
+  if (from_mirror) mirror.note_read();
+  for (int t = 0; t < T; ++t)
+    if (bad[t]) report_inverted_element();
+  if (with_energy) {
+    elem_energy = {};
+    for (int t = 0; t < T; ++t) {  // chunk order: deterministic
+      elem_energy.internal += en[t].internal;
+      elem_energy.hourglass += en[t].hourglass;
+    }
+  }
+}
+
+void ExplicitSolver::Impl::report_inverted_element() const {
+  const Real* x = model.nodes.x.data();
+  const Real* y = model.nodes.y.data();
+  for (size_t b = 0; b < refs.size(); ++b)
+    for (Index e = 0; e < refs[b].n; ++e) {
+      const Real j = element_min_det_f(refs[b], x, y, e);
+      if (!(j > 0)) {
+        const Index body = model.blocks[b].body.empty() ? -1 : model.blocks[b].body[e];
+        fail("element " + std::to_string(e) + " of block " + std::to_string(b) + " (body " +
+             std::to_string(body) + ") inverted or degenerate: det F = " + format_printf("%.3e", j) +
+             " at an integration point");
+      }
+    }
+  fail("an element reported det F <= 0 but none was found on re-check");
+}
+
+void ExplicitSolver::Impl::compute_forces(bool with_energy) {
+  element_pass(with_energy);
+  add_contact_forces();
+  Nodes& nd = model.nodes;
+  const bool with_contact = contact != nullptr;
+  const int T = threads;
+  for_each_thread(T, [&](const int t) {
+    for (const IndexRange& r : node_ranges) {
+      Index begin, end;
+      chunk(r.end - r.begin, t, T, begin, end);
+      gather_corner_forces(r.begin + begin, r.begin + end, map, cf.data(), with_contact, nd.fx.data(),
+                           nd.fy.data());
+    }
+  });
+  forces_valid = true;
+  forces_have_energy = with_energy;
+}
+
+// Contact forces of the current state into zeroed node forces (once per step).
+void ExplicitSolver::Impl::add_contact_forces() {
+  if (!contact) return;
+  Nodes& nd = model.nodes;
+  // Only the active nodes: contact touches no quiescent grain, whose forces
+  // were zeroed when it went to sleep (rebuild_active_ranges), so the
+  // whole-array fill (8 % of a skipping step, perf) is not needed.
+  for (const IndexRange& r : node_ranges) {
+    std::fill(nd.fx.begin() + r.begin, nd.fx.begin() + r.end, 0.0);
+    std::fill(nd.fy.begin() + r.begin, nd.fy.begin() + r.end, 0.0);
+  }
+  Real stored = 0, fric = 0, damp = 0, work = 0;
+  contact->add_forces(model, control.dt, stored, fric, damp, work);
+  contact_stored = stored;
+  energy.contact_friction += fric;
+  energy.contact_damping += damp;
+  energy.wall_work += work;
+}
+
+void ExplicitSolver::Impl::ensure_forces(bool with_energy) {
+  if (!forces_valid) compute_forces(with_energy);
+  else if (with_energy && !forces_have_energy) {
+    element_pass(true);  // same corner forces, bit for bit; contact not called again
+    forces_have_energy = true;
+  }
+}
+
+// The ledger at the current state n (forces f^n computed if needed). The
+// velocities v^{n+1/2} it needs are predicted from f^n without changing the
+// state; the next step computes the same values.
+void ExplicitSolver::Impl::ledger_pass() {
+  ensure_forces(true);
+  const Nodes& nd = model.nodes;
+  const CentralDifferenceCoefficients& cd = control.cd;
+  const Real dt = control.dt;
+  const int T = threads;
+  std::vector<Real> ke(T, 0), dtail(T, 0), kmean(T, 0);
+  const Real alpha = settings.damping_alpha;
+  const Real* ufx = update_fx();
+  const Real* ufy = control.sms ? sms_fy.data() : nd.fy.data();
+  for_each_thread(T, [&](const int t) {
+    Real k = 0, d = 0, km = 0;
+    for (const IndexRange& r : node_ranges) {
+      Index begin, end;
+      chunk(r.end - r.begin, t, T, begin, end);
+      for (Index i = r.begin + begin; i < r.begin + end; ++i) {
+        const Real vxp = next_velocity(cd, nd.vx[i], ufx[i], inv_mass[i]);
+        const Real vyp = next_velocity(cd, nd.vy[i], ufy[i], inv_mass[i]);
+        k += 0.5 * nd.mass[i] * (nd.vx[i] * vxp + nd.vy[i] * vyp);
+        const Real bx = 0.5 * (nd.vx[i] + vxp), by = 0.5 * (nd.vy[i] + vyp);
+        km += 0.5 * nd.mass[i] * (bx * bx + by * by);
+        // damping force g = -alpha m v_bar; tail = dt/2 (alpha m v_bar) . v^{n-1/2} (dissipated)
+        d += 0.5 * dt * alpha * nd.mass[i] * (0.5 * (nd.vx[i] + vxp) * nd.vx[i] + 0.5 * (nd.vy[i] + vyp) * nd.vy[i]);
+      }
+    }
+    ke[t] = k;
+    dtail[t] = d;
+    kmean[t] = km;
+  });
+  Real kinetic = 0, d_tail = 0, kinetic_mean = 0;
+  for (int t = 0; t < T; ++t) {
+    kinetic += ke[t];
+    d_tail += dtail[t];
+    kinetic_mean += kmean[t];
+  }
+  if (control.sms) kinetic += sms_ledger_kinetic(ufx, ufy, kinetic_mean, d_tail);
+  if (activity) {  // quiescent grains: the exact kinetic energy of their rigid motion
+    const Real q = activity->quiescent_kinetic_energy();
+    kinetic += q;
+    kinetic_mean += q;
+  }
+  Real r_tail = 0;
+  prescribed.ledger_terms(nd, cd, inv_mass, alpha, kinetic, d_tail, r_tail);
+  energy.record(kinetic, kinetic_mean, d_tail, r_tail, elem_energy, contact_stored, step);
+  ++counters.ledger_passes;
+}
+
+void ExplicitSolver::Impl::check_energy() {
+  const EnergyAccumulators::Alarm a = energy.alarm(settings, control.dt);
+  if (!a.what.empty()) fail(a.with_body ? a.what + worst_body_text() : a.what);
+}
+
+// The body that holds the most kinetic energy: where a blow-up lives.
+std::string ExplicitSolver::Impl::worst_body_text() const {
+  Index worst = -1;
+  Real worst_ke = -1;
+  for (Index b = 0; b < model.n_bodies(); ++b) {
+    const Real k = body_ke(b);
+    if (k > worst_ke) { worst_ke = k; worst = b; }
+  }
+  return "; body " + std::to_string(worst) + " holds the most kinetic energy, " + format_printf("%.3e", worst_ke) +
+         " J";
+}
+
+Real ExplicitSolver::Impl::body_ke(Index b) const {
+  const Nodes& nd = model.nodes;
+  const Body& body = model.bodies[b];
+  Real k = 0;
+  for (Index i = body.node_begin; i < body.node_end; ++i)
+    k += 0.5 * nd.mass[i] * (nd.vx[i] * nd.vx[i] + nd.vy[i] * nd.vy[i]);
+  return k;
+}
+
+}  // namespace granfem
