@@ -262,71 +262,61 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   // by construction (the report proves it; the replay era solved them all).
   Step steps_replayed = 0;
   bool restored_step = resume_step >= 0;  // its samples, frames, checkpoint are in the checkpoint
-  // A jump between contacts (no grain active) lands on the next step that
-  // records something, never past it (jumps cover whole steps: solver/time).
-  Step next_event = -1;
-  const auto limit_jump = [&](Step k) {
-    if (k < next_event) return;
-    next_event = plan.next_event(k);
-    solver.set_next_stop(solver.time() + static_cast<Real>(next_event - k) * solver.dt());
+  // What step k records: history and profile samples, a frame, a checkpoint.
+  const auto record = [&](Step k) {
+    const bool hist_due = hist && plan.histories.due(k, last);
+    const bool prof_due = prof && plan.profiles.due(k, last);
+    const bool frame_due = plan.frame_due(k);
+    // Quiescent grains' nodes, only where a sampler or a frame reads them:
+    // placing every sleeper each step (rigid, or with its kept vibration,
+    // O(dofs^2) per grain) cost 97 % of a 52-grain run.
+    if (hist_due || prof_due || frame_due) solver.sync_quiescent_nodes();
+    if (hist_due) hist->sample(solver);
+    if (prof_due) prof->sample(solver);
+    if (frame_due) {
+      FrameEntry e{k, solver.time(), frame_file(k), plan.fringes.due(k, last), plan.chains_due(k, c.outputs),
+                   plan.movie.due(k, last), plan.vtu.due(k, last)};
+      {
+        frame::Frame f = make_frame(solver, plan.von_mises_field_due(k), e.chains, scratch);
+        if (e.vtu) {  // the model's own nodes and cells (no periodic images)
+          char name[48];
+          std::snprintf(name, sizeof name, "frame_%09lld.vtu", static_cast<long long>(k));
+          output::write_file_atomic(dir / c.outputs.vtu.folder / name, output::vtu_text(f));
+        }
+        append_periodic_images(f, solver.model());
+        frame::write_frame((dir / e.file).string(), f);
+        ++frames_recorded;
+      }
+      if (e.vtu) {
+        char name[48];
+        std::snprintf(name, sizeof name, "frame_%09lld.vtu", static_cast<long long>(k));
+        pvd.push_back({e.time, name});
+        r.outputs.push_back(rel(dir / c.outputs.vtu.folder / name, dir));
+      }
+      r.frames.push_back(e);
+    }
+    if (plan.checkpoints.due(k, last)) {
+      char name[48];
+      std::snprintf(name, sizeof name, "checkpoint_%09lld.ckpt", static_cast<long long>(k));
+      const fs::path p = dir / c.outputs.checkpoints.folder / name;
+      flush(false);  // histories so far, consistent with the checkpoint
+      r.outputs.push_back(rel(p, dir));  // listed in its own pipeline state: a restart lists it once
+      write_checkpoint(p, key, solver, save_pipeline_state());
+    }
   };
+  // One solver call per event: from the step of one event to the next step
+  // that records something (a jump between contacts lands there at the
+  // latest), with the contact pair resultants recorded by the step that lands
+  // on a frame drawing force chains.
   try {
     for (;;) {
       const Step k = solver.step_count();
-      if (restored_step) {
-        restored_step = false;
-        if (k >= last) break;
-        if (ContactSystem* cts = solver.contact()) cts->set_record_pair_forces(plan.chains_due(k + 1, c.outputs));
-        limit_jump(k);
-        solver.step();
-        progress.update(solver.step_count());
-        continue;
-      }
-      const bool hist_due = hist && plan.histories.due(k, last);
-      const bool prof_due = prof && plan.profiles.due(k, last);
-      const bool frame_due = plan.frame_due(k);
-      // Quiescent grains' nodes, only where a sampler or a frame reads them:
-      // placing every sleeper each step (rigid, or with its kept vibration,
-      // O(dofs^2) per grain) cost 97 % of a 52-grain run.
-      if (hist_due || prof_due || frame_due) solver.sync_quiescent_nodes();
-      if (hist_due) hist->sample(solver);
-      if (prof_due) prof->sample(solver);
-      if (frame_due) {
-        FrameEntry e{k, solver.time(), frame_file(k), plan.fringes.due(k, last), plan.chains_due(k, c.outputs),
-                     plan.movie.due(k, last), plan.vtu.due(k, last)};
-        {
-          frame::Frame f = make_frame(solver, plan.von_mises_field_due(k), e.chains, scratch);
-          if (e.vtu) {  // the model's own nodes and cells (no periodic images)
-            char name[48];
-            std::snprintf(name, sizeof name, "frame_%09lld.vtu", static_cast<long long>(k));
-            output::write_file_atomic(dir / c.outputs.vtu.folder / name, output::vtu_text(f));
-          }
-          append_periodic_images(f, solver.model());
-          frame::write_frame((dir / e.file).string(), f);
-          ++frames_recorded;
-        }
-        if (e.vtu) {
-          char name[48];
-          std::snprintf(name, sizeof name, "frame_%09lld.vtu", static_cast<long long>(k));
-          pvd.push_back({e.time, name});
-          r.outputs.push_back(rel(dir / c.outputs.vtu.folder / name, dir));
-        }
-        r.frames.push_back(e);
-      }
-      if (plan.checkpoints.due(k, last)) {
-        char name[48];
-        std::snprintf(name, sizeof name, "checkpoint_%09lld.ckpt", static_cast<long long>(k));
-        const fs::path p = dir / c.outputs.checkpoints.folder / name;
-        flush(false);  // histories so far, consistent with the checkpoint
-        r.outputs.push_back(rel(p, dir));  // listed in its own pipeline state: a restart lists it once
-        write_checkpoint(p, key, solver, save_pipeline_state());
-      }
+      if (!restored_step) record(k);
+      restored_step = false;
       if (k >= last) break;
-      if (ContactSystem* cts = solver.contact()) cts->set_record_pair_forces(plan.chains_due(k + 1, c.outputs));
-      if (solver.step_count() < resume_step) ++steps_replayed;
-      limit_jump(k);
-      solver.step();
-      progress.update(solver.step_count());
+      const Step next = plan.next_event(k);
+      if (k < resume_step) steps_replayed += std::min(next, resume_step) - k;
+      solver.advance_to(next, plan.chains_due(next, c.outputs), [&](Step n) { progress.update(n); });
     }
   } catch (...) {
     flush(true);
@@ -378,7 +368,7 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
                 {"history_von_mises_cost_per_sample", hist ? hist->von_mises_cost() : 0},
                 {"frames_recorded", frames_recorded}};
   if (const ActivityManager* a = solver.activity()) {
-    // Issue 8: what the quiescent grains saved, and what they cost the ledger.
+    // What the quiescent grains saved, and what they cost the ledger.
     const Step all = solver.step_count() * static_cast<Step>(solver.model().n_elements());
     r.counters["element_updates_skipped"] = all - solver.counters().element_updates;
     // Steps taken: a jump between contacts is one step over many dt.
@@ -404,7 +394,7 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
   Plan plan;
   try {
     fs::create_directories(dir);
-    write_json(dir / "config.json", run.document.doc);  // the resolved config (STYLE.md 6)
+    write_json(dir / "config.json", run.document.doc);  // the run's own document: --set applied, sweep expanded
     // Solve, or reuse the cached results.
     const auto stamp = read_json(dir / "solve.json");
     bool cached = false;

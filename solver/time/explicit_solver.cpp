@@ -140,6 +140,17 @@ void ExplicitSolver::run(Step max_steps) {
   }
 }
 
+void ExplicitSolver::advance_to(Step target, bool record_pairs, const std::function<void(Step)>& on_step) {
+  Impl& s = *impl_;
+  if (s.step >= target) return;
+  s.next_stop = s.time() + static_cast<Real>(target - s.step) * s.control.dt;
+  while (s.step < target) {
+    if (s.contact) s.contact->set_record_pair_forces(record_pairs && s.step + 1 == target);
+    s.advance();
+    if (on_step) on_step(s.step);
+  }
+}
+
 Real ExplicitSolver::time() const { return impl_->time(); }
 Step ExplicitSolver::step_count() const { return impl_->step; }
 Real ExplicitSolver::dt() const { return impl_->control.dt; }

@@ -4,6 +4,7 @@
 //   x^{n+1}   = x^n + dt v^{n+1/2}
 // The caller drives the loop (pipelines/ samples outputs between steps).
 #pragma once
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -39,10 +40,16 @@ class ExplicitSolver {
   // Steps until time() >= t_end (settings) or max_steps more steps, whichever
   // comes first; with t_end <= 0, exactly max_steps steps (none if max_steps < 0).
   void run(Step max_steps = -1);
+  // One pipeline event: steps until step_count() reaches target (nothing if it
+  // has), a jump between contacts stopping there at the latest. With
+  // record_pairs the step that lands on target records the contact pair
+  // resultants (force chains; the other steps do not). on_step, when given, is
+  // told the step count after each step (progress).
+  void advance_to(Step target, bool record_pairs, const std::function<void(Step)>& on_step = {});
 
   Real time() const;
 
-  // Quiescent grains (SolverSettings::activity, issue 8). A jump between
+  // Quiescent grains (SolverSettings::activity). A jump between
   // contacts ends at the first step time at or after the next stop (an
   // output's sample time), as a step would [s].
   void set_next_stop(Real t);
@@ -115,7 +122,7 @@ class ExplicitSolver {
   // (SolverSettings::coordinate_mirror; since construction or restore, not saved).
   Step mirror_element_passes() const;
 
-  // Opaque state for checkpoints (issue 5): everything the continuation depends
+  // Opaque state for checkpoints: everything the continuation depends
   // on that is not public in Model (time base, step, dt, ledger and its running
   // sums, counters, corner-force validity, activity state, the contact system's
   // history). restore_state() on a solver built from the same model and

@@ -1,4 +1,4 @@
-// Quiescent grains advanced as rigid bodies (issue 8, solver/activity/): the
+// Quiescent grains advanced as rigid bodies (solver/activity/): the
 // skipping run must reproduce the all-active run where the physics is the
 // same, close its energy ledger with the deactivation term, and prove by
 // counters that it skipped element updates.
@@ -317,6 +317,34 @@ TEST(SkipIdle, GrainFallingOnADeformableStripSleepsUntilItsImpact) {
   std::printf("drop on a strip: vy %.6f vs %.6f m/s, element updates %lld vs %lld, balance %.2e\n", skip.vy,
               all.vy, static_cast<long long>(skip.element_updates), static_cast<long long>(all.element_updates),
               skip.balance);
+}
+
+// advance_to, the pipeline's one call per event, takes the steps a caller
+// stepping one by one with the same stop would take: the same positions and
+// velocities bit for bit, the same steps and jumps between contacts.
+TEST(SkipIdle, AdvanceToTakesTheStepsOfSteppingToEachEvent) {
+  Model one = steel_model(), event = steel_model();
+  for (Model* m : {&one, &event}) {
+    add_disk(*m, 0, 0, 0, 0);
+    spin_disk(*m, 0, 0.01778, 2 * pi * 5);
+  }
+  ExplicitSolver a(one, settings(true), ContactSettings{});
+  ExplicitSolver b(event, settings(true), ContactSettings{});
+  for (Step target = 733; target <= 7330; target += 733) {  // not on the check steps
+    a.set_next_stop(a.time() + static_cast<Real>(target - a.step_count()) * a.dt());
+    while (a.step_count() < target) a.step();
+    b.advance_to(target, false);
+    ASSERT_EQ(b.step_count(), a.step_count());
+  }
+  a.sync_quiescent_nodes();
+  b.sync_quiescent_nodes();
+  ASSERT_GT(a.counters().jumps, 0);  // the precondition: jumps happened
+  EXPECT_EQ(b.counters().jumps, a.counters().jumps);
+  EXPECT_EQ(b.counters().steps, a.counters().steps);
+  for (Index i = 0; i < one.nodes.n_nodes(); ++i) {
+    EXPECT_EQ(event.nodes.x[i], one.nodes.x[i]) << "node " << i;
+    EXPECT_EQ(event.nodes.vx[i], one.nodes.vx[i]) << "node " << i;
+  }
 }
 
 }  // namespace
