@@ -1,6 +1,8 @@
 // Checkpoints of the explicit solver (explicit_solver.hpp: save_state,
 // restore_state): everything the continuation depends on that is not public
 // in Model, in a fixed field order.
+#include <type_traits>
+
 #include "solver/core/errors.hpp"
 #include "solver/core/state_blob.hpp"
 #include "solver/time/explicit_solver_impl.hpp"
@@ -9,6 +11,41 @@ namespace granfem {
 namespace {
 constexpr char kSolverMagic[9] = "GFSOLVR1";
 constexpr std::uint32_t kSolverVersion = 1;
+
+// The state a checkpoint carries, in blob order: f(field) for each (flags as
+// one byte each). The same list writes and reads it.
+template <class State, class F>
+void for_each_saved(State& s, F&& f) {
+  // Time base and step.
+  f(s.step);
+  f(s.t_base);
+  f(s.step_base);
+  f(s.next_stop);
+  // Forces of the current state: valid when a ledger pass computed them (the
+  // next step then reuses model.nodes.fx/fy instead of recomputing, and the
+  // contact system was called for this state already).
+  f(s.forces_valid);
+  f(s.forces_have_energy);
+  f(s.elem_energy.internal);  // read by the activity check's cell energy
+  f(s.elem_energy.hourglass);
+  f(s.contact_stored);
+  // Ledger and its running sums.
+  f(s.energy.ledger);
+  f(s.energy.ledger_started);
+  f(s.energy.damping_sum);
+  f(s.energy.damping_tail0);
+  f(s.energy.reaction_sum);
+  f(s.energy.reaction_tail0);
+  f(s.energy.contact_friction);
+  f(s.energy.contact_damping);
+  f(s.energy.wall_work);
+  f(s.energy.last_ledger_step);
+  f(s.energy.deactivation_sum);
+  f(s.counters);
+  f(s.quiescent_nodes_stale);
+  f(s.activity_generation);
+}
+
 }  // namespace
 
 void ExplicitSolver::save_state(std::vector<char>& out) const {
@@ -23,34 +60,10 @@ void ExplicitSolver::save_state(std::vector<char>& out) const {
   w.put(static_cast<std::uint8_t>(s.contact != nullptr));
   w.put(static_cast<std::uint8_t>(s.activity != nullptr));
   w.put(s.control.dt);
-  // Time base and step.
-  w.put(s.step);
-  w.put(s.t_base);
-  w.put(s.step_base);
-  w.put(s.next_stop);
-  // Forces of the current state: valid when a ledger pass computed them (the
-  // next step then reuses model.nodes.fx/fy instead of recomputing, and the
-  // contact system was called for this state already).
-  w.put(static_cast<std::uint8_t>(s.forces_valid));
-  w.put(static_cast<std::uint8_t>(s.forces_have_energy));
-  w.put(s.elem_energy.internal);  // read by the activity check's cell energy
-  w.put(s.elem_energy.hourglass);
-  w.put(s.contact_stored);
-  // Ledger and its running sums.
-  w.put(s.energy.ledger);
-  w.put(static_cast<std::uint8_t>(s.energy.ledger_started));
-  w.put(s.energy.damping_sum);
-  w.put(s.energy.damping_tail0);
-  w.put(s.energy.reaction_sum);
-  w.put(s.energy.reaction_tail0);
-  w.put(s.energy.contact_friction);
-  w.put(s.energy.contact_damping);
-  w.put(s.energy.wall_work);
-  w.put(s.energy.last_ledger_step);
-  w.put(s.energy.deactivation_sum);
-  w.put(s.counters);
-  w.put(static_cast<std::uint8_t>(s.quiescent_nodes_stale));
-  w.put(s.activity_generation);
+  for_each_saved(s, [&](const auto& v) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, bool>) w.put(static_cast<std::uint8_t>(v));
+    else w.put(v);
+  });
   // The components' own sections.
   std::vector<char> part;
   if (s.activity) s.activity->save_state(part);
@@ -73,29 +86,10 @@ void ExplicitSolver::restore_state(const std::vector<char>& in) {
   r.expect(s.control.dt, "time step dt [s]");
   // Read everything into locals first: a refused blob leaves the solver as it was.
   Impl t(s.model, s.settings);
-  r.get(t.step);
-  r.get(t.t_base);
-  r.get(t.step_base);
-  r.get(t.next_stop);
-  t.forces_valid = r.get<std::uint8_t>() != 0;
-  t.forces_have_energy = r.get<std::uint8_t>() != 0;
-  r.get(t.elem_energy.internal);
-  r.get(t.elem_energy.hourglass);
-  r.get(t.contact_stored);
-  r.get(t.energy.ledger);
-  t.energy.ledger_started = r.get<std::uint8_t>() != 0;
-  r.get(t.energy.damping_sum);
-  r.get(t.energy.damping_tail0);
-  r.get(t.energy.reaction_sum);
-  r.get(t.energy.reaction_tail0);
-  r.get(t.energy.contact_friction);
-  r.get(t.energy.contact_damping);
-  r.get(t.energy.wall_work);
-  r.get(t.energy.last_ledger_step);
-  r.get(t.energy.deactivation_sum);
-  r.get(t.counters);
-  t.quiescent_nodes_stale = r.get<std::uint8_t>() != 0;
-  r.get(t.activity_generation);
+  for_each_saved(t, [&](auto& v) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, bool>) v = r.get<std::uint8_t>() != 0;
+    else r.get(v);
+  });
   std::vector<char> activity_blob, contact_blob;
   r.get_bytes(activity_blob, "activity section");
   r.get_bytes(contact_blob, "contact section");
