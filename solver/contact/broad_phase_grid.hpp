@@ -16,21 +16,16 @@
 #include <vector>
 
 #include "solver/contact/boundary_extraction.hpp"
+#include "solver/contact/candidate_slots.hpp"
 #include "solver/core/types.hpp"
 #include "solver/model/model.hpp"
 
 namespace granfem {
 
-// Candidates: slot s pairs slave boundary node slot_node[s] (an index into
-// BoundarySurface::node) with master body slot_body[s]; its candidate segments
-// are seg[slot_begin[s] .. slot_begin[s+1]).
-struct SegmentCandidates {
-  std::vector<Index> slot_node;
-  std::vector<Index> slot_body;
-  std::vector<Index> slot_begin;  // n_slots + 1
-  std::vector<Index> seg;
-  Index n_slots() const { return static_cast<Index>(slot_node.size()); }
-};
+// Node-to-segment candidates (candidate_slots.hpp): slot s pairs slave
+// boundary node slot_node[s] with master body slot_body[s]; its candidate
+// segments are item[slot_begin[s] .. slot_begin[s+1]).
+using SegmentCandidates = CandidateSlots;
 
 struct GridStats {
   Index n_cells_x = 0, n_cells_y = 0;
@@ -47,6 +42,13 @@ class BroadPhaseGrid {
   const GridStats& stats() const { return stats_; }
 
  private:
+  struct GridLayout;
+  static GridLayout grid_layout(const Model& model, Index ns, Real extent, Real x_lo, Real x_hi, Real y_lo,
+                                Real y_hi);
+  GridLayout pad_segment_boxes(const Model& model, const BoundarySurface& surface, Real skin);
+  void node_slots(const Model& model, const BoundarySurface& surface, Real skin, Index bn, Index cell,
+                  SegmentCandidates& out) const;
+
   GridStats stats_;
   // Reused buffers (no allocation per rebuild once warm).
   std::vector<Index> cell_count_, cell_begin_, cell_items_;

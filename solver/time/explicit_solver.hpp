@@ -4,6 +4,7 @@
 //   x^{n+1}   = x^n + dt v^{n+1/2}
 // The caller drives the loop (pipelines/ samples outputs between steps).
 #pragma once
+#include <functional>
 #include <memory>
 #include <string>
 #include <optional>
@@ -40,6 +41,12 @@ class ExplicitSolver {
   // Steps until time() >= t_end (settings) or max_steps more steps, whichever
   // comes first; with t_end <= 0, exactly max_steps steps (none if max_steps < 0).
   void run(Step max_steps = -1);
+  // One pipeline event: steps until step_count() reaches target (nothing if it
+  // has), a jump between contacts stopping there at the latest. With
+  // record_pairs the step that lands on target records the contact pair
+  // resultants (force chains; the other steps do not). on_step, when given, is
+  // told the step count after each step (progress).
+  void advance_to(Step target, bool record_pairs, const std::function<void(Step)>& on_step = {});
 
   Real time() const;
 
@@ -86,7 +93,7 @@ class ExplicitSolver {
   void controlling_element(Index& block, Index& element) const;
   // What sets the stable step, in words: the controlling element (its body
   // and grain shape) and its 2 / omega_max, or the contact penalty's bound.
-  const std::string& step_limited_by() const;
+  std::string step_limited_by() const;
 
   // Co-rotated stresses of every block into ElementBlock::sxx/syy/sxy/szz at
   // the current positions [Pa] (on demand; von_mises() calls it).

@@ -86,7 +86,7 @@ TEST(RigidWall, AsperityImageAcrossPeriodicBoundary) {
   build_wall_candidates(m, s, 1e-4, c);
   bool found_image = false;
   for (Index i = 0; i < c.n_slots(); ++i)
-    for (Index k = c.slot_begin[i]; k < c.slot_begin[i + 1]; ++k) found_image |= c.asperity[k] == 0;
+    for (Index k = c.slot_begin[i]; k < c.slot_begin[i + 1]; ++k) found_image |= c.item[k] == 0;
   EXPECT_TRUE(found_image);
   const Index all[] = {0, 1, 2, 3};
   const WallDistance d = wall_distance(m.walls[0], wall_wraps(m, m.walls[0]), 20e-3, 20e-3, 0.95e-3, all, 4);

@@ -1,0 +1,130 @@
+// Checkpoints of the explicit solver (explicit_solver.hpp: save_state,
+// restore_state): everything the continuation depends on that is not public
+// in Model, in a fixed field order.
+#include <type_traits>
+
+#include "solver/core/errors.hpp"
+#include "solver/core/state_blob.hpp"
+#include "solver/time/explicit_solver_impl.hpp"
+
+namespace granfem {
+namespace {
+constexpr char kSolverMagic[9] = "GFSOLVR1";
+constexpr std::uint32_t kSolverVersion = 2;  // 2: the walls' work tail (wall_work_step, wall_tail0)
+
+// The state a checkpoint carries, in blob order: f(field) for each (flags as
+// one byte each). The same list writes and reads it.
+template <class State, class F>
+void for_each_saved(State& s, F&& f) {
+  // Time base and step.
+  f(s.step);
+  f(s.t_base);
+  f(s.step_base);
+  f(s.next_stop);
+  // Forces of the current state: valid when a ledger pass computed them (the
+  // next step then reuses model.nodes.fx/fy instead of recomputing, and the
+  // contact system was called for this state already).
+  f(s.forces_valid);
+  f(s.forces_have_energy);
+  f(s.elem_energy.internal);  // read by the activity check's cell energy
+  f(s.elem_energy.hourglass);
+  f(s.contact_stored);
+  // Ledger and its running sums.
+  f(s.energy.ledger);
+  f(s.energy.ledger_started);
+  f(s.energy.damping_sum);
+  f(s.energy.damping_tail0);
+  f(s.energy.reaction_sum);
+  f(s.energy.reaction_tail0);
+  f(s.energy.contact_friction);
+  f(s.energy.contact_damping);
+  f(s.energy.wall_work);
+  f(s.energy.wall_work_step);
+  f(s.energy.wall_tail0);
+  f(s.energy.last_ledger_step);
+  f(s.energy.deactivation_sum);
+  f(s.counters);
+  f(s.quiescent_nodes_stale);
+  f(s.activity_generation);
+}
+
+}  // namespace
+
+void ExplicitSolver::save_state(std::vector<char>& out) const {
+  const Impl& s = *impl_;
+  StateWriter w(out, kSolverMagic, kSolverVersion);
+  // Identity of the scene and settings (checked on restore).
+  w.put(s.model.nodes.n_nodes());
+  w.put(s.model.n_elements());
+  w.put(s.model.n_bodies());
+  w.put(static_cast<std::int64_t>(s.model.walls.size()));
+  w.put(static_cast<std::int64_t>(s.prescribed.size()));
+  w.put(static_cast<std::uint8_t>(s.contact != nullptr));
+  w.put(static_cast<std::uint8_t>(s.activity != nullptr));
+  w.put(s.control.dt);
+  for_each_saved(s, [&](const auto& v) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, bool>) w.put(static_cast<std::uint8_t>(v));
+    else w.put(v);
+  });
+  // The components' own sections.
+  std::vector<char> part;
+  if (s.activity) s.activity->save_state(part);
+  w.put_bytes(part);
+  part.clear();
+  if (s.contact) s.contact->save_state(part);
+  w.put_bytes(part);
+}
+
+void ExplicitSolver::restore_state(const std::vector<char>& in) {
+  Impl& s = *impl_;
+  StateReader r(in, kSolverMagic, kSolverVersion, "solver state");
+  r.expect(s.model.nodes.n_nodes(), "node count");
+  r.expect(s.model.n_elements(), "element count");
+  r.expect(s.model.n_bodies(), "body count");
+  r.expect(static_cast<std::int64_t>(s.model.walls.size()), "wall count");
+  r.expect(static_cast<std::int64_t>(s.prescribed.size()), "prescribed-node count");
+  r.expect(static_cast<std::uint8_t>(s.contact != nullptr), "contact on/off");
+  r.expect(static_cast<std::uint8_t>(s.activity != nullptr), "activity on/off");
+  r.expect(s.control.dt, "time step dt [s]");
+  // Read everything into locals first: a refused blob leaves the solver as it was.
+  Impl t(s.model, s.settings);
+  for_each_saved(t, [&](auto& v) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, bool>) v = r.get<std::uint8_t>() != 0;
+    else r.get(v);
+  });
+  std::vector<char> activity_blob, contact_blob;
+  r.get_bytes(activity_blob, "activity section");
+  r.get_bytes(contact_blob, "contact section");
+  r.finish();
+  if (t.step < 0 || t.step_base > t.step) throw Error("solver state: step counters out of order (corrupt)");
+
+  // Components first: the activity mask decides the ranges and the contact
+  // system's active set (set_active_bodies drops the candidate lists, so the
+  // contact state is restored after it).
+  if (s.activity) {
+    s.activity->restore_state(activity_blob);
+    s.rebuild_active_ranges();
+  }
+  if (s.contact) s.contact->restore_state(contact_blob);
+
+  s.step = t.step;
+  s.t_base = t.t_base;
+  s.step_base = t.step_base;
+  s.next_stop = t.next_stop;
+  s.forces_valid = t.forces_valid;
+  s.forces_have_energy = t.forces_have_energy;
+  s.elem_energy = t.elem_energy;
+  s.contact_stored = t.contact_stored;
+  t.energy.growth_floor = s.energy.growth_floor;  // from the model, not saved
+  t.energy.drive_energy = s.energy.drive_energy;
+  s.energy = t.energy;
+  s.counters = t.counters;
+  s.quiescent_nodes_stale = t.quiescent_nodes_stale;
+  s.activity_generation = t.activity_generation;
+  s.mirror.invalidate();  // the restored positions are not in the mirror
+  // Forces valid means f^n at x^n is in model.nodes.fx/fy: the caller restored
+  // them with the positions (the corner forces are not needed: the next step
+  // gathers nothing, and a ledger pass recomputes them bit for bit).
+}
+
+}  // namespace granfem
