@@ -58,6 +58,7 @@
 
 #include "bench/bench_common.hpp"
 #include "bench/bench_registry.hpp"
+#include "tests/support/hertz_reference.hpp"
 #include "render/offscreen_context.hpp"
 #include "render/plot.hpp"
 #include "solver/contact/contact_system.hpp"
@@ -208,38 +209,6 @@ struct Result {
   bool on_front_plot = true;            // false: reported only (grain_contact_stress)
 };
 
-// ---- Johnson's 2D Hertz cylinders (as tests/verification/test_impact.cpp) ---
-struct HertzCylinders {
-  Real R, E, nu;
-  Real estar() const { return E / (2 * (1 - nu * nu)); }
-  Real half_width(Real P) const { return std::sqrt(4 * P * (R / 2) / (pi * estar())); }
-  Real approach(Real P) const {
-    if (P <= 0) return 0;
-    return 2 * P * (1 - nu * nu) / (pi * E) * (2 * std::log(4 * R / half_width(P)) - 1);
-  }
-  Real force(Real delta) const {
-    if (delta <= 0) return 0;
-    Real lo = 0, hi = 1;
-    while (approach(hi) < delta) hi *= 2;
-    for (int i = 0; i < 200; ++i) {
-      const Real mid = 0.5 * (lo + hi);
-      (approach(mid) < delta ? lo : hi) = mid;
-    }
-    return 0.5 * (lo + hi);
-  }
-  Real contact_duration(Real m_eff, Real v) const {  // velocity Verlet, h = 1e-10 s
-    Real d = 0, vel = v, t = 0, acc = 0;
-    const Real h = 1e-10;
-    while (true) {
-      const Real vh = vel + 0.5 * h * acc;
-      d += h * vh;
-      t += h;
-      if (d <= 0) return t;
-      acc = -force(d) / m_eff;
-      vel = vh + 0.5 * h * acc;
-    }
-  }
-};
 
 Real body_mass(const Model& m, Index b) {
   Real s = 0;
@@ -324,7 +293,7 @@ Result impact_head_on(const Choice& c) {
   if (!r.ok) return r;
   const Real R = round_outer_radius(kArea, 16);
   const Real m_disk = kArea * 7850.0;
-  const HertzCylinders hz{R, 210e9, 0.294};
+  const hertz::Cylinders hz{R, 210e9, 0.294};
   const Real t_h = hz.contact_duration(m_disk / 2, 2 * kU);
   // Error: the contact duration against Johnson's, or the energy the grains
   // lost to vibration (1 - e; elastic disks: e -> ~0.996 at 1024 elements),
@@ -350,7 +319,7 @@ Result impact_oblique(const Choice& c) {
   // pi / n_boundary), and the normal dynamics as for the head-on impact
   // (sliding friction leaves them unchanged for disks): the largest of
   // |J_t / (mu J_n) - 1|, |t_contact / t_Johnson - 1| and |1 - e|.
-  const Real t_h = HertzCylinders{round_outer_radius(kArea, 16), 210e9, 0.294}.contact_duration(
+  const Real t_h = hertz::Cylinders{round_outer_radius(kArea, 16), 210e9, 0.294}.contact_duration(
       kArea * 7850.0 / 2, 2 * kU);
   r.error = std::max({std::abs(jt / (mu * jn) - 1), std::abs(t_fe / t_h - 1), std::abs(1 - e)});
   r.figures = {{"jt_over_mu_jn", ratio}, {"coulomb_violated", ratio > 1 + 1e-6 ? 1.0 : 0.0},
@@ -359,26 +328,11 @@ Result impact_oblique(const Choice& c) {
 }
 
 // ---- Hertz: refined cylinder segment on a rigid flat (test_hertz.cpp) --------
-std::vector<Real> graded(Real h, Real fine, Real end, Real g) {
-  std::vector<Real> c = {0};
-  while (c.back() + h <= fine * (1 + 1e-9)) c.push_back(c.back() + h);
-  Real step = h;
-  while (c.back() < end) {
-    step *= g;
-    if (c.back() + 1.5 * step >= end) { c.push_back(end); break; }
-    c.push_back(c.back() + step);
-  }
-  return c;
-}
+using hertz::graded;
 
-Real hertz_axis_von_mises_max(Real nu) {  // per p0 (Johnson eq. 4.49)
-  Real best = 0;
-  for (int i = 1; i <= 30000; ++i) {
-    const Real s = i * 1e-4, r = std::sqrt(1 + s * s);
-    const Real sx = -((1 + 2 * s * s) / r - 2 * s), sz = -1 / r, sy = nu * (sx + sz);
-    best = std::max(best, std::sqrt(0.5 * ((sx - sy) * (sx - sy) + (sy - sz) * (sy - sz) + (sz - sx) * (sz - sx))));
-  }
-  return best;
+Real hertz_axis_von_mises_max(Real nu) {  // per p0 (Johnson eq. 4.49), depths 1e-4 a ... 3 a
+  Real depth = 0;
+  return hertz::axis_von_mises_max(nu, 1e-4, 30000, depth);
 }
 
 Result hertz(const Choice& c, int h_div) {

@@ -28,6 +28,7 @@
 
 #include "solver/contact/contact_system.hpp"
 #include "solver/time/explicit_solver.hpp"
+#include "tests/support/hertz_reference.hpp"
 #include "tests/verification/contact_test_support.hpp"
 
 namespace granfem {
@@ -38,38 +39,11 @@ constexpr Real E = 210e9;      // [Pa]
 constexpr Real nu = 0.3;       // Johnson's tabulated case
 constexpr Real a_design = 0.02 * R;  // half-width the load is designed for [m]
 
-// Von Mises on the axis from the closed form, per p0 at depth z/a = s.
-Real axis_von_mises(Real s) {
-  const Real r = std::sqrt(1 + s * s);
-  const Real sx = -((1 + 2 * s * s) / r - 2 * s);
-  const Real sz = -1 / r;
-  const Real sy = nu * (sx + sz);
-  return std::sqrt(0.5 * ((sx - sy) * (sx - sy) + (sy - sz) * (sy - sz) + (sz - sx) * (sz - sx)));
-}
-// Maximum of axis_von_mises over depth ([out] depth / a).
-Real axis_von_mises_max(Real& depth) {
-  Real best = 0;
-  for (int i = 1; i <= 300000; ++i) {
-    const Real s = i * 1e-5;
-    const Real v = axis_von_mises(s);
-    if (v > best) { best = v; depth = s; }
-  }
-  return best;
-}
+using hertz::graded;
 
-// Graded 1D coordinates from 0: spacing h up to `fine`, then growing by `g`
-// per cell up to `end` (the last cell absorbs the remainder).
-std::vector<Real> graded(Real h, Real fine, Real end, Real g) {
-  std::vector<Real> c = {0};
-  while (c.back() + h <= fine * (1 + 1e-9)) c.push_back(c.back() + h);
-  Real step = h;
-  while (c.back() < end) {
-    step *= g;
-    if (c.back() + 1.5 * step >= end) { c.push_back(end); break; }
-    c.push_back(c.back() + step);
-  }
-  return c;
-}
+// Von Mises on the axis per p0 (Johnson eq. 4.49) and its maximum over
+// depth ([out] depth / a), in steps of 1e-5 a.
+Real axis_von_mises_max(Real& depth) { return hertz::axis_von_mises_max(nu, 1e-5, 300000, depth); }
 
 struct HertzResult {
   Real h;              // fine spacing [m]

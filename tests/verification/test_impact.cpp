@@ -18,6 +18,7 @@
 
 #include "solver/contact/contact_system.hpp"
 #include "solver/time/explicit_solver.hpp"
+#include "tests/support/hertz_reference.hpp"
 #include "tests/verification/contact_test_support.hpp"
 
 namespace granfem {
@@ -25,45 +26,6 @@ namespace {
 
 using namespace contact_test;
 
-struct HertzCylinders {
-  Real R, E, nu;
-  Real estar() const { return E / (2 * (1 - nu * nu)); }  // combined plane-strain modulus [Pa]
-  Real half_width(Real P) const { return std::sqrt(4 * P * (R / 2) / (pi * estar())); }
-  Real approach(Real P) const {  // Johnson eq. (5.36), two equal cylinders [m]
-    if (P <= 0) return 0;
-    return 2 * P * (1 - nu * nu) / (pi * E) * (2 * std::log(4 * R / half_width(P)) - 1);
-  }
-  Real force(Real delta) const {  // inverse of approach() by bisection [N/m]
-    if (delta <= 0) return 0;
-    Real lo = 0, hi = 1;
-    while (approach(hi) < delta) hi *= 2;
-    for (int i = 0; i < 200; ++i) {
-      const Real mid = 0.5 * (lo + hi);
-      (approach(mid) < delta ? lo : hi) = mid;
-    }
-    return 0.5 * (lo + hi);
-  }
-  // Contact duration of m_eff delta'' = -P(delta) from delta = 0 at closing
-  // speed v [s] (velocity Verlet with a step far below the duration).
-  // [out] peak_force: the largest P reached [N/m].
-  Real contact_duration(Real m_eff, Real v, Real& peak_force) const {
-    // The step (1e-10 s) is ~1e-5 of the ~1e-5 s duration.
-    Real d = 0, vel = v, t = 0;
-    peak_force = 0;
-    const Real h = 1e-10;
-    Real acc = 0;
-    while (true) {
-      const Real v_half = vel + 0.5 * h * acc;
-      d += h * v_half;
-      t += h;
-      if (d <= 0) return t;
-      const Real P = force(d);
-      peak_force = std::max(peak_force, P);
-      acc = -P / m_eff;
-      vel = v_half + 0.5 * h * acc;
-    }
-  }
-};
 
 TEST(HeadOnImpact, MomentumRestitutionAndHertzContactDuration) {
   Model m = steel_model();
@@ -116,9 +78,9 @@ TEST(HeadOnImpact, MomentumRestitutionAndHertzContactDuration) {
   EXPECT_LE(e, 1.0 + 1e-6) << "energy created: restitution " << e;
 
   // (iii) Contact duration against Johnson's 2D estimate.
-  const HertzCylinders hz{R, 210e9, 0.294};
+  const hertz::Cylinders hz{R, 210e9, 0.294};
   Real p_peak = 0;
-  const Real t_hertz = hz.contact_duration(m_disk / 2, v_close, p_peak);
+  const Real t_hertz = hz.contact_duration(m_disk / 2, v_close, &p_peak);
   const Real t_fe = (last - first + 1) * dt;
   // Validity of the estimate: quasi-static (duration >> the disk's wave
   // transit 2R/c) and a half-width far below the radius.
