@@ -69,22 +69,9 @@ Index disk(Model& m, Real cx, Real cy, Real vx, Real vy, Index material = 0, Rea
 
 // Steps until t_end or max_steps, catching the guards.
 void drive(Outcome& o, Model& m, ExplicitSolver& s, Real t_end, Step max_steps) {
-  const auto t0 = Clock::now();
-  try {
+  drive_case(o, m, s, [&] {
     while (s.time() < t_end && s.step_count() < max_steps) s.step();
-    s.update_energy();
-    o.balance_error = s.energy().balance_error();
-  } catch (const Error& e) {
-    o.stable = false;
-    o.stopped_by = e.what();
-  }
-  o.non_finite_seen = !state_finite(m);
-  o.steps = s.step_count();
-  o.wall_s = seconds_since(t0);
-  if (s.contact()) {
-    o.max_penetration = s.contact()->stats().max_penetration;
-    o.max_penetration_rel = s.contact()->stats().max_penetration_rel;
-  }
+  });
 }
 
 Outcome step_sweep_case(Real factor) {

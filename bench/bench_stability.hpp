@@ -6,8 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_common.hpp"
+#include "solver/core/errors.hpp"
 #include "solver/core/types.hpp"
 #include "solver/model/model.hpp"
+#include "solver/time/explicit_solver.hpp"
 
 namespace granfem::bench {
 
@@ -35,6 +38,29 @@ inline bool state_finite(const Model& m) {
   for (Index i = 0; i < m.nodes.n_nodes(); ++i)
     if (!std::isfinite(m.nodes.x[i]) || !std::isfinite(m.nodes.vx[i])) return false;
   return true;
+}
+
+// A case's run, its guards caught: run() steps the solver (and may throw a
+// guard's Error); then the balance, the stop message, the non-finite check,
+// the step count, the wall time and the contact's largest penetration.
+template <class Run>
+void drive_case(Outcome& o, const Model& m, ExplicitSolver& s, Run&& run) {
+  const auto t0 = Clock::now();
+  try {
+    run();
+    s.update_energy();
+    o.balance_error = s.energy().balance_error();
+  } catch (const Error& e) {
+    o.stable = false;
+    o.stopped_by = e.what();
+  }
+  o.non_finite_seen = !state_finite(m);
+  o.steps = s.step_count();
+  o.wall_s = seconds_since(t0);
+  if (s.contact()) {
+    o.max_penetration = s.contact()->stats().max_penetration;
+    o.max_penetration_rel = s.contact()->stats().max_penetration_rel;
+  }
 }
 
 // Every grain shape the scene builder makes, in every contact configuration

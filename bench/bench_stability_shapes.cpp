@@ -204,8 +204,7 @@ struct ContactLog {
 // until t_cap, catching the guards like drive() in bench_stability.cpp.
 ContactLog drive_through_contact(Outcome& o, Model& m, ExplicitSolver& s, Real t_cap) {
   ContactLog log;
-  const auto t0 = Clock::now();
-  try {
+  drive_case(o, m, s, [&] {
     while (s.time() < t_cap) {
       s.step();
       if (s.contact()->stats().active_contacts > 0) {
@@ -217,17 +216,7 @@ ContactLog drive_through_contact(Outcome& o, Model& m, ExplicitSolver& s, Real t
         break;
       }
     }
-    s.update_energy();
-    o.balance_error = s.energy().balance_error();
-  } catch (const Error& e) {
-    o.stable = false;
-    o.stopped_by = e.what();
-  }
-  o.non_finite_seen = !state_finite(m);
-  o.steps = s.step_count();
-  o.wall_s = seconds_since(t0);
-  o.max_penetration = s.contact()->stats().max_penetration;
-  o.max_penetration_rel = s.contact()->stats().max_penetration_rel;
+  });
   return log;
 }
 
