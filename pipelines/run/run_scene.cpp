@@ -14,10 +14,12 @@
 #include "pipelines/run/frame_builder.hpp"
 #include "solver/activity/activity_manager.hpp"
 #include "pipelines/run/history_sampler.hpp"
+#include "pipelines/run/pipeline_state.hpp"
 #include "pipelines/run/plan.hpp"
 #include "pipelines/run/profile_sampler.hpp"
 #include "pipelines/run/progress.hpp"
 #include "pipelines/run/render_stage.hpp"
+#include "pipelines/run/solve_report.hpp"
 #include "solver/core/errors.hpp"
 #include "solver/core/state_blob.hpp"
 #include "solver/scene/scene_spec.hpp"
@@ -53,28 +55,6 @@ json skipped_json(const std::vector<Skipped>& s) {
   return a;
 }
 
-json ledger_json(const EnergyLedger& l) {
-  return {{"kinetic", l.kinetic},
-          {"internal", l.internal},
-          {"hourglass", l.hourglass},
-          {"contact", l.contact},
-          {"friction_dissipated", l.friction_dissipated},
-          {"damping_dissipated", l.damping_dissipated},
-          {"deactivation", l.deactivation},
-          {"external_work", l.external_work},
-          {"initial_total", l.initial_total},
-          {"imbalance", l.imbalance()},
-          {"balance_error", l.balance_error()},
-          {"unit", "J/m"}};
-}
-
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown";
-}
 
 // Everything the solve stage produces and the report needs; stored as
 // solve.json (the cache stamp) so that a cache hit reports the same.
@@ -124,21 +104,7 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   SceneReport srep;
   Model model = build_scene(c.scene, &srep);
   r.stages["scene_seconds"] = seconds_since(t0);
-  r.scene = {{"particles", srep.particles},           {"elements", srep.elements},
-             {"nodes", srep.nodes},                   {"solid_fraction", srep.solid_fraction},
-             {"grain_diameter", srep.grain_diameter}, {"packing_method", srep.packing_method},
-             {"notes", srep.notes}};
-  // Deformable (meshed) walls: which, and their mesh (empty for rigid walls).
-  r.scene["deformable_walls"] = json::array();
-  for (const SceneReport::DeformableWall& w : srep.deformable_walls)
-    r.scene["deformable_walls"].push_back({{"wall", w.name},
-                                           {"body", w.body},
-                                           {"elements", w.elements},
-                                           {"nodes", w.nodes},
-                                           {"prescribed_nodes", w.prescribed_nodes},
-                                           {"thickness", w.thickness},
-                                           {"element_size", w.element_size},
-                                           {"element", w.element}});
+  r.scene = scene_report(srep);
 
   t0 = Clock::now();
   SolverSettings ss = c.solver;
@@ -163,67 +129,8 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   std::vector<output::PvdEntry> pvd;
   Step frames_recorded = 0;
 
-  // The pipeline's part of a checkpoint: what the samplers recorded, the
-  // frames and VTU series so far, the outputs list (--resume restarts from it).
-  auto save_pipeline_state = [&]() {
-    std::vector<char> out;
-    StateWriter w(out, "GFPIPEL1", 1);
-    w.put(static_cast<std::uint64_t>(r.frames.size()));
-    for (const FrameEntry& e : r.frames) {
-      w.put(e.step);
-      w.put(e.time);
-      w.put_string(e.file);
-      w.put(std::array<std::uint8_t, 4>{e.fringe, e.chains, e.movie, e.vtu});
-    }
-    w.put(static_cast<std::uint64_t>(pvd.size()));
-    for (const output::PvdEntry& e : pvd) {
-      w.put(e.time);
-      w.put_string(e.file);
-    }
-    w.put(static_cast<std::uint64_t>(r.outputs.size()));
-    for (const std::string& o : r.outputs) w.put_string(o);
-    std::vector<char> part;
-    if (hist) hist->save_state(part);
-    w.put_bytes(part);
-    part.clear();
-    if (prof) prof->save_state(part);
-    w.put_bytes(part);
-    w.finish();
-    return out;
-  };
-  auto restore_pipeline_state = [&](const std::vector<char>& in, const fs::path& from) {
-    StateReader rd(in, "GFPIPEL1", 1, from.string() + ": pipeline state");
-    const auto nf = rd.get<std::uint64_t>();
-    for (std::uint64_t i = 0; i < nf; ++i) {
-      FrameEntry e;
-      rd.get(e.step);
-      rd.get(e.time);
-      e.file = rd.get_string("frame file");
-      const auto f = rd.get<std::array<std::uint8_t, 4>>();
-      e.fringe = f[0];
-      e.chains = f[1];
-      e.movie = f[2];
-      e.vtu = f[3];
-      r.frames.push_back(e);
-    }
-    const auto np = rd.get<std::uint64_t>();
-    for (std::uint64_t i = 0; i < np; ++i) {
-      output::PvdEntry e;
-      rd.get(e.time);
-      e.file = rd.get_string("VTU file");
-      pvd.push_back(e);
-    }
-    const auto no = rd.get<std::uint64_t>();
-    for (std::uint64_t i = 0; i < no; ++i) r.outputs.push_back(rd.get_string("output"));
-    std::vector<char> part;
-    rd.get_bytes(part, "history sampler section");
-    if (hist) hist->restore_state(part);
-    else if (!part.empty()) throw Error(from.string() + ": has histories, this config records none");
-    rd.get_bytes(part, "profile sampler section");
-    if (prof) prof->restore_state(part);
-    else if (!part.empty()) throw Error(from.string() + ": has profiles, this config records none");
-    rd.finish();
-  };
+  // The pipeline's part of a checkpoint (pipeline_state.hpp).
+  PipelineRecords records{r.frames, pvd, r.outputs, hist ? &*hist : nullptr, prof ? &*prof : nullptr};
 
   // --resume: restart from the latest checkpoint (see checkpoint.hpp): the
   // state of its step, samples and frames of that step included, so the loop
@@ -232,7 +139,7 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   if (opt.resume) {
     if (const auto from = latest_checkpoint(dir / c.outputs.checkpoints.folder)) {
       const std::vector<char> ps = restore_checkpoint(*from, key, model, solver);
-      restore_pipeline_state(ps, *from);
+      restore_pipeline_state(records, ps, *from);
       resume_step = solver.step_count();
     }
   }
@@ -301,7 +208,7 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
       const fs::path p = dir / c.outputs.checkpoints.folder / name;
       flush(false);  // histories so far, consistent with the checkpoint
       r.outputs.push_back(rel(p, dir));  // listed in its own pipeline state: a restart lists it once
-      write_checkpoint(p, key, solver, save_pipeline_state());
+      write_checkpoint(p, key, solver, save_pipeline_state(records));
     }
   };
   // One solver call per event: from the step of one event to the next step
@@ -330,56 +237,15 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   flush(true);
 
   solver.update_energy();
-  const Step steps = solver.step_count();
-  const Step element_steps = solver.counters().element_updates - updates0;
-  r.solver = {{"steps", steps},
-              {"dt", solver.dt()},
-              {"stable_dt", solver.stable_dt()},
-              {"step_limited_by", solver.step_limited_by()},
-              {"t_end", c.solver.t_end},
-              {"time_reached", solver.time()},
-              {"wall_seconds", wall},
-              {"ns_per_element_step", element_steps > 0 ? 1e9 * wall / static_cast<double>(element_steps) : 0.0},
-              {"threads", solver.threads()},
-              {"added_mass_fraction", solver.added_mass_fraction()},
-              {"mass_scaling", c.solver.mass_scaling.kind == MassScalingKind::selective ? "selective"
-                               : c.solver.mass_scaling.kind == MassScalingKind::uniform || c.solver.mass_scaling_dt > 0
-                                   ? "uniform"
-                                   : "none"},
-              {"resumed_from_step", resume_step},
-              // --resume restarts from the checkpoint's state: the steps this
-              // process solved, and those at or before the checkpoint (0).
-              {"resume", {{"restored_from_step", resume_step},
-                          {"steps_replayed", steps_replayed},
-                          {"steps_solved", steps - steps0}}},
-              {"cpu", cpu_model()}};
-  r.energy = ledger_json(solver.energy());
-  if (const ContactSystem* cts = solver.contact()) {
-    const ContactStats& st = cts->stats();
-    r.contact = {{"max_penetration", st.max_penetration},
-                 {"max_penetration_rel", st.max_penetration_rel},
-                 {"max_active_pairs", st.max_active_pairs},
-                 {"broad_phase_rebuilds", st.broad_phase_rebuilds},
-                 {"pass_through_events", st.pass_through_events}};
-  } else {
-    r.contact = {{"max_penetration", 0}, {"max_active_pairs", 0}, {"enabled", false}};
-  }
-  r.counters = {{"element_updates", solver.counters().element_updates},
-                {"von_mises_evaluations", solver.counters().von_mises_evaluations},
-                {"history_von_mises_cost_per_sample", hist ? hist->von_mises_cost() : 0},
-                {"frames_recorded", frames_recorded}};
-  if (const ActivityManager* a = solver.activity()) {
-    // What the quiescent grains saved, and what they cost the ledger.
-    const Step all = solver.step_count() * static_cast<Step>(solver.model().n_elements());
-    r.counters["element_updates_skipped"] = all - solver.counters().element_updates;
-    // Steps taken: a jump between contacts is one step over many dt.
-    r.counters["steps_taken"] = solver.counters().steps;
-    r.counters["jumps"] = solver.counters().jumps;
-    r.counters["deactivations"] = a->n_deactivations();
-    r.counters["wakes"] = a->n_wakes();
-    r.counters["vibrating_sleepers_at_end"] = a->n_vibrating();
-    r.counters["grain_mode_sets"] = a->n_mode_sets();
-  }
+  SolveTotals totals;
+  totals.wall_s = wall;
+  totals.updates0 = updates0;
+  totals.steps0 = steps0;
+  totals.resume_step = resume_step;
+  totals.steps_replayed = steps_replayed;
+  totals.frames_recorded = frames_recorded;
+  totals.history_von_mises_cost = hist ? hist->von_mises_cost() : 0;
+  solver_report(solver, c, totals, r.solver, r.energy, r.contact, r.counters);
 }
 
 }  // namespace

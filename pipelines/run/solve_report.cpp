@@ -1,0 +1,125 @@
+// The solve stage's report sections (see solve_report.hpp).
+#include "pipelines/run/solve_report.hpp"
+
+#include <fstream>
+#include <string>
+
+#include "solver/activity/activity_manager.hpp"
+#include "solver/contact/contact_system.hpp"
+
+namespace granfem::run {
+
+using nlohmann::json;
+
+namespace {
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+
+const char* mass_scaling_name(const config::RunConfig& c) {
+  if (c.solver.mass_scaling.kind == MassScalingKind::selective) return "selective";
+  if (c.solver.mass_scaling.kind == MassScalingKind::uniform || c.solver.mass_scaling_dt > 0) return "uniform";
+  return "none";
+}
+
+json contact_report(ExplicitSolver& solver) {
+  const ContactSystem* cts = solver.contact();
+  if (!cts) return {{"max_penetration", 0}, {"max_active_pairs", 0}, {"enabled", false}};
+  const ContactStats& st = cts->stats();
+  return {{"max_penetration", st.max_penetration},
+          {"max_penetration_rel", st.max_penetration_rel},
+          {"max_active_pairs", st.max_active_pairs},
+          {"broad_phase_rebuilds", st.broad_phase_rebuilds},
+          {"pass_through_events", st.pass_through_events}};
+}
+
+json counters_report(const ExplicitSolver& solver, const SolveTotals& t) {
+  json k = {{"element_updates", solver.counters().element_updates},
+            {"von_mises_evaluations", solver.counters().von_mises_evaluations},
+            {"history_von_mises_cost_per_sample", t.history_von_mises_cost},
+            {"frames_recorded", t.frames_recorded}};
+  if (const ActivityManager* a = solver.activity()) {
+    // What the quiescent grains saved, and what they cost the ledger.
+    const Step all = solver.step_count() * static_cast<Step>(solver.model().n_elements());
+    k["element_updates_skipped"] = all - solver.counters().element_updates;
+    // Steps taken: a jump between contacts is one step over many dt.
+    k["steps_taken"] = solver.counters().steps;
+    k["jumps"] = solver.counters().jumps;
+    k["deactivations"] = a->n_deactivations();
+    k["wakes"] = a->n_wakes();
+    k["vibrating_sleepers_at_end"] = a->n_vibrating();
+    k["grain_mode_sets"] = a->n_mode_sets();
+  }
+  return k;
+}
+
+}  // namespace
+
+json scene_report(const SceneReport& s) {
+  json j = {{"particles", s.particles},           {"elements", s.elements},
+            {"nodes", s.nodes},                   {"solid_fraction", s.solid_fraction},
+            {"grain_diameter", s.grain_diameter}, {"packing_method", s.packing_method},
+            {"notes", s.notes}};
+  // Deformable (meshed) walls: which, and their mesh (empty for rigid walls).
+  j["deformable_walls"] = json::array();
+  for (const SceneReport::DeformableWall& w : s.deformable_walls)
+    j["deformable_walls"].push_back({{"wall", w.name},
+                                     {"body", w.body},
+                                     {"elements", w.elements},
+                                     {"nodes", w.nodes},
+                                     {"prescribed_nodes", w.prescribed_nodes},
+                                     {"thickness", w.thickness},
+                                     {"element_size", w.element_size},
+                                     {"element", w.element}});
+  return j;
+}
+
+json ledger_json(const EnergyLedger& l) {
+  return {{"kinetic", l.kinetic},
+          {"internal", l.internal},
+          {"hourglass", l.hourglass},
+          {"contact", l.contact},
+          {"friction_dissipated", l.friction_dissipated},
+          {"damping_dissipated", l.damping_dissipated},
+          {"deactivation", l.deactivation},
+          {"external_work", l.external_work},
+          {"initial_total", l.initial_total},
+          {"imbalance", l.imbalance()},
+          {"balance_error", l.balance_error()},
+          {"unit", "J/m"}};
+}
+
+void solver_report(ExplicitSolver& solver, const config::RunConfig& c, const SolveTotals& t, json& solver_out,
+                   json& energy, json& contact, json& counters) {
+  const Step steps = solver.step_count();
+  const Step element_steps = solver.counters().element_updates - t.updates0;
+  solver_out = {{"steps", steps},
+                {"dt", solver.dt()},
+                {"stable_dt", solver.stable_dt()},
+                {"step_limited_by", solver.step_limited_by()},
+                {"t_end", c.solver.t_end},
+                {"time_reached", solver.time()},
+                {"wall_seconds", t.wall_s},
+                {"ns_per_element_step",
+                 element_steps > 0 ? 1e9 * t.wall_s / static_cast<double>(element_steps) : 0.0},
+                {"threads", solver.threads()},
+                {"added_mass_fraction", solver.added_mass_fraction()},
+                {"mass_scaling", mass_scaling_name(c)},
+                {"resumed_from_step", t.resume_step},
+                // --resume restarts from the checkpoint's state: the steps this
+                // process solved, and those at or before the checkpoint (0).
+                {"resume", {{"restored_from_step", t.resume_step},
+                            {"steps_replayed", t.steps_replayed},
+                            {"steps_solved", steps - t.steps0}}},
+                {"cpu", cpu_model()}};
+  energy = ledger_json(solver.energy());
+  contact = contact_report(solver);
+  counters = counters_report(solver, t);
+}
+
+}  // namespace granfem::run
