@@ -29,7 +29,6 @@
 #include <vtkDoubleArray.h>
 #include <vtkFloatArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
-#include <vtkIdTypeArray.h>
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -44,6 +43,7 @@
 
 #include "render/colormap.hpp"
 #include "render/force_chains.hpp"
+#include "render/fringe_mesh.hpp"
 #include "render/render_error.hpp"
 #include "render/scalar_bar.hpp"
 
@@ -194,58 +194,6 @@ struct FringeRenderer::Impl {
   void detach() {
     ctx.window()->RemoveRenderer(scene);
     ctx.window()->RemoveRenderer(background);
-  }
-
-  // Drawn node positions: x + (scale - 1) u (ViewSettings::displacement_scale).
-  void update_points(const frame::Frame& f) {
-    const auto n = f.n_nodes();
-    if (static_cast<std::int32_t>(f.y.size()) != n)
-      throw RenderError("frame step " + std::to_string(f.step) + ": x has " + std::to_string(n) + " nodes, y " +
-                        std::to_string(f.y.size()));
-    const double extra = s.view.displacement_scale - 1.0;
-    if (extra != 0.0 && (static_cast<std::int32_t>(f.ux.size()) != n || static_cast<std::int32_t>(f.uy.size()) != n))
-      throw RenderError("frame step " + std::to_string(f.step) + ": displacement_scale " +
-                        std::to_string(s.view.displacement_scale) + " needs ux, uy for all " + std::to_string(n) +
-                        " nodes (the frame has " + std::to_string(f.ux.size()) + ")");
-    mesh_points->SetDataTypeToDouble();
-    mesh_points->SetNumberOfPoints(n);
-    auto* p = static_cast<double*>(mesh_points->GetVoidPointer(0));
-    for (std::int32_t i = 0; i < n; ++i) {
-      p[3 * i] = extra != 0.0 ? f.x[i] + extra * f.ux[i] : f.x[i];
-      p[3 * i + 1] = extra != 0.0 ? f.y[i] + extra * f.uy[i] : f.y[i];
-      p[3 * i + 2] = 0.0;
-      if (!std::isfinite(p[3 * i]) || !std::isfinite(p[3 * i + 1]))
-        throw RenderError("frame step " + std::to_string(f.step) + ": node " + std::to_string(i) +
-                          " has a non-finite position");
-    }
-    mesh_points->Modified();
-  }
-
-  void update_cells(const frame::Frame& f) {
-    const auto nc = f.n_cells();
-    if (static_cast<std::size_t>(nc) > 0 && (f.offset.front() != 0 || f.offset.back() != static_cast<std::int32_t>(f.conn.size())))
-      throw RenderError("frame step " + std::to_string(f.step) + ": offset[] does not span conn[]");
-    if (f.offset == last_offset && f.conn == last_conn) return;
-    for (std::int32_t c = 0; c < nc; ++c) {
-      const auto k = f.offset[c + 1] - f.offset[c];
-      if (k < 3 || k > 4)
-        throw RenderError("frame step " + std::to_string(f.step) + ": cell " + std::to_string(c) + " has " +
-                          std::to_string(k) + " nodes (3 or 4 expected)");
-    }
-    for (std::size_t i = 0; i < f.conn.size(); ++i)
-      if (f.conn[i] < 0 || f.conn[i] >= f.n_nodes())
-        throw RenderError("frame step " + std::to_string(f.step) + ": conn[" + std::to_string(i) + "] = " +
-                          std::to_string(f.conn[i]) + " is not a node (0.." + std::to_string(f.n_nodes() - 1) + ")");
-    vtkNew<vtkIdTypeArray> offsets, conn;
-    offsets->SetNumberOfValues(static_cast<vtkIdType>(f.offset.size()));
-    for (std::size_t i = 0; i < f.offset.size(); ++i) offsets->SetValue(static_cast<vtkIdType>(i), f.offset[i]);
-    conn->SetNumberOfValues(static_cast<vtkIdType>(f.conn.size()));
-    for (std::size_t i = 0; i < f.conn.size(); ++i) conn->SetValue(static_cast<vtkIdType>(i), f.conn[i]);
-    if (f.offset.empty()) offsets->InsertNextValue(0);
-    mesh_cells->SetData(offsets, conn);
-    mesh->SetPolys(mesh_cells);
-    last_offset = f.offset;
-    last_conn = f.conn;
   }
 
   // The fringe range [Pa] for this frame.
@@ -437,11 +385,11 @@ struct FringeRenderer::Impl {
     if (static_cast<std::int32_t>(f.cell_body.size()) != f.n_cells() && !f.cell_body.empty())
       throw RenderError("frame step " + std::to_string(f.step) + ": cell_body has " + std::to_string(f.cell_body.size()) +
                         " entries for " + std::to_string(f.n_cells()) + " cells");
-    update_points(f);
-    update_cells(f);
+    write_mesh_points(f, s.view.displacement_scale, mesh_points);
+    write_mesh_cells(f, last_offset, last_conn, mesh, mesh_cells);
     // No mesh->Modified(): the points and scalars arrays carry their own
     // modification times, so VTK re-uploads them but keeps its index buffers
-    // unless the cell array itself changed (update_cells).
+    // unless the cell array itself changed (write_mesh_cells).
 
     const int W = s.width, H = s.height;
     const int font = s.font_size > 0 ? s.font_size : std::max(10, H / 40);
@@ -513,20 +461,7 @@ struct FringeRenderer::Impl {
       info.scalar_bar_title.clear();
     }
     // Mean element size on screen, from the drawn cells' area (shoelace).
-    double area = 0;
-    {
-      const double* p = static_cast<const double*>(mesh_points->GetVoidPointer(0));
-      for (std::int32_t c = 0; c < f.n_cells(); ++c) {
-        double a = 0;
-        const auto b = f.offset[c], e = f.offset[c + 1];
-        for (auto k = b; k < e; ++k) {
-          const double* p0 = p + 3 * f.conn[k];
-          const double* p1 = p + 3 * f.conn[k + 1 < e ? k + 1 : b];
-          a += p0[0] * p1[1] - p1[0] * p0[1];
-        }
-        area += 0.5 * std::fabs(a);
-      }
-    }
+    const double area = drawn_cells_area(f, static_cast<const double*>(mesh_points->GetVoidPointer(0)));
     info.mean_cell_px = f.n_cells() > 0 ? std::sqrt(area / f.n_cells()) / m_per_px : 0;
     info.edges_drawn = s.show_edges && info.mean_cell_px >= s.min_edge_cell_px;
     auto* mp = mesh_actor->GetProperty();
