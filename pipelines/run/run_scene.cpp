@@ -19,6 +19,7 @@
 #include "pipelines/run/profile_sampler.hpp"
 #include "pipelines/run/progress.hpp"
 #include "pipelines/run/render_stage.hpp"
+#include "pipelines/run/run_recorder.hpp"
 #include "pipelines/run/solve_report.hpp"
 #include "solver/core/errors.hpp"
 #include "solver/core/state_blob.hpp"
@@ -89,11 +90,6 @@ SolveResult solve_from_json(const json& j) {
   return r;
 }
 
-std::string frame_file(Step step) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "frames/frame_%09lld.gfr", static_cast<long long>(step));
-  return buf;
-}
 
 // The solve stage. Fills r; throws on failure (the caller reports it), after
 // writing whatever was recorded so far (histories, frames index).
@@ -118,19 +114,7 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   r.skipped = plan.skipped;
   r.stages["setup_seconds"] = seconds_since(t0);
 
-  const Model& m = solver.model();
-  std::optional<HistorySampler> hist;
-  if (plan.histories.active) hist.emplace(c.outputs.histories, m);
-  std::optional<ProfileSampler> prof;
-  if (plan.profiles.active) prof.emplace(c.outputs.profiles, m);
-
-  if (plan.any_frames) fs::create_directories(dir / "frames");
-  std::vector<Real> scratch;
-  std::vector<output::PvdEntry> pvd;
-  Step frames_recorded = 0;
-
-  // The pipeline's part of a checkpoint (pipeline_state.hpp).
-  PipelineRecords records{r.frames, pvd, r.outputs, hist ? &*hist : nullptr, prof ? &*prof : nullptr};
+  RunRecorder recorder(c, plan, dir, key, solver, r.frames, r.outputs);
 
   // --resume: restart from the latest checkpoint (see checkpoint.hpp): the
   // state of its step, samples and frames of that step included, so the loop
@@ -139,26 +123,11 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   if (opt.resume) {
     if (const auto from = latest_checkpoint(dir / c.outputs.checkpoints.folder)) {
       const std::vector<char> ps = restore_checkpoint(*from, key, model, solver);
+      PipelineRecords records = recorder.records();
       restore_pipeline_state(records, ps, *from);
       resume_step = solver.step_count();
     }
   }
-  auto flush = [&](bool final) {
-    std::vector<fs::path> written;
-    if (hist) hist->write(dir / c.outputs.histories.folder, written);
-    if (prof && prof->samples() > 0) prof->write(dir / c.outputs.profiles.folder, written);
-    if (!pvd.empty()) {
-      const fs::path p = dir / c.outputs.vtu.folder / "series.pvd";
-      output::write_file_atomic(p, output::pvd_text(pvd));
-      written.push_back(p);
-    }
-    if (!r.frames.empty()) {
-      const fs::path p = dir / "frames" / "index.json";
-      write_json(p, to_json(r.frames));
-    }
-    if (final)
-      for (const auto& w : written) r.outputs.push_back(rel(w, dir));
-  };
 
   const Step last = plan.last_step;
   Progress progress(label, 0, last, solver.dt(), opt.quiet);
@@ -169,48 +138,6 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   // by construction (the report proves it; the replay era solved them all).
   Step steps_replayed = 0;
   bool restored_step = resume_step >= 0;  // its samples, frames, checkpoint are in the checkpoint
-  // What step k records: history and profile samples, a frame, a checkpoint.
-  const auto record = [&](Step k) {
-    const bool hist_due = hist && plan.histories.due(k, last);
-    const bool prof_due = prof && plan.profiles.due(k, last);
-    const bool frame_due = plan.frame_due(k);
-    // Quiescent grains' nodes, only where a sampler or a frame reads them:
-    // placing every sleeper each step (rigid, or with its kept vibration,
-    // O(dofs^2) per grain) cost 97 % of a 52-grain run.
-    if (hist_due || prof_due || frame_due) solver.sync_quiescent_nodes();
-    if (hist_due) hist->sample(solver);
-    if (prof_due) prof->sample(solver);
-    if (frame_due) {
-      FrameEntry e{k, solver.time(), frame_file(k), plan.fringes.due(k, last), plan.chains_due(k, c.outputs),
-                   plan.movie.due(k, last), plan.vtu.due(k, last)};
-      {
-        frame::Frame f = make_frame(solver, plan.von_mises_field_due(k), e.chains, scratch);
-        if (e.vtu) {  // the model's own nodes and cells (no periodic images)
-          char name[48];
-          std::snprintf(name, sizeof name, "frame_%09lld.vtu", static_cast<long long>(k));
-          output::write_file_atomic(dir / c.outputs.vtu.folder / name, output::vtu_text(f));
-        }
-        append_periodic_images(f, solver.model());
-        frame::write_frame((dir / e.file).string(), f);
-        ++frames_recorded;
-      }
-      if (e.vtu) {
-        char name[48];
-        std::snprintf(name, sizeof name, "frame_%09lld.vtu", static_cast<long long>(k));
-        pvd.push_back({e.time, name});
-        r.outputs.push_back(rel(dir / c.outputs.vtu.folder / name, dir));
-      }
-      r.frames.push_back(e);
-    }
-    if (plan.checkpoints.due(k, last)) {
-      char name[48];
-      std::snprintf(name, sizeof name, "checkpoint_%09lld.ckpt", static_cast<long long>(k));
-      const fs::path p = dir / c.outputs.checkpoints.folder / name;
-      flush(false);  // histories so far, consistent with the checkpoint
-      r.outputs.push_back(rel(p, dir));  // listed in its own pipeline state: a restart lists it once
-      write_checkpoint(p, key, solver, save_pipeline_state(records));
-    }
-  };
   // One solver call per event: from the step of one event to the next step
   // that records something (a jump between contacts lands there at the
   // latest), with the contact pair resultants recorded by the step that lands
@@ -218,7 +145,7 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   try {
     for (;;) {
       const Step k = solver.step_count();
-      if (!restored_step) record(k);
+      if (!restored_step) recorder.record(k);
       restored_step = false;
       if (k >= last) break;
       const Step next = plan.next_event(k);
@@ -226,7 +153,7 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
       solver.advance_to(next, plan.chains_due(next, c.outputs), [&](Step n) { progress.update(n); });
     }
   } catch (...) {
-    flush(true);
+    recorder.flush(true);
     r.solver["steps"] = solver.step_count();
     r.solver["time_reached"] = solver.time();
     throw;
@@ -234,7 +161,7 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   progress.finish(solver.step_count());
   const double wall = seconds_since(t0);
   r.stages["solve_seconds"] = wall;
-  flush(true);
+  recorder.flush(true);
 
   solver.update_energy();
   SolveTotals totals;
@@ -243,8 +170,8 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   totals.steps0 = steps0;
   totals.resume_step = resume_step;
   totals.steps_replayed = steps_replayed;
-  totals.frames_recorded = frames_recorded;
-  totals.history_von_mises_cost = hist ? hist->von_mises_cost() : 0;
+  totals.frames_recorded = recorder.frames_recorded();
+  totals.history_von_mises_cost = recorder.history_von_mises_cost();
   solver_report(solver, c, totals, r.solver, r.energy, r.contact, r.counters);
 }
 
