@@ -58,22 +58,22 @@
 
 #include "bench/bench_common.hpp"
 #include "bench/bench_registry.hpp"
-#include "tests/support/hertz_reference.hpp"
 #include "render/offscreen_context.hpp"
 #include "render/plot.hpp"
 #include "solver/contact/contact_system.hpp"
 #include "solver/core/errors.hpp"
-#include "solver/mesh/structured_mesh.hpp"
 #include "solver/mesh/grain_mesh.hpp"
+#include "solver/mesh/structured_mesh.hpp"
 #include "solver/scene/grain_shapes.hpp"
 #include "solver/scene/scene_spec.hpp"
 #include "solver/time/explicit_solver.hpp"
+#include "tests/support/hertz_reference.hpp"
 
 namespace granfem::bench {
 namespace {
 
-constexpr Real kArea = 4.516e-5;          // 0.07 in^2 [m^2]
-constexpr Real kU = 0.7 * 0.0254;         // paper's wall speed [m/s]
+constexpr Real kArea = 4.516e-5;   // 0.07 in^2 [m^2]
+constexpr Real kU = 0.7 * 0.0254;  // paper's wall speed [m/s]
 // The shear cell's wall and moving-grain speed [m/s]: 1 m/s as configs/default.json
 // (at the paper's 0.0178 m/s no grain meets another within a few ms).
 constexpr Real kCellSpeed = 1.0;
@@ -91,20 +91,23 @@ double load_average() {
 
 // ---- numerical choices ----------------------------------------------------
 struct Choice {
-  int refine = 1;                       // grain mesh: 0 = 12-quad coarse O-grid, else 64 refine^2
+  int refine = 1;  // grain mesh: 0 = 12-quad coarse O-grid, else 64 refine^2
   ElementKind kind = ElementKind::quad4_1pt;
-  Real safety = 0.9;                    // dt_safety [-]
-  Real penalty = 0.1;                   // contact penalty scale [-]
+  Real safety = 0.9;   // dt_safety [-]
+  Real penalty = 0.1;  // contact penalty scale [-]
   MassScalingKind mass = MassScalingKind::none;
-  Real mass_factor = 1;                 // target step / natural step [-]
-  std::string axis = "default";         // which axis this point varies
+  Real mass_factor = 1;          // target step / natural step [-]
+  std::string axis = "default";  // which axis this point varies
 };
 
 const char* mass_name(MassScalingKind k) {
   switch (k) {
-    case MassScalingKind::none: return "none";
-    case MassScalingKind::uniform: return "uniform";
-    case MassScalingKind::selective: return "selective";
+    case MassScalingKind::none:
+      return "none";
+    case MassScalingKind::uniform:
+      return "uniform";
+    case MassScalingKind::selective:
+      return "selective";
   }
   return "?";
 }
@@ -196,8 +199,8 @@ std::unique_ptr<ExplicitSolver> make_solver(Model& m, const Choice& c, SolverSet
 struct Result {
   std::string problem;
   Choice c;
-  std::string resolution;               // the problem's own resolution label
-  Real error = 0;                       // primary relative error [-]
+  std::string resolution;                             // the problem's own resolution label
+  Real error = 0;                                     // primary relative error [-]
   std::vector<std::pair<std::string, Real>> figures;  // named secondary figures
   double wall_s = 0, cpu_s = 0, load = 0;
   Step steps = 0;
@@ -206,9 +209,8 @@ struct Result {
   bool ok = true;
   std::string failure;
   bool front = false;
-  bool on_front_plot = true;            // false: reported only (grain_contact_stress)
+  bool on_front_plot = true;  // false: reported only (grain_contact_stress)
 };
-
 
 Real body_mass(const Model& m, Index b) {
   Real s = 0;
@@ -299,8 +301,8 @@ Result impact_head_on(const Choice& c) {
   // lost to vibration (1 - e; elastic disks: e -> ~0.996 at 1024 elements),
   // whichever is larger.
   r.error = std::max(std::abs(t_fe / t_h - 1), std::abs(1 - e));
-  r.figures = {{"t_contact_s", t_fe}, {"t_johnson_s", t_h}, {"duration_error", std::abs(t_fe / t_h - 1)},
-               {"restitution", e}};
+  r.figures = {
+      {"t_contact_s", t_fe}, {"t_johnson_s", t_h}, {"duration_error", std::abs(t_fe / t_h - 1)}, {"restitution", e}};
   return r;
 }
 
@@ -319,11 +321,14 @@ Result impact_oblique(const Choice& c) {
   // pi / n_boundary), and the normal dynamics as for the head-on impact
   // (sliding friction leaves them unchanged for disks): the largest of
   // |J_t / (mu J_n) - 1|, |t_contact / t_Johnson - 1| and |1 - e|.
-  const Real t_h = hertz::Cylinders{round_outer_radius(kArea, 16), 210e9, 0.294}.contact_duration(
-      kArea * 7850.0 / 2, 2 * kU);
+  const Real t_h =
+      hertz::Cylinders{round_outer_radius(kArea, 16), 210e9, 0.294}.contact_duration(kArea * 7850.0 / 2, 2 * kU);
   r.error = std::max({std::abs(jt / (mu * jn) - 1), std::abs(t_fe / t_h - 1), std::abs(1 - e)});
-  r.figures = {{"jt_over_mu_jn", ratio}, {"coulomb_violated", ratio > 1 + 1e-6 ? 1.0 : 0.0},
-               {"jt_over_mu_jn_centre_line", jt / (mu * jn)}, {"t_contact_s", t_fe}, {"restitution", e}};
+  r.figures = {{"jt_over_mu_jn", ratio},
+               {"coulomb_violated", ratio > 1 + 1e-6 ? 1.0 : 0.0},
+               {"jt_over_mu_jn_centre_line", jt / (mu * jn)},
+               {"t_contact_s", t_fe},
+               {"restitution", e}};
   return r;
 }
 
@@ -417,8 +422,11 @@ Result hertz(const Choice& c, int h_div) {
   r.elements = m.n_elements();
   const Real ea = std::abs(a_fe / a_h - 1), ep = std::abs(p0_fe / p0_h - 1), ev = std::abs(vm_fe / vm_h - 1);
   r.error = std::max({ea, ep, ev});
-  r.figures = {{"half_width_error", ea}, {"peak_pressure_error", ep}, {"von_mises_error", ev},
-               {"a_over_h", a_h / h}, {"force_N_per_m", f_sum}};
+  r.figures = {{"half_width_error", ea},
+               {"peak_pressure_error", ep},
+               {"von_mises_error", ev},
+               {"a_over_h", a_h / h},
+               {"force_N_per_m", f_sum}};
   return r;
 }
 
@@ -479,9 +487,10 @@ Result grain_contact_stress(const Choice& c) {
   r.elements = m.n_elements();
   r.added_mass = s->added_mass_fraction();
   r.error = std::abs(vm_fe / vm_h - 1);
-  r.figures = {{"vm_max_over_hertz", vm_fe / vm_h}, {"force_N_per_m", f},
-               {"hertz_half_width_over_element", std::sqrt(4 * f * R / (pi * estar)) /
-                                                     (R / (c.refine == 0 ? 2 : 8 * c.refine))}};
+  r.figures = {{"vm_max_over_hertz", vm_fe / vm_h},
+               {"force_N_per_m", f},
+               {"hertz_half_width_over_element",
+                std::sqrt(4 * f * R / (pi * estar)) / (R / (c.refine == 0 ? 2 : 8 * c.refine))}};
   return r;
 }
 
@@ -506,7 +515,10 @@ Result wave(const Choice& c, Index nx) {
       PrescribedVelocity p;
       p.node = j * (spec.nx + 1) + i;
       p.fix_y = true;
-      if (i == 0) { p.fix_x = true; p.vx = v0; }
+      if (i == 0) {
+        p.fix_x = true;
+        p.vx = v0;
+      }
       model.prescribed.push_back(p);
     }
   SolverSettings ss = solver_settings(c);
@@ -546,10 +558,9 @@ Result wave(const Choice& c, Index nx) {
 
 // ---- the 52-grain shear cell ---------------------------------------------------
 struct CellHistory {
-  std::vector<Real> kinetic;   // per sample [J/m]
-  std::vector<Real> profile;   // mean grain x velocity per bin / U over the window [-]
+  std::vector<Real> kinetic;  // per sample [J/m]
+  std::vector<Real> profile;  // mean grain x velocity per bin / U over the window [-]
 };
-
 
 // The cell built once at 64 quads per grain, then every grain re-meshed in
 // place with the choice's mesh and element (same centres and velocities): the
@@ -662,11 +673,24 @@ std::vector<Choice> grain_grid(bool quick, bool with_refine4) {
   }
   for (MassScalingKind k : {MassScalingKind::uniform, MassScalingKind::selective})
     for (Real f : quick ? std::vector<Real>{2.0} : std::vector<Real>{2.0, 4.0})
-      add("mass_scaling", [&](Choice& c) { c.mass = k; c.mass_factor = f; });
+      add("mass_scaling", [&](Choice& c) {
+        c.mass = k;
+        c.mass_factor = f;
+      });
   if (!quick) {  // combinations: a finer mesh bought back with selective mass scaling
-    add("combination", [&](Choice& c) { c.refine = 2; c.mass = MassScalingKind::selective; c.mass_factor = 2; });
-    add("combination", [&](Choice& c) { c.refine = 2; c.penalty = 0.3; });
-    add("combination", [&](Choice& c) { c.kind = ElementKind::quad4_full; c.penalty = 0.3; });
+    add("combination", [&](Choice& c) {
+      c.refine = 2;
+      c.mass = MassScalingKind::selective;
+      c.mass_factor = 2;
+    });
+    add("combination", [&](Choice& c) {
+      c.refine = 2;
+      c.penalty = 0.3;
+    });
+    add("combination", [&](Choice& c) {
+      c.kind = ElementKind::quad4_full;
+      c.penalty = 0.3;
+    });
   }
   return grid.choices;
 }
@@ -705,20 +729,19 @@ std::string to_json(const Result& r) {
     << ",\"penalty_scale\":" << r.c.penalty << ",\"mass_scaling\":\"" << mass_name(r.c.mass)
     << "\",\"mass_factor\":" << r.c.mass_factor << ",\"ok\":" << (r.ok ? "true" : "false");
   if (!r.ok) o << ",\"failure\":\"" << json_escape(r.failure) << "\"";
-  o << ",\"error\":" << r.error << ",\"pareto_front\":" << (r.front ? "true" : "false")
-    << ",\"wall_s\":" << r.wall_s << ",\"cpu_s\":" << r.cpu_s << ",\"load_average\":" << r.load
-    << ",\"steps\":" << r.steps << ",\"dt_s\":" << r.dt << ",\"elements\":" << r.elements
-    << ",\"added_mass_fraction\":" << r.added_mass;
+  o << ",\"error\":" << r.error << ",\"pareto_front\":" << (r.front ? "true" : "false") << ",\"wall_s\":" << r.wall_s
+    << ",\"cpu_s\":" << r.cpu_s << ",\"load_average\":" << r.load << ",\"steps\":" << r.steps << ",\"dt_s\":" << r.dt
+    << ",\"elements\":" << r.elements << ",\"added_mass_fraction\":" << r.added_mass;
   for (const auto& [k, v] : r.figures) o << ",\"" << k << "\":" << v;
-  o << ",\"threads\":1,\"cpu\":\"" << json_escape(cpu_model()) << "\",\"date\":\"" << utc_date()
-    << "\",\"build\":\"" << build_kind() << "\"}";
+  o << ",\"threads\":1,\"cpu\":\"" << json_escape(cpu_model()) << "\",\"date\":\"" << utc_date() << "\",\"build\":\""
+    << build_kind() << "\"}";
   return o.str();
 }
 
 std::string choice_text(const Result& r) {
   std::ostringstream o;
-  o << (r.resolution.empty() ? std::to_string(elements_per_grain(r.c.refine)) + " el/grain" : r.resolution)
-    << ", " << element_kind_name(r.c.kind) << ", safety " << r.c.safety << ", penalty " << r.c.penalty << ", mass "
+  o << (r.resolution.empty() ? std::to_string(elements_per_grain(r.c.refine)) + " el/grain" : r.resolution) << ", "
+    << element_kind_name(r.c.kind) << ", safety " << r.c.safety << ", penalty " << r.c.penalty << ", mass "
     << mass_text(r.c);
   return o.str();
 }
@@ -728,8 +751,8 @@ void write_markdown(const std::string& path, const std::vector<Result>& rs, doub
   std::ofstream f(path);
   f << "# Time against error (granfem-bench accuracy" << (quick ? " --quick" : "") << ")\n\n";
   f << "Machine: " << cpu_model() << "; " << utc_date() << "; " << build_kind()
-    << "; 1 thread; load average at the end " << load_average() << ". Suite: " << total_wall << " s wall, "
-    << total_cpu << " s CPU.\n\n";
+    << "; 1 thread; load average at the end " << load_average() << ". Suite: " << total_wall << " s wall, " << total_cpu
+    << " s CPU.\n\n";
   f << "Grid: one axis at a time around the defaults (64 elements per grain, quad4_1pt, safety 0.9, "
        "penalty 0.1, no mass scaling) plus a few combinations; not the Cartesian product. "
        "Error: relative, defined per problem in bench/bench_accuracy.cpp. Front: Pareto front of "
@@ -738,7 +761,8 @@ void write_markdown(const std::string& path, const std::vector<Result>& rs, doub
   for (const Result& r : rs) {
     if (r.problem != current) {
       current = r.problem;
-      f << "\n## " << current << "\n\n| front | axis | choice | error | CPU s | wall s | steps | dt [s] | "
+      f << "\n## " << current
+        << "\n\n| front | axis | choice | error | CPU s | wall s | steps | dt [s] | "
            "added mass | figures |\n|---|---|---|---|---|---|---|---|---|---|\n";
     }
     char buf[256];
@@ -815,12 +839,13 @@ int run_accuracy(const std::vector<std::string>& args) {
   bool quick = false;
   std::string out;
   for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--quick") quick = true;
-    else if (args[i] == "--out" && i + 1 < args.size()) out = args[++i];
+    if (args[i] == "--quick")
+      quick = true;
+    else if (args[i] == "--out" && i + 1 < args.size())
+      out = args[++i];
     else if (args[i] == "--default-suite") {
     } else {
-      std::fprintf(stderr, "accuracy: unknown argument %s (usage: accuracy [--quick] [--out DIR])\n",
-                   args[i].c_str());
+      std::fprintf(stderr, "accuracy: unknown argument %s (usage: accuracy [--quick] [--out DIR])\n", args[i].c_str());
       return 2;
     }
   }
@@ -870,7 +895,10 @@ int run_accuracy(const std::vector<std::string>& args) {
       var("element", 4, [](Choice& c) { c.kind = ElementKind::quad4_full; });
       for (Real p : {1.0, 3.0, 30.0}) var("penalty", 4, [&](Choice& c) { c.penalty = p; });
       var("safety", 4, [](Choice& c) { c.safety = 0.5; });
-      var("mass_scaling", 4, [](Choice& c) { c.mass = MassScalingKind::uniform; c.mass_factor = 2; });
+      var("mass_scaling", 4, [](Choice& c) {
+        c.mass = MassScalingKind::uniform;
+        c.mass_factor = 2;
+      });
     }
     for (const auto& [c, div] : hz)
       if (want("hertz")) guarded("hertz", c, [&] { return hertz(c, div); });
@@ -894,12 +922,17 @@ int run_accuracy(const std::vector<std::string>& args) {
       set(c);
       wv.push_back({c, nx});
     };
-    for (Index nx : quick ? std::vector<Index>{100} : std::vector<Index>{100, 200, 800}) var("elements", nx, [](Choice&) {});
+    for (Index nx : quick ? std::vector<Index>{100} : std::vector<Index>{100, 200, 800})
+      var("elements", nx, [](Choice&) {});
     if (!quick) {
       for (Real sf : {0.5, 1.0}) var("safety", 400, [&](Choice& c) { c.safety = sf; });
-      for (ElementKind k : {ElementKind::quad4_full, ElementKind::tri3}) var("element", 400, [&](Choice& c) { c.kind = k; });
+      for (ElementKind k : {ElementKind::quad4_full, ElementKind::tri3})
+        var("element", 400, [&](Choice& c) { c.kind = k; });
     }
-    var("mass_scaling", 400, [](Choice& c) { c.mass = MassScalingKind::uniform; c.mass_factor = 2; });
+    var("mass_scaling", 400, [](Choice& c) {
+      c.mass = MassScalingKind::uniform;
+      c.mass_factor = 2;
+    });
     for (const auto& [c, nx] : wv)
       if (want("wave")) guarded("wave", c, [&] { return wave(c, nx); });
   }
@@ -929,9 +962,16 @@ int run_accuracy(const std::vector<std::string>& args) {
     }
     for (MassScalingKind k : {MassScalingKind::uniform, MassScalingKind::selective})
       for (Real fct : quick ? std::vector<Real>{2.0} : std::vector<Real>{2.0, 4.0})
-        var("mass_scaling", [&](Choice& c) { c.mass = k; c.mass_factor = fct; });
+        var("mass_scaling", [&](Choice& c) {
+          c.mass = k;
+          c.mass_factor = fct;
+        });
     if (!quick)  // a finer mesh bought back with selective mass scaling
-      var("combination", [](Choice& c) { c.refine = 2; c.mass = MassScalingKind::selective; c.mass_factor = 2; });
+      var("combination", [](Choice& c) {
+        c.refine = 2;
+        c.mass = MassScalingKind::selective;
+        c.mass_factor = 2;
+      });
     for (const Choice& c : cell_grid.choices) {
       guarded("shear_cell", c, [&] {
         if (!rref.ok) throw Error("reference run failed: " + rref.failure);
@@ -951,9 +991,10 @@ int run_accuracy(const std::vector<std::string>& args) {
   }
   mark_fronts(rs);
   const double total_wall = seconds_since(t_suite), total_cpu = cpu_seconds() - c_suite;
-  std::printf("{\"bench\":\"accuracy\",\"summary\":true,\"runs\":%zu,\"suite_wall_s\":%.2f,\"suite_cpu_s\":%.2f,"
-              "\"quick\":%s,\"load_average\":%.2f}\n",
-              rs.size(), total_wall, total_cpu, quick ? "true" : "false", load_average());
+  std::printf(
+      "{\"bench\":\"accuracy\",\"summary\":true,\"runs\":%zu,\"suite_wall_s\":%.2f,\"suite_cpu_s\":%.2f,"
+      "\"quick\":%s,\"load_average\":%.2f}\n",
+      rs.size(), total_wall, total_cpu, quick ? "true" : "false", load_average());
   std::printf("Performance: accuracy suite %.1f s wall, %.1f s CPU, %zu runs\n", total_wall, total_cpu, rs.size());
   if (!out.empty()) {
     std::filesystem::create_directories(out);

@@ -33,9 +33,7 @@ namespace {
 
 // This process's CPU time [s]: on a shared machine the wall time also counts
 // waiting for a core; both are reported.
-double cpu_seconds() {
-  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
-}
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 struct Case {
   int grains = 10000;
@@ -102,8 +100,8 @@ Result measure(const Case& c) {
   Model m;
   m.materials = spec.materials;
   const std::size_t n_nodes = packed.grains.size() * meshes[0].x.size();  // as build_scene reserves
-  for (auto* v : {&m.nodes.x0, &m.nodes.y0, &m.nodes.x, &m.nodes.y, &m.nodes.vx, &m.nodes.vy, &m.nodes.fx,
-                  &m.nodes.fy, &m.nodes.mass})
+  for (auto* v : {&m.nodes.x0, &m.nodes.y0, &m.nodes.x, &m.nodes.y, &m.nodes.vx, &m.nodes.vy, &m.nodes.fx, &m.nodes.fy,
+                  &m.nodes.mass})
     v->reserve(n_nodes);
   m.nodes.body.reserve(n_nodes);
   for (const PlacedGrain& g : packed.grains)
@@ -114,16 +112,16 @@ Result measure(const Case& c) {
   j.precision(6);
   j << "{\"bench\":\"build_scene\",\"grains\":" << rep.particles << ",\"shapes\":\"" << c.shapes
     << "\",\"solid_fraction\":" << rep.solid_fraction << ",\"roughness_bottom\":" << rep.roughness_bottom
-    << ",\"elements\":" << rep.elements << ",\"nodes\":" << rep.nodes << ",\"packing_method\":\""
-    << rep.packing_method << "\",\"wall_seconds\":" << best << ",\"cpu_seconds\":" << best_cpu << ",\"us_per_grain\":" << 1e6 * best / rep.particles
-    << ",\"phase_seconds\":{\"mesh_kinds\":" << t_mesh << ",\"packing\":" << t_pack
-    << ",\"append_grains\":" << t_add << "},\"repeats\":" << c.repeats << ",\"threads\":1,\"cpu\":\""
-    << cpu_model() << "\",\"date\":\"" << utc_date() << "\",\"build\":\"" << build_kind() << "\"}";
+    << ",\"elements\":" << rep.elements << ",\"nodes\":" << rep.nodes << ",\"packing_method\":\"" << rep.packing_method
+    << "\",\"wall_seconds\":" << best << ",\"cpu_seconds\":" << best_cpu
+    << ",\"us_per_grain\":" << 1e6 * best / rep.particles << ",\"phase_seconds\":{\"mesh_kinds\":" << t_mesh
+    << ",\"packing\":" << t_pack << ",\"append_grains\":" << t_add << "},\"repeats\":" << c.repeats
+    << ",\"threads\":1,\"cpu\":\"" << cpu_model() << "\",\"date\":\"" << utc_date() << "\",\"build\":\"" << build_kind()
+    << "\"}";
   char row[400];
   std::snprintf(row, sizeof row, "| %d | %s | %.3f | %.2f | %s | %d | %.3f | %.3f | %.1f | %.4f | %.3f | %.3f |\n",
-                rep.particles, c.shapes.c_str(), rep.solid_fraction, rep.roughness_bottom,
-                rep.packing_method.c_str(), rep.elements, best, best_cpu, 1e6 * best / rep.particles, t_mesh,
-                t_pack, t_add);
+                rep.particles, c.shapes.c_str(), rep.solid_fraction, rep.roughness_bottom, rep.packing_method.c_str(),
+                rep.elements, best, best_cpu, 1e6 * best / rep.particles, t_mesh, t_pack, t_add);
   return {j.str(), row};
 }
 
@@ -138,14 +136,22 @@ int build_scene_main(const std::vector<std::string>& args) {
         if (i + 1 >= args.size()) throw std::runtime_error(a + " needs a value");
         return args[++i];
       };
-      if (a == "--grains") c.grains = std::stoi(next());
-      else if (a == "--solid-fraction") c.solid_fraction = std::stod(next());
-      else if (a == "--shapes") c.shapes = next();
-      else if (a == "--roughness") c.roughness = std::stod(next());
-      else if (a == "--repeats") c.repeats = std::stoi(next());
-      else if (a == "--default-suite") suite = true;
-      else if (a == "--out") out = next();
-      else throw std::runtime_error("unknown option " + a);
+      if (a == "--grains")
+        c.grains = std::stoi(next());
+      else if (a == "--solid-fraction")
+        c.solid_fraction = std::stod(next());
+      else if (a == "--shapes")
+        c.shapes = next();
+      else if (a == "--roughness")
+        c.roughness = std::stod(next());
+      else if (a == "--repeats")
+        c.repeats = std::stoi(next());
+      else if (a == "--default-suite")
+        suite = true;
+      else if (a == "--out")
+        out = next();
+      else
+        throw std::runtime_error("unknown option " + a);
     }
     if (c.shapes != "round" && c.shapes != "mixed") throw std::runtime_error("--shapes must be round or mixed");
     if (!suite) {
@@ -160,8 +166,10 @@ int build_scene_main(const std::vector<std::string>& args) {
        << "| grains | shapes | solid fraction | R bottom | packing | elements | build wall s | build cpu s "
           "| us/grain (wall) | mesh s | pack s | append s |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     std::vector<std::string> lines;
-    const std::vector<Case> cases = {{10000, 0.178, "round", 0, 3}, {10000, 0.178, "round", 1, 3},
-                                     {10000, 0.178, "mixed", 0, 3}, {10000, 0.55, "round", 0, 3}};
+    const std::vector<Case> cases = {{10000, 0.178, "round", 0, 3},
+                                     {10000, 0.178, "round", 1, 3},
+                                     {10000, 0.178, "mixed", 0, 3},
+                                     {10000, 0.55, "round", 0, 3}};
     for (const Case& k : cases) {
       const Result r = measure(k);
       std::printf("%s\n", r.json.c_str());

@@ -12,9 +12,7 @@ namespace granfem::bench {
 
 using Clock = std::chrono::steady_clock;
 
-inline double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+inline double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // CPU model from /proc/cpuinfo ("unknown" elsewhere).
 inline std::string cpu_model() {

@@ -43,8 +43,8 @@ double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC
 
 std::string machine_json(int threads) {
   std::ostringstream s;
-  s << "\"threads\":" << threads << ",\"cpu\":\"" << cpu_model() << "\",\"date\":\"" << utc_date()
-    << "\",\"build\":\"" << build_kind() << "\"";
+  s << "\"threads\":" << threads << ",\"cpu\":\"" << cpu_model() << "\",\"date\":\"" << utc_date() << "\",\"build\":\""
+    << build_kind() << "\"";
   return s.str();
 }
 
@@ -141,8 +141,8 @@ ScalingResult scaling_case(int n_grains, int threads) {
   std::ostringstream j;
   j << "{\"bench\":\"contact-scaling\",\"grains\":" << n_grains << ",\"solid_fraction\":" << solid_fraction
     << ",\"elements\":" << m.n_elements() << ",\"boundary_segments\":" << r.boundary_segments
-    << ",\"candidate_pairs\":" << r.candidates << ",\"active_contacts\":" << r.active_contacts
-    << ",\"steps\":" << steps << ",\"broad_phase_rebuilds\":" << r.rebuilds << ",\"skin_m\":" << skin
+    << ",\"candidate_pairs\":" << r.candidates << ",\"active_contacts\":" << r.active_contacts << ",\"steps\":" << steps
+    << ",\"broad_phase_rebuilds\":" << r.rebuilds << ",\"skin_m\":" << skin
     << ",\"contact_ns_per_step\":" << r.ns_per_step << ",\"contact_cpu_ns_per_step\":" << r.cpu_ns_per_step
     << ",\"cpu_ns_per_grain_step\":" << r.ns_per_grain_step << ",\"cpu_ns_per_candidate\":" << r.ns_per_candidate
     << ",\"rebuild_ms\":" << r.rebuild_ms << "," << machine_json(threads) << "}";
@@ -156,7 +156,10 @@ double fitted_exponent(const std::vector<ScalingResult>& rs) {
   const double n = static_cast<double>(rs.size());
   for (const auto& r : rs) {
     const double x = std::log(r.grains), y = std::log(r.cpu_ns_per_step);
-    sx += x; sy += y; sxx += x * x; sxy += x * y;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
   }
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
@@ -227,16 +230,18 @@ std::string shear_cell_split(int threads, int steps, std::string& md) {
     << ",\"steps\":" << steps << ",\"dt_s\":" << with.dt() << ",\"stable_dt_with_contact_s\":" << with.stable_dt()
     << ",\"stable_dt_without_contact_s\":" << without.stable_dt() << ",\"step_ns\":" << 1e9 * t_with
     << ",\"elements_ns\":" << 1e9 * t_elements << ",\"contact_ns\":" << 1e9 * t_contact
-    << ",\"integration_ns\":" << 1e9 * t_integration << ",\"contact_alone_ns\":" << 1e9 * t_contact_alone << ",\"contact_fraction\":" << t_contact / t_with
-    << ",\"candidate_pairs\":" << st.candidate_pairs << ",\"active_pairs\":" << st.active_pairs << ",\"broad_phase_rebuilds\":" << st.broad_phase_rebuilds
-    << ",\"max_penetration_m\":" << st.max_penetration << ",\"max_penetration_rel\":" << st.max_penetration_rel
-    << "," << machine_json(threads) << "}";
+    << ",\"integration_ns\":" << 1e9 * t_integration << ",\"contact_alone_ns\":" << 1e9 * t_contact_alone
+    << ",\"contact_fraction\":" << t_contact / t_with << ",\"candidate_pairs\":" << st.candidate_pairs
+    << ",\"active_pairs\":" << st.active_pairs << ",\"broad_phase_rebuilds\":" << st.broad_phase_rebuilds
+    << ",\"max_penetration_m\":" << st.max_penetration << ",\"max_penetration_rel\":" << st.max_penetration_rel << ","
+    << machine_json(threads) << "}";
   char row[256];
   std::snprintf(row, sizeof row,
                 "\n52-grain shear cell (%d elements), %d steps, %d thread(s): one step %.1f us = elements %.1f + "
-                "contact %.1f + integration %.1f us (contact %.0f %%; contact alone %.1f us); stable step with/without contact %.4e / %.4e s\n",
-                base.n_elements(), steps, threads, 1e6 * t_with, 1e6 * t_elements, 1e6 * t_contact,
-                1e6 * t_integration, 100 * t_contact / t_with, 1e6 * t_contact_alone, with.stable_dt(), without.stable_dt());
+                "contact %.1f + integration %.1f us (contact %.0f %%; contact alone %.1f us); stable step with/without "
+                "contact %.4e / %.4e s\n",
+                base.n_elements(), steps, threads, 1e6 * t_with, 1e6 * t_elements, 1e6 * t_contact, 1e6 * t_integration,
+                100 * t_contact / t_with, 1e6 * t_contact_alone, with.stable_dt(), without.stable_dt());
   md += row;
   return j.str();
 }
@@ -253,12 +258,18 @@ int contact_scaling_main(const std::vector<std::string>& args) {
         if (i + 1 >= args.size()) throw std::runtime_error(a + " needs a value");
         return args[++i];
       };
-      if (a == "--default-suite") suite = true;
-      else if (a == "--out") out = next();
-      else if (a == "--threads") threads = std::stoi(next());
-      else if (a == "--grains") sizes = {std::stoi(next())};
-      else if (a == "--cell-steps") cell_steps = std::stoi(next());
-      else throw std::runtime_error("unknown option " + a + " (--grains N, --threads T, --cell-steps S, --out DIR)");
+      if (a == "--default-suite")
+        suite = true;
+      else if (a == "--out")
+        out = next();
+      else if (a == "--threads")
+        threads = std::stoi(next());
+      else if (a == "--grains")
+        sizes = {std::stoi(next())};
+      else if (a == "--cell-steps")
+        cell_steps = std::stoi(next());
+      else
+        throw std::runtime_error("unknown option " + a + " (--grains N, --threads T, --cell-steps S, --out DIR)");
     }
     (void)suite;  // the default suite is the default configuration
     std::vector<ScalingResult> rs;
@@ -280,10 +291,12 @@ int contact_scaling_main(const std::vector<std::string>& args) {
     for (std::size_t i = 0; i < rs.size(); ++i) summary << (i ? "," : "") << rs[i].rebuilds;
     summary << "]," << machine_json(threads) << "}";
     std::printf("%s\n", summary.str().c_str());
-    std::string md = "# Contact benchmark\n\nCPU: " + cpu_model() + "  \nDate: " + utc_date() + "  \nBuild: " +
-                     build_kind() + "  \nCommand: `build/granfem-bench contact-scaling --default-suite`\n\n" +
+    std::string md = "# Contact benchmark\n\nCPU: " + cpu_model() + "  \nDate: " + utc_date() +
+                     "  \nBuild: " + build_kind() +
+                     "  \nCommand: `build/granfem-bench contact-scaling --default-suite`\n\n" +
                      "| grains | boundary segments | candidates | active contacts | steps | rebuilds | wall ns/step | "
-                     "CPU ns/step | ns/grain-step (CPU) | ns/candidate (CPU) | rebuild ms |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+                     "CPU ns/step | ns/grain-step (CPU) | ns/candidate (CPU) | rebuild ms "
+                     "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : rs) {
       char row[256];
       std::snprintf(row, sizeof row, "| %d | %d | %d | %d | %d | %d | %.0f | %.0f | %.1f | %.1f | %.2f |\n", r.grains,
@@ -293,7 +306,8 @@ int contact_scaling_main(const std::vector<std::string>& args) {
       md += row;
     }
     char ex[128];
-    std::snprintf(ex, sizeof ex, "\nFitted exponent of contact time against grain count: %.3f (target <= 1.15)\n", exponent);
+    std::snprintf(ex, sizeof ex, "\nFitted exponent of contact time against grain count: %.3f (target <= 1.15)\n",
+                  exponent);
     md += ex;
     const std::string cell = shear_cell_split(threads, cell_steps, md);
     std::printf("%s\n", cell.c_str());

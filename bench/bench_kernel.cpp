@@ -61,7 +61,11 @@ double stream_triad_gbps(int threads) {
   const std::size_t n = std::size_t(1) << 24;  // 3 x 128 MiB
   std::unique_ptr<double[]> a(new double[n]), b(new double[n]), c(new double[n]);
 #pragma omp parallel for num_threads(threads) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) { a[i] = 0; b[i] = 1; c[i] = 2; }
+  for (std::size_t i = 0; i < n; ++i) {
+    a[i] = 0;
+    b[i] = 1;
+    c[i] = 2;
+  }
   double best = 1e30;
   for (int rep = 0; rep < 5; ++rep) {
     const auto t0 = Clock::now();
@@ -80,7 +84,6 @@ struct Case {
   int threads;
   Step steps = 0;  // 0 = automatic
 };
-
 
 struct Result {
   std::string json;
@@ -112,8 +115,8 @@ class Plate {
     solver_ = std::make_unique<ExplicitSolver>(model_, s);
     mirror_ = s.coordinate_mirror && kind == ElementKind::quad4_1pt && cpu_has_avx512_loops();
     // The phase-split copy: same kernels, same data, driven here directly.
-    ref_ = build_element_reference(model_.blocks[0], model_.nodes, LinearElastic{}, model_.plane,
-                                   model_.thickness, s.hourglass_coefficient);
+    ref_ = build_element_reference(model_.blocks[0], model_.nodes, LinearElastic{}, model_.plane, model_.thickness,
+                                   s.hourglass_coefficient);
     cf_.assign(2 * (static_cast<size_t>(ref_.npe) * ref_.n + 1), 0);  // + the map's zero slot
     map_ = build_node_corner_map(nd.n_nodes(), {&ref_.conn}, {0});
     inv_mass_.resize(nd.n_nodes());
@@ -126,13 +129,13 @@ class Plate {
   // forces written and read back, per-node arrays of the gather and update.
   double bytes_per_element() const {
     const double ne = ref_.n, nn = model_.nodes.n_nodes();
-    double elem = ref_.npe * sizeof(Index) + (ref_.gx.size() + ref_.gy.size() + ref_.wt.size() +
-                                             ref_.gamma.size() + ref_.k_hg.size()) * 8.0 / ne;
+    double elem = ref_.npe * sizeof(Index) +
+                  (ref_.gx.size() + ref_.gy.size() + ref_.wt.size() + ref_.gamma.size() + ref_.k_hg.size()) * 8.0 / ne;
     // quad4_1pt reads only the a = 0, 1 slices of gx, gy and gamma (the other
     // two corners are derived: corotational_kernel.hpp, quad4_1pt_forces_one).
     if (ref_.kind == ElementKind::quad4_1pt) elem -= 6 * 8.0;
-    elem += 2.0 * ref_.npe * 8;                  // corner fx, fy written
-    elem += 2.0 * ref_.npe * 8 + ref_.npe * 4;   // read back by the gather + CSR corner ids
+    elem += 2.0 * ref_.npe * 8;                 // corner fx, fy written
+    elem += 2.0 * ref_.npe * 8 + ref_.npe * 4;  // read back by the gather + CSR corner ids
     // per node: x, y read by the elements (16), CSR offset (4), f written (16) and
     // read (16), 1/m (8), v and x read and written (64); with the coordinate
     // mirror (AVX-512 CPUs, quad4_1pt), its (x, y) pairs written and read back
@@ -188,8 +191,10 @@ class Plate {
       {
         Index b, e;
         chunk(ref_.n, omp_get_thread_num(), threads, b, e);
-        if (mirror_) quad4_1pt_forces_from_pairs(ref_, xy.data(), b, e, cf_.data());
-        else element_forces(ref_, x.data(), y.data(), b, e, cf_.data(), nullptr);
+        if (mirror_)
+          quad4_1pt_forces_from_pairs(ref_, xy.data(), b, e, cf_.data());
+        else
+          element_forces(ref_, x.data(), y.data(), b, e, cf_.data(), nullptr);
       }
       auto tb = Clock::now();
 #pragma omp parallel num_threads(threads)
@@ -197,8 +202,13 @@ class Plate {
         Index b, e;
         chunk(nn, omp_get_thread_num(), threads, b, e);
         gather_and_update(b, e, map_, cf_.data(), false, cd,
-                          NodeArrays{.fx = fx.data(), .fy = fy.data(), .inv_mass = inv_mass_.data(),
-                                     .vx = vx.data(), .vy = vy.data(), .x = x.data(), .y = y.data(),
+                          NodeArrays{.fx = fx.data(),
+                                     .fy = fy.data(),
+                                     .inv_mass = inv_mass_.data(),
+                                     .vx = vx.data(),
+                                     .vy = vy.data(),
+                                     .x = x.data(),
+                                     .y = y.data(),
                                      .xy = mirror_ ? xy.data() : nullptr},
                           mirror_);
       }
@@ -226,13 +236,12 @@ class Plate {
     o << "{\"bench\":\"kernel\",\"element\":\"" << element_kind_name(kind_) << "\",\"elements\":" << ne
       << ",\"nodes\":" << nn << ",\"threads\":" << threads << ",\"steps\":" << steps
       << ",\"ns_per_element_step\":" << r.ns_step << ",\"ns_per_element_step_best\":" << r.ns_best
-      << ",\"ns_per_element_step_mean\":" << r.ns_mean
-      << ",\"cpu_ns_per_element_step_per_thread\":" << r.ns_cpu << ",\"ns_elements\":" << r.ns_elements
-      << ",\"ns_node_pass\":" << r.ns_node_pass << ",\"coordinate_mirror\":" << (mirror_ ? "true" : "false")
-      << ",\"bytes_per_element\":" << r.bytes << ",\"stream_triad_GBps\":" << r.triad
-      << ",\"bandwidth_bound_ns\":" << ns_bound << ",\"ratio_to_bandwidth_bound\":" << r.ratio
-      << ",\"dt_s\":" << solver_->dt() << ",\"cpu\":\"" << cpu_model() << "\",\"date\":\""
-      << utc_date() << "\",\"loadavg_1min\":" << load_average() << ",\"build\":\"" << build_kind()
+      << ",\"ns_per_element_step_mean\":" << r.ns_mean << ",\"cpu_ns_per_element_step_per_thread\":" << r.ns_cpu
+      << ",\"ns_elements\":" << r.ns_elements << ",\"ns_node_pass\":" << r.ns_node_pass
+      << ",\"coordinate_mirror\":" << (mirror_ ? "true" : "false") << ",\"bytes_per_element\":" << r.bytes
+      << ",\"stream_triad_GBps\":" << r.triad << ",\"bandwidth_bound_ns\":" << ns_bound
+      << ",\"ratio_to_bandwidth_bound\":" << r.ratio << ",\"dt_s\":" << solver_->dt() << ",\"cpu\":\"" << cpu_model()
+      << "\",\"date\":\"" << utc_date() << "\",\"loadavg_1min\":" << load_average() << ",\"build\":\"" << build_kind()
       << "\"}";
     r.json = o.str();
     return r;
@@ -249,10 +258,14 @@ class Plate {
 };
 
 int parse_kind(const std::string& s, ElementKind& k) {
-  if (s == "quad4_1pt") k = ElementKind::quad4_1pt;
-  else if (s == "quad4_full") k = ElementKind::quad4_full;
-  else if (s == "tri3") k = ElementKind::tri3;
-  else return 1;
+  if (s == "quad4_1pt")
+    k = ElementKind::quad4_1pt;
+  else if (s == "quad4_full")
+    k = ElementKind::quad4_full;
+  else if (s == "tri3")
+    k = ElementKind::tri3;
+  else
+    return 1;
   return 0;
 }
 
@@ -274,11 +287,16 @@ int kernel_main(const std::vector<std::string>& args) {
         std::fprintf(stderr, "kernel: --element must be quad4_1pt, quad4_full or tri3\n");
         return 2;
       }
-    } else if (a == "--elements") elements = static_cast<Index>(std::stod(next()));
-    else if (a == "--threads") threads = std::stoi(next());
-    else if (a == "--steps") steps = std::stoll(next());
-    else if (a == "--default-suite") suite = true;
-    else if (a == "--out") out = next();
+    } else if (a == "--elements")
+      elements = static_cast<Index>(std::stod(next()));
+    else if (a == "--threads")
+      threads = std::stoi(next());
+    else if (a == "--steps")
+      steps = std::stoll(next());
+    else if (a == "--default-suite")
+      suite = true;
+    else if (a == "--out")
+      out = next();
     else {
       std::fprintf(stderr, "kernel: unknown option %s\n", a.c_str());
       return 2;
@@ -331,9 +349,9 @@ int kernel_main(const std::vector<std::string>& args) {
         std::snprintf(row, sizeof row,
                       "| %s | %d | %d | %.2f (%.2f-%.2f) | %.2f | %.2f | %.2f | %.2f | %.0f | %.1f | %.2f "
                       "| %.2f | %s | %.1f |\n",
-                      element_kind_name(k), p.n_elements(), t, r.ns_step, rs.front().ns_step,
-                      rs.back().ns_step, r.ns_best, r.ns_cpu, r.ns_elements, r.ns_node_pass,
-                      r.bytes, r.triad, r.bytes / r.triad, r.ratio, speedup, load_average());
+                      element_kind_name(k), p.n_elements(), t, r.ns_step, rs.front().ns_step, rs.back().ns_step,
+                      r.ns_best, r.ns_cpu, r.ns_elements, r.ns_node_pass, r.bytes, r.triad, r.bytes / r.triad, r.ratio,
+                      speedup, load_average());
         md << row;
       }
     }

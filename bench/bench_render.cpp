@@ -41,10 +41,10 @@
 
 #include "bench/bench_common.hpp"
 #include "bench/bench_registry.hpp"
+#include "frame/frame.hpp"
 #include "render/fringe_renderer.hpp"
 #include "render/movie_encoder.hpp"
 #include "render/offscreen_context.hpp"
-#include "frame/frame.hpp"
 
 namespace granfem::bench {
 namespace {
@@ -202,16 +202,18 @@ std::string run_case(const Case& c, const std::string& movie_path) {
   const double target = c.elements > 50000 ? 200.0 : 40.0;
   std::ostringstream os;
   char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "{\"bench\":\"render\",\"elements\":%d,\"grains\":%zu,\"backend\":\"%s\",\"backend_description\":\"%s\","
-                "\"width\":%d,\"height\":%d,\"frames\":%d,\"ms_render\":%.2f,\"ms_encode\":%.2f,\"ms_total\":%.2f,"
-                "\"ms_wall_per_frame\":%.2f,\"cpu_ms_per_frame\":%.2f,\"load_average\":%.2f,\"ms_encoder_flush\":%.1f,\"target_ms\":%.0f,\"meets_target\":%s,"
-                "\"encoder\":\"%s\",\"preset\":\"%s\",\"crf\":%d,\"hardware_threads\":%u,\"cpu\":\"%s\",\"date\":\"%s\","
-                "\"build\":\"%s\"}",
-                f.n_cells(), f.bodies.size(), render::backend_name(c.backend), ctx.description().c_str(), c.width,
-                c.height, frames, median(t_render), median(t_encode), total, wall_per_frame, cpu_per_frame, load_average(), ms_finish, target,
-                judged <= target ? "true" : "false", enc.encoder_name().c_str(), c.preset.c_str(), c.crf,
-                std::thread::hardware_concurrency(), cpu_model().c_str(), utc_date().c_str(), build_kind().c_str());
+  std::snprintf(
+      buf, sizeof buf,
+      "{\"bench\":\"render\",\"elements\":%d,\"grains\":%zu,\"backend\":\"%s\",\"backend_description\":\"%s\","
+      "\"width\":%d,\"height\":%d,\"frames\":%d,\"ms_render\":%.2f,\"ms_encode\":%.2f,\"ms_total\":%.2f,"
+      "\"ms_wall_per_frame\":%.2f,\"cpu_ms_per_frame\":%.2f,\"load_average\":%.2f,\"ms_encoder_flush\":%.1f,\"target_"
+      "ms\":%.0f,\"meets_target\":%s,"
+      "\"encoder\":\"%s\",\"preset\":\"%s\",\"crf\":%d,\"hardware_threads\":%u,\"cpu\":\"%s\",\"date\":\"%s\","
+      "\"build\":\"%s\"}",
+      f.n_cells(), f.bodies.size(), render::backend_name(c.backend), ctx.description().c_str(), c.width, c.height,
+      frames, median(t_render), median(t_encode), total, wall_per_frame, cpu_per_frame, load_average(), ms_finish,
+      target, judged <= target ? "true" : "false", enc.encoder_name().c_str(), c.preset.c_str(), c.crf,
+      std::thread::hardware_concurrency(), cpu_model().c_str(), utc_date().c_str(), build_kind().c_str());
   os << buf;
   return os.str();
 }
@@ -226,15 +228,24 @@ int bench_render(const std::vector<std::string>& args) {
       if (i + 1 >= args.size()) throw std::runtime_error("granfem-bench render: " + a + " needs a value");
       return args[++i];
     };
-    if (a == "--default-suite") suite = true;
-    else if (a == "--out") out = next();
-    else if (a == "--elements") one.elements = std::stoll(next());
-    else if (a == "--backend") one.backend = render::parse_backend(next());
-    else if (a == "--frames") one.frames = std::stoi(next());
-    else if (a == "--width") one.width = std::stoi(next());
-    else if (a == "--height") one.height = std::stoi(next());
-    else if (a == "--preset") one.preset = next();
-    else if (a == "--crf") one.crf = std::stoi(next());
+    if (a == "--default-suite")
+      suite = true;
+    else if (a == "--out")
+      out = next();
+    else if (a == "--elements")
+      one.elements = std::stoll(next());
+    else if (a == "--backend")
+      one.backend = render::parse_backend(next());
+    else if (a == "--frames")
+      one.frames = std::stoi(next());
+    else if (a == "--width")
+      one.width = std::stoi(next());
+    else if (a == "--height")
+      one.height = std::stoi(next());
+    else if (a == "--preset")
+      one.preset = next();
+    else if (a == "--crf")
+      one.crf = std::stoi(next());
     else {
       std::fprintf(stderr, "granfem-bench render: unknown option %s\n", a.c_str());
       return 2;
@@ -247,7 +258,8 @@ int bench_render(const std::vector<std::string>& args) {
   } else {
     cases.push_back(one);
   }
-  const std::filesystem::path movie_dir = out.empty() ? std::filesystem::temp_directory_path() : std::filesystem::path(out);
+  const std::filesystem::path movie_dir =
+      out.empty() ? std::filesystem::temp_directory_path() : std::filesystem::path(out);
   std::filesystem::create_directories(movie_dir);
   std::vector<std::string> lines;
   int rc = 0;
@@ -283,8 +295,8 @@ int bench_render(const std::vector<std::string>& args) {
         v.erase(std::remove(v.begin(), v.end(), '"'), v.end());
         return v;
       };
-      md << "| " << val("elements") << " | " << val("backend") << " | " << val("width") << "x" << val("height")
-         << " | " << val("ms_render") << " | " << val("ms_encode") << " | " << val("ms_total") << " | "
+      md << "| " << val("elements") << " | " << val("backend") << " | " << val("width") << "x" << val("height") << " | "
+         << val("ms_render") << " | " << val("ms_encode") << " | " << val("ms_total") << " | "
          << val("ms_wall_per_frame") << " | " << val("cpu_ms_per_frame") << " | " << val("load_average") << " | "
          << val("target_ms") << " |\n";
     }

@@ -45,8 +45,8 @@ ContactSettings paper_contact(Real mu) {
 }
 
 struct Histories {
-  std::vector<Real> kinetic;                 // per sample [J/m]
-  std::vector<std::vector<Real>> grain_max;  // per sample, per grain: max von Mises [Pa]
+  std::vector<Real> kinetic;                    // per sample [J/m]
+  std::vector<std::vector<Real>> grain_max;     // per sample, per grain: max von Mises [Pa]
   std::vector<Real> profile_mom, profile_mass;  // per bin sums
   double wall_solver = 0, wall_sampling = 0;
   Step steps = 0, element_updates = 0;
@@ -125,8 +125,7 @@ Real relative_l2(const std::vector<Real>& a, const std::vector<Real>& ref) {
 
 std::vector<Real> profile(const Histories& h) {
   std::vector<Real> p(h.profile_mom.size(), 0);
-  for (size_t i = 0; i < p.size(); ++i)
-    p[i] = h.profile_mass[i] > 0 ? h.profile_mom[i] / h.profile_mass[i] / kU : 0;
+  for (size_t i = 0; i < p.size(); ++i) p[i] = h.profile_mass[i] > 0 ? h.profile_mom[i] / h.profile_mass[i] / kU : 0;
   return p;
 }
 
@@ -139,8 +138,10 @@ int bench_skip_idle(const std::vector<std::string>& args) {
   ActivitySettings::Vibration vibration = ActivitySettings{}.vibration;
   for (size_t i = 0; i < args.size(); ++i) {
     auto next = [&]() -> std::string { return i + 1 < args.size() ? args[++i] : ""; };
-    if (args[i] == "--window") window = std::stod(next());
-    else if (args[i] == "--skipping-only") skipping_only = true;
+    if (args[i] == "--window")
+      window = std::stod(next());
+    else if (args[i] == "--skipping-only")
+      skipping_only = true;
     else if (args[i] == "--vibration") {
       const std::string v = next();
       if (v != "modal" && v != "drop") {
@@ -148,26 +149,33 @@ int bench_skip_idle(const std::vector<std::string>& args) {
         return 2;
       }
       vibration = v == "modal" ? ActivitySettings::Vibration::modal : ActivitySettings::Vibration::drop;
+    } else if (args[i] == "--sample")
+      sample = std::stod(next());
+    else if (args[i] == "--threads")
+      threads = std::stoi(next());
+    else if (args[i] == "--bins")
+      bins = std::stoi(next());
+    else if (args[i] == "--energy-ratio")
+      energy_ratio = std::stod(next());
+    else if (args[i] == "--out")
+      out = next();
+    else if (args[i] == "--default-suite") {
+    } else {
+      std::fprintf(stderr, "skip-idle: unknown option %s\n", args[i].c_str());
+      return 2;
     }
-    else if (args[i] == "--sample") sample = std::stod(next());
-    else if (args[i] == "--threads") threads = std::stoi(next());
-    else if (args[i] == "--bins") bins = std::stoi(next());
-    else if (args[i] == "--energy-ratio") energy_ratio = std::stod(next());
-    else if (args[i] == "--out") out = next();
-    else if (args[i] == "--default-suite") {}
-    else { std::fprintf(stderr, "skip-idle: unknown option %s\n", args[i].c_str()); return 2; }
   }
   Real dt = 0;
   if (skipping_only) {
     // Profiling aid: the skipping run alone, no reference and no errors.
     const Histories skip = run(true, window, sample, threads, bins, energy_ratio, vibration, dt);
-    std::printf("{\"bench\":\"skip-idle\",\"skipping_only\":true,\"window_s\":%.6g,\"dt_s\":%.6e,"
-                "\"wall_s_skipping\":%.4f,\"wall_s_sampling_skipping\":%.4f,\"steps\":%lld,"
-                "\"us_per_step\":%.4f,\"element_updates\":%lld,\"wakes\":%d,\"deactivations\":%d}\n",
-                window, dt, skip.wall_solver, skip.wall_sampling, static_cast<long long>(skip.steps),
-                skip.wall_solver / std::max<Step>(1, skip.steps) * 1e6,
-                static_cast<long long>(skip.element_updates), static_cast<int>(skip.wakes),
-                static_cast<int>(skip.deactivations));
+    std::printf(
+        "{\"bench\":\"skip-idle\",\"skipping_only\":true,\"window_s\":%.6g,\"dt_s\":%.6e,"
+        "\"wall_s_skipping\":%.4f,\"wall_s_sampling_skipping\":%.4f,\"steps\":%lld,"
+        "\"us_per_step\":%.4f,\"element_updates\":%lld,\"wakes\":%d,\"deactivations\":%d}\n",
+        window, dt, skip.wall_solver, skip.wall_sampling, static_cast<long long>(skip.steps),
+        skip.wall_solver / std::max<Step>(1, skip.steps) * 1e6, static_cast<long long>(skip.element_updates),
+        static_cast<int>(skip.wakes), static_cast<int>(skip.deactivations));
     return 0;
   }
   const Histories ref = run(false, window, sample, threads, bins, energy_ratio, vibration, dt);
@@ -179,7 +187,10 @@ int bench_skip_idle(const std::vector<std::string>& args) {
   for (size_t b = 0; b < nb; ++b) {
     Real sum = 0;
     for (const auto& g : ref.grain_max) sum += g[b];
-    if (sum > worst_int) { worst_int = sum; worst = b; }
+    if (sum > worst_int) {
+      worst_int = sum;
+      worst = b;
+    }
   }
   std::vector<Real> sr, ss;
   for (const auto& g : ref.grain_max) sr.push_back(g[worst]);
@@ -190,7 +201,8 @@ int bench_skip_idle(const std::vector<std::string>& args) {
   char json[2048];
   std::snprintf(json, sizeof json,
                 "{\"bench\":\"skip-idle\",\"scene\":\"paper fig3a, 52 round grains, R=1, mu=0.25\","
-                "\"energy_ratio\":%.3g,\"vibration\":\"%s\",\"window_s\":%.6g,\"sample_s\":%.6g,\"dt_s\":%.6e,\"threads\":%d,\"bins\":%d,"
+                "\"energy_ratio\":%.3g,\"vibration\":\"%s\",\"window_s\":%.6g,\"sample_s\":%.6g,\"dt_s\":%.6e,"
+                "\"threads\":%d,\"bins\":%d,"
                 "\"wall_s_all_active\":%.4f,\"wall_s_skipping\":%.4f,\"speedup\":%.3f,"
                 "\"wall_s_sampling_all_active\":%.4f,\"wall_s_sampling_skipping\":%.4f,"
                 "\"steps_all_active\":%lld,\"steps_skipping\":%lld,"
@@ -199,14 +211,13 @@ int bench_skip_idle(const std::vector<std::string>& args) {
                 "\"balance_error_all_active\":%.3e,\"balance_error_skipping\":%.3e,"
                 "\"error_velocity_profile\":%.5f,\"error_kinetic_energy\":%.5f,\"error_stress_history\":%.5f,"
                 "\"stress_history_grain\":%zu,\"cpu\":\"%s\",\"date\":\"%s\",\"build\":\"%s\"}",
-                energy_ratio, vibration == ActivitySettings::Vibration::modal ? "modal" : "drop", window,
-                sample, dt, threads, bins, ref.wall_solver, skip.wall_solver,
-                skip.wall_solver > 0 ? ref.wall_solver / skip.wall_solver : 0.0, ref.wall_sampling,
-                skip.wall_sampling, static_cast<long long>(ref.steps), static_cast<long long>(skip.steps),
+                energy_ratio, vibration == ActivitySettings::Vibration::modal ? "modal" : "drop", window, sample, dt,
+                threads, bins, ref.wall_solver, skip.wall_solver,
+                skip.wall_solver > 0 ? ref.wall_solver / skip.wall_solver : 0.0, ref.wall_sampling, skip.wall_sampling,
+                static_cast<long long>(ref.steps), static_cast<long long>(skip.steps),
                 static_cast<long long>(ref.element_updates), static_cast<long long>(skip.element_updates),
-                static_cast<int>(skip.wakes), static_cast<int>(skip.deactivations), skip.deactivation,
-                ref.balance, skip.balance, e_prof, e_ke, e_vm, worst, cpu_model().c_str(), utc_date().c_str(),
-                build_kind().c_str());
+                static_cast<int>(skip.wakes), static_cast<int>(skip.deactivations), skip.deactivation, ref.balance,
+                skip.balance, e_prof, e_ke, e_vm, worst, cpu_model().c_str(), utc_date().c_str(), build_kind().c_str());
   std::printf("%s\n", json);
   if (!out.empty()) {
     std::filesystem::create_directories(out);

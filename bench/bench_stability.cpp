@@ -31,8 +31,8 @@
 #include <vector>
 
 #include "bench/bench_common.hpp"
-#include "bench/bench_stability.hpp"
 #include "bench/bench_registry.hpp"
+#include "bench/bench_stability.hpp"
 #include "solver/contact/smooth_segment.hpp"
 #include "solver/core/errors.hpp"
 #include "solver/mesh/grain_mesh.hpp"
@@ -198,8 +198,8 @@ Outcome jammed_case() {
   try {
     SceneReport rep;
     Model m = build_scene(sc, &rep);
-    o.extra = "\"grains\":" + std::to_string(rep.particles) + ",\"achieved_solid_fraction\":" +
-              std::to_string(rep.solid_fraction);
+    o.extra = "\"grains\":" + std::to_string(rep.particles) +
+              ",\"achieved_solid_fraction\":" + std::to_string(rep.solid_fraction);
     ContactSettings c;
     c.friction.push_back({0, 0, {0.5, 0.5, 0}});
     c.friction.push_back({0, 1, {0.5, 0.5, 0}});
@@ -262,12 +262,15 @@ std::string shape_summary(const std::vector<Outcome>& all) {
   for (const Outcome& o : all) {
     if (o.name.rfind("shape_", 0) != 0) continue;
     ++n;
-    if (o.stable) ++stable;
-    else unstable += "- " + o.name + " (" + o.parameter + ")\n";
+    if (o.stable)
+      ++stable;
+    else
+      unstable += "- " + o.name + " (" + o.parameter + ")\n";
   }
-  std::string s = "\nGrain-shape contact cases (`shape_*`: round, diamond, triangle, rectangle, pentagon, L outline; "
-                  "default meshes; full product of 4 configurations x v = 0.01, 0.1, 1, 10 m/s x mu = 0, 0.5, 1): " +
-                  std::to_string(stable) + " of " + std::to_string(n) + " stable.\n";
+  std::string s =
+      "\nGrain-shape contact cases (`shape_*`: round, diamond, triangle, rectangle, pentagon, L outline; "
+      "default meshes; full product of 4 configurations x v = 0.01, 0.1, 1, 10 m/s x mu = 0, 0.5, 1): " +
+      std::to_string(stable) + " of " + std::to_string(n) + " stable.\n";
   if (!unstable.empty()) s += "\nNot stable:\n\n" + unstable;
   return s;
 }
@@ -278,11 +281,17 @@ int bench_stability(const std::vector<std::string>& args) {
   std::string out;
   for (size_t i = 0; i < args.size(); ++i) {
     auto next = [&]() -> std::string { return i + 1 < args.size() ? args[++i] : ""; };
-    if (args[i] == "--long-steps") long_steps = std::stoll(next());
-    else if (args[i] == "--out") out = next();
-    else if (args[i] == "--shapes-only") shapes_only = true;
-    else if (args[i] == "--default-suite") {}
-    else { std::fprintf(stderr, "stability: unknown option %s\n", args[i].c_str()); return 2; }
+    if (args[i] == "--long-steps")
+      long_steps = std::stoll(next());
+    else if (args[i] == "--out")
+      out = next();
+    else if (args[i] == "--shapes-only")
+      shapes_only = true;
+    else if (args[i] == "--default-suite") {
+    } else {
+      std::fprintf(stderr, "stability: unknown option %s\n", args[i].c_str());
+      return 2;
+    }
   }
   std::vector<Outcome> all;
   if (!shapes_only) {
@@ -297,10 +306,11 @@ int bench_stability(const std::vector<std::string>& args) {
   for (Outcome& o : shape_contact_cases()) all.push_back(std::move(o));
   std::string json = "{\"bench\":\"stability\",\"cpu\":\"" + cpu_model() + "\",\"date\":\"" + utc_date() +
                      "\",\"build\":\"" + build_kind() + "\",\"cases\":[\n";
-  std::string md = "# Stability stress tests\n\nCPU: " + cpu_model() + "  \nDate: " + utc_date() +
-                   "  \nCommand: `build/granfem-bench stability --out bench/results`\n\n"
-                   "| case | parameter | stable | non-finite seen | balance error | max penetration / element | stopped by |\n"
-                   "|---|---|---|---|---|---|---|\n";
+  std::string md =
+      "# Stability stress tests\n\nCPU: " + cpu_model() + "  \nDate: " + utc_date() +
+      "  \nCommand: `build/granfem-bench stability --out bench/results`\n\n"
+      "| case | parameter | stable | non-finite seen | balance error | max penetration / element | stopped by |\n"
+      "|---|---|---|---|---|---|---|\n";
   for (size_t k = 0; k < all.size(); ++k) {
     const std::string line = to_json(all[k]);
     std::printf("%s\n", line.c_str());
@@ -321,8 +331,9 @@ int bench_stability(const std::vector<std::string>& args) {
   return 0;
 }
 
-GRANFEM_BENCH("stability", bench_stability,
-              "stress tests: step sweep, long undamped drift, impacts 0.01-100 m/s, mu to 1, contrast, jammed, degenerate");
+GRANFEM_BENCH(
+    "stability", bench_stability,
+    "stress tests: step sweep, long undamped drift, impacts 0.01-100 m/s, mu to 1, contrast, jammed, degenerate");
 
 }  // namespace
 }  // namespace granfem::bench

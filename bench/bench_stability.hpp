@@ -24,7 +24,7 @@ struct Outcome {
   Real balance_error = 0, max_penetration = 0, max_penetration_rel = 0;
   Step steps = 0;
   double wall_s = 0;
-  std::string extra;             // case-specific JSON fields
+  std::string extra;  // case-specific JSON fields
 };
 
 inline Outcome outcome(std::string name, std::string parameter) {

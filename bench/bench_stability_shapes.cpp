@@ -36,8 +36,8 @@
 #include "solver/contact/smooth_segment.hpp"
 #include "solver/core/errors.hpp"
 #include "solver/mesh/grain_mesh.hpp"
-#include "solver/scene/grain_shapes.hpp"
 #include "solver/mesh/mesh_quality.hpp"
+#include "solver/scene/grain_shapes.hpp"
 #include "solver/scene/scene_spec.hpp"
 #include "solver/time/explicit_solver.hpp"
 
@@ -232,10 +232,14 @@ enum class Config { corner_on_face, corner_on_corner, edge_on_edge, corner_on_as
 
 const char* config_name(Config c) {
   switch (c) {
-    case Config::corner_on_face: return "corner_on_face";
-    case Config::corner_on_corner: return "corner_on_corner";
-    case Config::edge_on_edge: return "edge_on_edge";
-    case Config::corner_on_asperity: return "corner_on_asperity";
+    case Config::corner_on_face:
+      return "corner_on_face";
+    case Config::corner_on_corner:
+      return "corner_on_corner";
+    case Config::edge_on_edge:
+      return "edge_on_edge";
+    case Config::corner_on_asperity:
+      return "corner_on_asperity";
   }
   return "";
 }
@@ -290,7 +294,7 @@ Outcome pair_case(const Shape& s, Config c, Real v, Real mu) {
 // rigid wall's asperity, along the flank's normal; the wall at rest.
 Outcome asperity_case(const Shape& s, Real v, Real mu) {
   Outcome o = outcome("shape_corner_on_asperity", parameter(s, v, mu));
-  const Real r = std::sqrt(kArea / kPi);            // the builder's default: equal-area radius
+  const Real r = std::sqrt(kArea / kPi);                 // the builder's default: equal-area radius
   const Real nx = -std::sqrt(0.5), ny = std::sqrt(0.5);  // flank normal, up the approach side
   const Feature corner = sharpest_corner(s.mesh);
   Model m;
@@ -325,8 +329,8 @@ Outcome asperity_case(const Shape& s, Real v, Real mu) {
 std::vector<Outcome> shape_contact_cases() {
   std::vector<Outcome> all;
   for (const Shape& s : scene_shapes())
-    for (Config c : {Config::corner_on_face, Config::corner_on_corner, Config::edge_on_edge,
-                     Config::corner_on_asperity})
+    for (Config c :
+         {Config::corner_on_face, Config::corner_on_corner, Config::edge_on_edge, Config::corner_on_asperity})
       for (Real v : {0.01, 0.1, 1.0, 10.0})
         for (Real mu : {0.0, 0.5, 1.0})
           all.push_back(c == Config::corner_on_asperity ? asperity_case(s, v, mu) : pair_case(s, c, v, mu));

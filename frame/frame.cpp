@@ -63,9 +63,7 @@ class Reader {
     check();
     return s;
   }
-  [[noreturn]] void fail(const std::string& why) const {
-    throw std::runtime_error("frame file " + path_ + ": " + why);
-  }
+  [[noreturn]] void fail(const std::string& why) const { throw std::runtime_error("frame file " + path_ + ": " + why); }
 
  private:
   void check() const {
@@ -87,17 +85,34 @@ void write_frame(const std::string& path, const Frame& f) {
     w.pod(kVersion);
     w.pod(f.time);
     w.pod(f.step);
-    w.vec(f.x); w.vec(f.y); w.vec(f.ux); w.vec(f.uy);
-    w.vec(f.offset); w.vec(f.conn); w.vec(f.cell_body);
+    w.vec(f.x);
+    w.vec(f.y);
+    w.vec(f.ux);
+    w.vec(f.uy);
+    w.vec(f.offset);
+    w.vec(f.conn);
+    w.vec(f.cell_body);
     w.pod(static_cast<std::uint64_t>(f.cell_fields.size()));
-    for (const auto& [name, values] : f.cell_fields) { w.str(name); w.vec(values); }
+    for (const auto& [name, values] : f.cell_fields) {
+      w.str(name);
+      w.vec(values);
+    }
     w.vec(f.bodies);
     w.vec(f.contacts);
     w.pod(static_cast<std::uint64_t>(f.walls.size()));
-    for (const auto& wall : f.walls) { w.vec(wall.x); w.vec(wall.y); }
+    for (const auto& wall : f.walls) {
+      w.vec(wall.x);
+      w.vec(wall.y);
+    }
     w.pod(static_cast<std::uint64_t>(f.scalars.size()));
-    for (const auto& [name, value] : f.scalars) { w.str(name); w.pod(value); }
-    w.pod(f.x_min); w.pod(f.x_max); w.pod(f.y_min); w.pod(f.y_max);
+    for (const auto& [name, value] : f.scalars) {
+      w.str(name);
+      w.pod(value);
+    }
+    w.pod(f.x_min);
+    w.pod(f.x_max);
+    w.pod(f.y_min);
+    w.pod(f.y_max);
     os.flush();
     if (!os) throw std::runtime_error("frame file " + path + ": write failed");
   }
@@ -116,8 +131,13 @@ Frame read_frame(const std::string& path) {
   Frame f;
   f.time = r.pod<double>();
   f.step = r.pod<std::int64_t>();
-  f.x = r.vec<double>(); f.y = r.vec<double>(); f.ux = r.vec<double>(); f.uy = r.vec<double>();
-  f.offset = r.vec<std::int32_t>(); f.conn = r.vec<std::int32_t>(); f.cell_body = r.vec<std::int32_t>();
+  f.x = r.vec<double>();
+  f.y = r.vec<double>();
+  f.ux = r.vec<double>();
+  f.uy = r.vec<double>();
+  f.offset = r.vec<std::int32_t>();
+  f.conn = r.vec<std::int32_t>();
+  f.cell_body = r.vec<std::int32_t>();
   for (auto n = r.pod<std::uint64_t>(); n > 0; --n) {
     std::string name = r.str();
     f.cell_fields[name] = r.vec<double>();
@@ -126,14 +146,18 @@ Frame read_frame(const std::string& path) {
   f.contacts = r.vec<Contact>();
   for (auto n = r.pod<std::uint64_t>(); n > 0; --n) {
     WallPolyline w;
-    w.x = r.vec<double>(); w.y = r.vec<double>();
+    w.x = r.vec<double>();
+    w.y = r.vec<double>();
     f.walls.push_back(std::move(w));
   }
   for (auto n = r.pod<std::uint64_t>(); n > 0; --n) {
     std::string name = r.str();
     f.scalars[name] = r.pod<double>();
   }
-  f.x_min = r.pod<double>(); f.x_max = r.pod<double>(); f.y_min = r.pod<double>(); f.y_max = r.pod<double>();
+  f.x_min = r.pod<double>();
+  f.x_max = r.pod<double>();
+  f.y_min = r.pod<double>();
+  f.y_max = r.pod<double>();
   if (f.offset.size() != static_cast<std::size_t>(f.cell_body.size()) + (f.offset.empty() ? 0 : 1))
     r.fail("inconsistent cell arrays");
   return f;

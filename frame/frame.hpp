@@ -14,8 +14,8 @@
 namespace granfem::frame {
 
 struct BodyState {
-  double cx = 0, cy = 0;  // centroid [m]
-  std::int32_t group = 0; // contact group
+  double cx = 0, cy = 0;   // centroid [m]
+  std::int32_t group = 0;  // contact group
   // The 4 bytes the compiler would pad with, named and always 0: frames are
   // written as raw structs, and implicit padding put undefined bytes (stale
   // heap contents) into otherwise identical files (test FrameIo.FileBytesAreThoseOfTheValues).
@@ -40,10 +40,10 @@ struct WallPolyline {
 };
 
 struct Frame {
-  double time = 0;            // [s]
+  double time = 0;  // [s]
   std::int64_t step = 0;
-  std::vector<double> x, y;   // node positions [m]
-  std::vector<double> ux, uy; // node displacements from the reference [m] (for displacement scaling)
+  std::vector<double> x, y;    // node positions [m]
+  std::vector<double> ux, uy;  // node displacements from the reference [m] (for displacement scaling)
   // Cells: cell c has nodes conn[offset[c] .. offset[c+1]) (3 or 4, counter-clockwise).
   std::vector<std::int32_t> offset;  // n_cells + 1 entries, offset[0] = 0
   std::vector<std::int32_t> conn;

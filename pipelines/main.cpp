@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
       "  granfem run configs/default.json --out out/default --resume");
 
   std::vector<std::string> validate_sets;
-  CLI::App* validate = app.add_subcommand("validate", "check a config without running it (exit 0, or 2 with the message)");
+  CLI::App* validate =
+      app.add_subcommand("validate", "check a config without running it (exit 0, or 2 with the message)");
   validate->add_option("CONFIG", config, "config file (JSON)")->required();
   validate->add_option("--set", validate_sets, "override a key: key.path=value (repeatable)");
   validate->footer("Example:\n  granfem validate configs/paper/fig3a_round.json");
@@ -74,8 +75,7 @@ int main(int argc, char** argv) {
   init->footer("Example:\n  granfem init my-figures && cd my-figures && granfem nightly configs --out out");
 
   bool schema = false;
-  CLI::App* keys =
-      app.add_subcommand("keys", "print the config key table (Markdown; configs/README.md is its output)");
+  CLI::App* keys = app.add_subcommand("keys", "print the config key table (Markdown; configs/README.md is its output)");
   keys->add_flag("--schema", schema,
                  "print a JSON Schema (draft 2020-12) of the config instead (configs/schema.json is its output)");
 

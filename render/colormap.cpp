@@ -19,7 +19,7 @@ namespace {
 using Byte3 = std::array<int, 3>;
 
 constexpr Byte3 kLsdyna[] = {{0, 0, 255}, {0, 255, 255}, {0, 255, 0}, {255, 255, 0}, {255, 0, 0}};
-constexpr Byte3 kViridis[] = {{68, 1, 84},   {71, 44, 122},  {59, 81, 139},  {44, 113, 142}, {33, 144, 141},
+constexpr Byte3 kViridis[] = {{68, 1, 84},    {71, 44, 122}, {59, 81, 139},  {44, 113, 142}, {33, 144, 141},
                               {39, 173, 129}, {92, 200, 99}, {170, 220, 50}, {253, 231, 37}};
 constexpr Byte3 kPlasma[] = {{13, 8, 135},   {76, 2, 161},   {126, 3, 168},  {169, 35, 149}, {204, 71, 120},
                              {230, 108, 92}, {248, 149, 64}, {253, 197, 39}, {240, 249, 33}};
@@ -31,12 +31,18 @@ constexpr Byte3 kGray[] = {{0, 0, 0}, {255, 255, 255}};
 
 std::span<const Byte3> table(ColorMap map) {
   switch (map) {
-    case ColorMap::lsdyna: return kLsdyna;
-    case ColorMap::viridis: return kViridis;
-    case ColorMap::plasma: return kPlasma;
-    case ColorMap::inferno: return kInferno;
-    case ColorMap::cividis: return kCividis;
-    case ColorMap::gray: return kGray;
+    case ColorMap::lsdyna:
+      return kLsdyna;
+    case ColorMap::viridis:
+      return kViridis;
+    case ColorMap::plasma:
+      return kPlasma;
+    case ColorMap::inferno:
+      return kInferno;
+    case ColorMap::cividis:
+      return kCividis;
+    case ColorMap::gray:
+      return kGray;
   }
   throw RenderError("colormap: unknown ColorMap value");
 }

@@ -40,9 +40,12 @@ class EglContext final : public NativeContext {
       }
     }
     if (display_ == EGL_NO_DISPLAY)
-      throw RenderError("EGL backend: neither an EGL device nor Mesa's surfaceless platform could be initialised "
-                        "(last EGL error " + egl_error() + "); install Debian packages libegl1 libegl-mesa0 "
-                        "(scripts/install_deps.sh), or use render backend \"osmesa\"");
+      throw RenderError(
+          "EGL backend: neither an EGL device nor Mesa's surfaceless platform could be initialised "
+          "(last EGL error " +
+          egl_error() +
+          "); install Debian packages libegl1 libegl-mesa0 "
+          "(scripts/install_deps.sh), or use render backend \"osmesa\"");
     if (!eglBindAPI(EGL_OPENGL_API)) throw RenderError("EGL backend (" + how_ + "): eglBindAPI(OpenGL) failed");
     // EGL_SURFACE_TYPE defaults to EGL_WINDOW_BIT, which neither a device
     // nor the surfaceless platform offers; ask for pbuffer-capable configs,
@@ -50,17 +53,27 @@ class EglContext final : public NativeContext {
     EGLConfig config = nullptr;
     EGLint n_configs = 0;
     for (EGLint surface_type : {EGLint{EGL_PBUFFER_BIT}, EGLint{0}}) {
-      const EGLint config_attribs[] = {EGL_SURFACE_TYPE, surface_type, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
-                                       EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8,
-                                       EGL_DEPTH_SIZE, 24, EGL_NONE};
+      const EGLint config_attribs[] = {EGL_SURFACE_TYPE,
+                                       surface_type,
+                                       EGL_RENDERABLE_TYPE,
+                                       EGL_OPENGL_BIT,
+                                       EGL_RED_SIZE,
+                                       8,
+                                       EGL_GREEN_SIZE,
+                                       8,
+                                       EGL_BLUE_SIZE,
+                                       8,
+                                       EGL_DEPTH_SIZE,
+                                       24,
+                                       EGL_NONE};
       if (eglChooseConfig(display_, config_attribs, &config, 1, &n_configs) && n_configs >= 1) break;
     }
     if (n_configs < 1)
       throw RenderError("EGL backend (" + how_ + "): no RGB8 + depth24 OpenGL config (eglChooseConfig)");
     // OpenGL 3.2 core: the minimum VTK 9.1's OpenGL2 backend accepts.
-    const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 2,
-                                      EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                                      EGL_NONE};
+    const EGLint context_attribs[] = {
+        EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 2, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+        EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
     context_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, context_attribs);
     if (context_ == EGL_NO_CONTEXT)
       throw RenderError("EGL backend (" + how_ + "): eglCreateContext (OpenGL 3.2 core) failed, error " + egl_error());

@@ -23,8 +23,8 @@ FieldRange field_range(const frame::Frame& f, const std::string& field) {
   if (it == f.cell_fields.end()) {
     std::string have;
     for (const auto& [name, v] : f.cell_fields) have += (have.empty() ? "" : ", ") + name;
-    throw RenderError("frame step " + std::to_string(f.step) + ": no cell field \"" + field + "\" (it has: " +
-                      (have.empty() ? "none" : have) + ")");
+    throw RenderError("frame step " + std::to_string(f.step) + ": no cell field \"" + field +
+                      "\" (it has: " + (have.empty() ? "none" : have) + ")");
   }
   const auto& v = it->second;
   if (static_cast<std::int64_t>(v.size()) != f.n_cells())

@@ -9,7 +9,7 @@
 namespace granfem::render {
 
 struct FieldRange {
-  double lo = std::numeric_limits<double>::infinity();   // [field unit, Pa for stress]
+  double lo = std::numeric_limits<double>::infinity();  // [field unit, Pa for stress]
   double hi = -std::numeric_limits<double>::infinity();
   bool valid() const { return lo <= hi; }
   // Widens this range to include [other.lo, other.hi].

@@ -5,8 +5,8 @@
 #pragma once
 #include <vector>
 
-#include "render/render_settings.hpp"
 #include "frame/frame.hpp"
+#include "render/render_settings.hpp"
 
 namespace granfem::render {
 

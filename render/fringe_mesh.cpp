@@ -39,7 +39,8 @@ void write_mesh_points(const frame::Frame& f, double displacement_scale, vtkPoin
 void write_mesh_cells(const frame::Frame& f, std::vector<std::int32_t>& last_offset,
                       std::vector<std::int32_t>& last_conn, vtkPolyData* mesh, vtkCellArray* cells) {
   const auto nc = f.n_cells();
-  if (static_cast<std::size_t>(nc) > 0 && (f.offset.front() != 0 || f.offset.back() != static_cast<std::int32_t>(f.conn.size())))
+  if (static_cast<std::size_t>(nc) > 0 &&
+      (f.offset.front() != 0 || f.offset.back() != static_cast<std::int32_t>(f.conn.size())))
     throw RenderError("frame step " + std::to_string(f.step) + ": offset[] does not span conn[]");
   if (f.offset == last_offset && f.conn == last_conn) return;
   for (std::int32_t c = 0; c < nc; ++c) {

@@ -206,8 +206,9 @@ struct FringeRenderer::Impl {
         return FieldRange{s.range_min, s.range_max};
       case RangeMode::global:
         if (!global_range.valid())
-          throw RenderError("fringe range \"global\": set_global_range() was not called (use global_field_range() "
-                            "over the run's frames)");
+          throw RenderError(
+              "fringe range \"global\": set_global_range() was not called (use global_field_range() "
+              "over the run's frames)");
         return global_range;
       case RangeMode::per_frame:
         break;
@@ -239,7 +240,8 @@ struct FringeRenderer::Impl {
         }
       point_scalars->SetNumberOfValues(nn);
       double* dst = point_scalars->GetPointer(0);
-      for (std::int32_t i = 0; i < nn; ++i) dst[i] = nodal_count[i] ? nodal_sum[i] / nodal_count[i] / scale : lo_pa / scale;
+      for (std::int32_t i = 0; i < nn; ++i)
+        dst[i] = nodal_count[i] ? nodal_sum[i] / nodal_count[i] / scale : lo_pa / scale;
       point_scalars->Modified();
       mesh->GetPointData()->SetScalars(point_scalars);
       mesh->GetCellData()->SetScalars(nullptr);
@@ -309,7 +311,8 @@ struct FringeRenderer::Impl {
         quads->InsertNextCell(4, q);
         // The weakest drawn chain takes the map at 0.45, not 0, so that it
         // stays visible on a white background with the reversed gray map.
-        const auto c = to_bytes(colormap_rgb(s.force_chains.colormap, 0.45 + 0.55 * seg.t, s.force_chains.reverse_colormap));
+        const auto c =
+            to_bytes(colormap_rgb(s.force_chains.colormap, 0.45 + 0.55 * seg.t, s.force_chains.reverse_colormap));
         const unsigned char uc[3] = {static_cast<unsigned char>(c[0]), static_cast<unsigned char>(c[1]),
                                      static_cast<unsigned char>(c[2])};
         colors->InsertNextTypedTuple(uc);
@@ -377,14 +380,15 @@ struct FringeRenderer::Impl {
 
   void render(const frame::Frame& f, RgbImage& img) {
     if (s.width <= 0 || s.height <= 0)
-      throw RenderError("fringe image size " + std::to_string(s.width) + " x " + std::to_string(s.height) + ": must be > 0");
+      throw RenderError("fringe image size " + std::to_string(s.width) + " x " + std::to_string(s.height) +
+                        ": must be > 0");
     if (s.bands < 2) throw RenderError("fringe bands = " + std::to_string(s.bands) + ": must be >= 2");
     ctx.resize(s.width, s.height);
     ctx.make_current();
     attach();
     if (static_cast<std::int32_t>(f.cell_body.size()) != f.n_cells() && !f.cell_body.empty())
-      throw RenderError("frame step " + std::to_string(f.step) + ": cell_body has " + std::to_string(f.cell_body.size()) +
-                        " entries for " + std::to_string(f.n_cells()) + " cells");
+      throw RenderError("frame step " + std::to_string(f.step) + ": cell_body has " +
+                        std::to_string(f.cell_body.size()) + " entries for " + std::to_string(f.n_cells()) + " cells");
     write_mesh_points(f, s.view.displacement_scale, mesh_points);
     write_mesh_cells(f, last_offset, last_conn, mesh, mesh_cells);
     // No mesh->Modified(): the points and scalars arrays carry their own
@@ -420,7 +424,8 @@ struct FringeRenderer::Impl {
       }
     }
     if (px1 - px0 < 8 || py1 - py0 < 8)
-      throw RenderError("fringe image " + std::to_string(W) + " x " + std::to_string(H) + " px is too small for its labels");
+      throw RenderError("fringe image " + std::to_string(W) + " x " + std::to_string(H) +
+                        " px is too small for its labels");
     // Fit the box into the plot area at equal scales, centred.
     const int pw = px1 - px0, ph = py1 - py0;
     const double m_per_px = std::max((x1 - x0) / pw, (y1 - y0) / ph);

@@ -16,23 +16,23 @@
 #include <string>
 #include <vector>
 
+#include "frame/frame.hpp"
 #include "render/field_range.hpp"
 #include "render/image.hpp"
 #include "render/offscreen_context.hpp"
 #include "render/render_settings.hpp"
-#include "frame/frame.hpp"
 
 namespace granfem::render {
 
 // What the last render() drew, for tests and reports.
 struct FringeRenderInfo {
-  double range_lo = 0, range_hi = 0;  // scalar bar range, in display units (Pa or psi)
-  std::string scalar_bar_title;       // with the unit, e.g. "von Mises [MPa]"
+  double range_lo = 0, range_hi = 0;    // scalar bar range, in display units (Pa or psi)
+  std::string scalar_bar_title;         // with the unit, e.g. "von Mises [MPa]"
   std::vector<std::string> bar_labels;  // the scalar bar's labels, low to high (first = range_lo, last = range_hi)
   int bands = 0;
-  std::size_t chain_segments = 0;     // force-chain segments drawn
-  double mean_cell_px = 0;            // sqrt(mean element area) on screen [px]
-  bool edges_drawn = false;           // show_edges and mean_cell_px >= min_edge_cell_px
+  std::size_t chain_segments = 0;  // force-chain segments drawn
+  double mean_cell_px = 0;         // sqrt(mean element area) on screen [px]
+  bool edges_drawn = false;        // show_edges and mean_cell_px >= min_edge_cell_px
   // World box shown [m]: pixel (px, py) (top row 0) maps to
   // x = view_x_min + (px + 0.5) * (view_x_max - view_x_min) / width, etc.
   double view_x_min = 0, view_x_max = 0, view_y_min = 0, view_y_max = 0;

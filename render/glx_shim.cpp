@@ -36,8 +36,7 @@ extern "C" {
 
 __attribute__((visibility("default"))) ProcAddress glXGetProcAddressARB(const unsigned char* name) {
   const char* n = reinterpret_cast<const char*>(name);
-  if (std::strcmp(n, "glXGetCurrentDisplay") == 0)
-    return reinterpret_cast<ProcAddress>(&shim_glx_get_current_display);
+  if (std::strcmp(n, "glXGetCurrentDisplay") == 0) return reinterpret_cast<ProcAddress>(&shim_glx_get_current_display);
   if (std::strncmp(n, "glX", 3) == 0) return nullptr;  // no other GLX entry point exists here
   if (OSMesaGetCurrentContext() != nullptr) return reinterpret_cast<ProcAddress>(OSMesaGetProcAddress(n));
   return reinterpret_cast<ProcAddress>(eglGetProcAddress(n));
@@ -49,8 +48,6 @@ __attribute__((visibility("default"))) int glXQueryVersion(void* /*display*/, in
   return 1;  // True
 }
 
-__attribute__((visibility("default"))) const char* glXGetClientString(void* /*display*/, int /*name*/) {
-  return "";
-}
+__attribute__((visibility("default"))) const char* glXGetClientString(void* /*display*/, int /*name*/) { return ""; }
 
 }  // extern "C"

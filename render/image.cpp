@@ -35,8 +35,8 @@ void write_png(const std::string& path, const RgbImage& img) {
   writer->Write();
   if (writer->GetErrorCode() != 0) {
     std::remove(tmp.c_str());
-    throw RenderError("write_png " + path + ": cannot write (VTK error code " +
-                      std::to_string(writer->GetErrorCode()) + ")");
+    throw RenderError("write_png " + path + ": cannot write (VTK error code " + std::to_string(writer->GetErrorCode()) +
+                      ")");
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
     throw RenderError("write_png " + path + ": cannot rename from " + tmp);
@@ -80,14 +80,13 @@ std::size_t count_distinct_colors(const RgbImage& img) {
 }
 
 void require_not_flat(const RgbImage& img, const std::string& what) {
-  if (img.rgb.size() < 3 || img.width <= 0 || img.height <= 0)
-    throw RenderError(what + ": image is empty (0 pixels)");
+  if (img.rgb.size() < 3 || img.width <= 0 || img.height <= 0) throw RenderError(what + ": image is empty (0 pixels)");
   const std::uint8_t* first = img.rgb.data();
   for (std::size_t i = 3; i < img.rgb.size(); i += 3)
     if (std::memcmp(first, img.rgb.data() + i, 3) != 0) return;
-  throw RenderError(what + ": image is blank: all " + std::to_string(img.width) + " x " +
-                    std::to_string(img.height) + " pixels are RGB(" + std::to_string(first[0]) + ", " +
-                    std::to_string(first[1]) + ", " + std::to_string(first[2]) +
+  throw RenderError(what + ": image is blank: all " + std::to_string(img.width) + " x " + std::to_string(img.height) +
+                    " pixels are RGB(" + std::to_string(first[0]) + ", " + std::to_string(first[1]) + ", " +
+                    std::to_string(first[2]) +
                     ") - nothing was drawn (empty view, GL context not rendering, or all geometry outside the view)");
 }
 

@@ -8,8 +8,8 @@
 namespace granfem::render {
 
 struct RgbImage {
-  int width = 0, height = 0;       // [px]
-  std::vector<std::uint8_t> rgb;   // width * height * 3 bytes, row-major, top row first
+  int width = 0, height = 0;      // [px]
+  std::vector<std::uint8_t> rgb;  // width * height * 3 bytes, row-major, top row first
 
   std::uint8_t* pixel(int x, int y) { return rgb.data() + 3 * (static_cast<std::size_t>(y) * width + x); }
   const std::uint8_t* pixel(int x, int y) const { return rgb.data() + 3 * (static_cast<std::size_t>(y) * width + x); }

@@ -98,8 +98,9 @@ struct MovieEncoder::Impl {
     }
     err = avcodec_open2(enc, codec, &opts);
     av_dict_free(&opts);
-    if (err < 0) fail("cannot open the " + encoder + " encoder (preset \"" + s.preset + "\", crf " +
-                      std::to_string(s.crf) + ")", err);
+    if (err < 0)
+      fail("cannot open the " + encoder + " encoder (preset \"" + s.preset + "\", crf " + std::to_string(s.crf) + ")",
+           err);
     err = avcodec_parameters_from_context(stream->codecpar, enc);
     if (err < 0) fail("cannot copy encoder parameters", err);
     stream->time_base = enc->time_base;
@@ -148,8 +149,7 @@ struct MovieEncoder::Impl {
 
   void add(const RgbImage& img) {
     if (finished) fail("add_frame after finish()", 0);
-    if (img.width != width || img.height != height ||
-        img.rgb.size() != static_cast<std::size_t>(width) * height * 3)
+    if (img.width != width || img.height != height || img.rgb.size() != static_cast<std::size_t>(width) * height * 3)
       fail("frame " + std::to_string(n_frames) + " is " + std::to_string(img.width) + " x " +
                std::to_string(img.height) + " px, the movie " + std::to_string(width) + " x " + std::to_string(height),
            0);
@@ -205,7 +205,8 @@ MovieEncoder::MovieEncoder(const std::string& path, int width, int height, const
                       " px: both must be positive and even (yuv420p halves the chroma resolution)");
   if (!(s.fps > 0) || s.fps > 1000)
     throw RenderError("movie " + path + ": fps " + std::to_string(s.fps) + ": must be in (0, 1000]");
-  if (s.crf < 0 || s.crf > 51) throw RenderError("movie " + path + ": crf " + std::to_string(s.crf) + ": must be 0..51");
+  if (s.crf < 0 || s.crf > 51)
+    throw RenderError("movie " + path + ": crf " + std::to_string(s.crf) + ": must be 0..51");
   if (s.png_sequence) {
     const std::filesystem::path p(path);
     impl_->pngs = std::make_unique<PngSequenceWriter>(p.parent_path().string(), p.stem().string());

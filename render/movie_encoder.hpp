@@ -56,9 +56,9 @@ class PngSequenceWriter {
 struct VideoProbe {
   std::int64_t frames = 0;  // frames decoded, the last included
   int width = 0, height = 0;
-  std::string codec;        // e.g. "h264"
-  std::string pixel_format; // e.g. "yuv420p"
-  double fps = 0;           // stream average frame rate
+  std::string codec;         // e.g. "h264"
+  std::string pixel_format;  // e.g. "yuv420p"
+  double fps = 0;            // stream average frame rate
 };
 // Throws RenderError naming the path when it cannot be opened or decoded.
 VideoProbe probe_video(const std::string& path);

@@ -11,7 +11,7 @@ namespace granfem::render {
 class NativeContext {
  public:
   virtual ~NativeContext() = default;
-  virtual void make_current() = 0;        // throws RenderError on failure
+  virtual void make_current() = 0;  // throws RenderError on failure
   virtual bool is_current() const = 0;
   virtual void resize(int width, int height) = 0;  // [px]
   virtual std::string description() const = 0;     // "OSMesa", "EGL surfaceless", "EGL device 0"

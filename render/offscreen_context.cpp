@@ -32,7 +32,6 @@ namespace {
 
 std::atomic<std::int64_t> g_contexts_created{0};
 
-
 }  // namespace
 
 struct OffscreenContext::Impl {
@@ -42,7 +41,7 @@ struct OffscreenContext::Impl {
   std::string description;
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window;
   vtkNew<vtkCallbackCommand> make_current_cb, is_current_cb, frame_cb, error_cb;
-  std::string vtk_error;  // the first error VTK reported on the window, "" if none
+  std::string vtk_error;                // the first error VTK reported on the window, "" if none
   vtkNew<vtkUnsignedCharArray> pixels;  // read-back buffer, reused frame after frame
 
   void make_current() { native->make_current(); }
@@ -52,8 +51,9 @@ struct OffscreenContext::Impl {
     std::string msg = std::string(backend_name(backend)) + " backend (" + description + "): VTK reported an error " +
                       during + ": " + vtk_error;
     if (vtk_error.find("GLEW") != std::string::npos)
-      msg += " - this executable lacks render/glx_shim.cpp's exported glX* symbols (link granfem_render into it "
-             "PUBLIC, see render/CMakeLists.txt)";
+      msg +=
+          " - this executable lacks render/glx_shim.cpp's exported glX* symbols (link granfem_render into it "
+          "PUBLIC, see render/CMakeLists.txt)";
     vtk_error.clear();
     throw RenderError(msg);
   }
@@ -62,9 +62,8 @@ struct OffscreenContext::Impl {
     window = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
     // VTK asks through events whether our context is current, and to make it so.
     make_current_cb->SetClientData(this);
-    make_current_cb->SetCallback([](vtkObject*, unsigned long, void* client, void*) {
-      static_cast<Impl*>(client)->native->make_current();
-    });
+    make_current_cb->SetCallback(
+        [](vtkObject*, unsigned long, void* client, void*) { static_cast<Impl*>(client)->native->make_current(); });
     is_current_cb->SetClientData(this);
     is_current_cb->SetCallback([](vtkObject*, unsigned long, void* client, void* call) {
       *static_cast<bool*>(call) = static_cast<Impl*>(client)->native->is_current();

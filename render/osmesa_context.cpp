@@ -14,17 +14,24 @@ class OsmesaContext final : public NativeContext {
  public:
   OsmesaContext(int width, int height) {
     // OpenGL 3.2 core: the minimum VTK 9.1's OpenGL2 backend accepts.
-    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA,
-                           OSMESA_DEPTH_BITS, 24,
-                           OSMESA_STENCIL_BITS, 8,
-                           OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                           OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                           OSMESA_CONTEXT_MINOR_VERSION, 2,
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           24,
+                           OSMESA_STENCIL_BITS,
+                           8,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           3,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           2,
                            0};
     ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
     if (!ctx_)
-      throw RenderError("OSMesa backend: OSMesaCreateContextAttribs (OpenGL 3.2 core) failed; install Debian "
-                        "package libosmesa6 (scripts/install_deps.sh), or use render backend \"egl\"");
+      throw RenderError(
+          "OSMesa backend: OSMesaCreateContextAttribs (OpenGL 3.2 core) failed; install Debian "
+          "package libosmesa6 (scripts/install_deps.sh), or use render backend \"egl\"");
     resize(width, height);
   }
   ~OsmesaContext() override {

@@ -34,8 +34,8 @@
 namespace granfem::render {
 namespace {
 
-constexpr unsigned char kTab10[10][3] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44},  {214, 39, 40},
-                                         {148, 103, 189}, {140, 86, 75}, {227, 119, 194}, {127, 127, 127},
+constexpr unsigned char kTab10[10][3] = {{31, 119, 180},  {255, 127, 14}, {44, 160, 44},   {214, 39, 40},
+                                         {148, 103, 189}, {140, 86, 75},  {227, 119, 194}, {127, 127, 127},
                                          {188, 189, 34},  {23, 190, 207}};
 
 void check_series(const std::vector<PlotSeries>& series, const PlotSettings& s) {
@@ -44,7 +44,8 @@ void check_series(const std::vector<PlotSeries>& series, const PlotSettings& s) 
     const auto& p = series[i];
     const std::string name = "plot \"" + s.title + "\" series " + std::to_string(i) + " (\"" + p.label + "\")";
     if (p.x.size() != p.y.size())
-      throw RenderError(name + ": " + std::to_string(p.x.size()) + " x values, " + std::to_string(p.y.size()) + " y values");
+      throw RenderError(name + ": " + std::to_string(p.x.size()) + " x values, " + std::to_string(p.y.size()) +
+                        " y values");
     if (p.x.empty()) throw RenderError(name + ": no points");
     for (std::size_t k = 0; k < p.x.size(); ++k) {
       if (!std::isfinite(p.x[k]) || !std::isfinite(p.y[k]))

@@ -56,8 +56,8 @@ struct ViewSettings {
   };
   Kind kind = Kind::whole_cell;
   double box_x_min = 0, box_x_max = 0, box_y_min = 0, box_y_max = 0;  // [m], for Kind::box
-  std::vector<std::int32_t> bodies;  // body ids, for Kind::bodies
-  std::int32_t element = -1;         // cell index, for Kind::element
+  std::vector<std::int32_t> bodies;                                   // body ids, for Kind::bodies
+  std::int32_t element = -1;                                          // cell index, for Kind::element
   double margin = 0.03;  // extra border, as a fraction of the viewed box's larger side [-]
   // Deformed shape: drawn positions are x + (displacement_scale - 1) * u, so
   // 1 shows the true deformed shape and e.g. 1000 magnifies steel's
@@ -84,28 +84,28 @@ struct ForceChainSettings {
 
 // Everything that decides how one frame image looks.
 struct FringeSettings {
-  int width = 1280, height = 720;  // image size [px]; a movie needs both even
-  std::string field = "von_mises"; // Frame::cell_fields key; "" draws geometry only
+  int width = 1280, height = 720;   // image size [px]; a movie needs both even
+  std::string field = "von_mises";  // Frame::cell_fields key; "" draws geometry only
   FieldLocation location = FieldLocation::cell;
   ColorMap colormap = ColorMap::lsdyna;
   bool reverse_colormap = false;
-  int bands = 12;                  // discrete fringe levels (>= 2)
+  int bands = 12;  // discrete fringe levels (>= 2)
   RangeMode range = RangeMode::per_frame;
   double range_min = 0, range_max = 0;  // [Pa], for RangeMode::fixed
   StressUnit unit = StressUnit::pa;
   bool show_scalar_bar = true;
   std::string scalar_bar_title = "von Mises";  // the unit is appended: "von Mises [MPa]"
-  bool show_edges = true;          // element edges
+  bool show_edges = true;                      // element edges
   // Edges are left out when the mean element is smaller than this on screen
   // [px]: denser edges only paint the fringes over in edge colour (200,000
   // elements of the paper's cell at 1080p are ~2 px across). 0: always draw.
   double min_edge_cell_px = 4.0;
-  std::array<double, 3> edge_rgb = {0.15, 0.15, 0.15};  // [0, 1]
-  bool show_walls = true;          // Frame::walls polylines
-  bool show_time = true;           // "t = 1.234 ms" in the upper left
-  std::string title;               // upper centre; "" for none
+  std::array<double, 3> edge_rgb = {0.15, 0.15, 0.15};     // [0, 1]
+  bool show_walls = true;                                  // Frame::walls polylines
+  bool show_time = true;                                   // "t = 1.234 ms" in the upper left
+  std::string title;                                       // upper centre; "" for none
   std::array<double, 3> background_rgb = {1.0, 1.0, 1.0};  // [0, 1]
-  int font_size = 0;               // text height [px]; 0 = height / 40
+  int font_size = 0;                                       // text height [px]; 0 = height / 40
   ViewSettings view;
   ForceChainSettings force_chains;
   // A frame whose pixels are all one colour is an error, not an image:
@@ -115,21 +115,21 @@ struct FringeSettings {
 
 // H.264 MP4 (movie_encoder.hpp).
 struct MovieSettings {
-  double fps = 25;               // frames per second of the movie
-  int crf = 20;                  // x264 constant rate factor: 0 lossless .. 51 worst; ~18 looks lossless
+  double fps = 25;  // frames per second of the movie
+  int crf = 20;     // x264 constant rate factor: 0 lossless .. 51 worst; ~18 looks lossless
   // x264 speed preset (ultrafast .. veryslow). ultrafast: a 1080p frame in
   // ~18 ms of CPU against ~37 ms for veryfast (measured here), which the 40 ms
   // per rendered-and-encoded frame budget (bench/results/render.md) needs on 2 cores; at the
   // same crf the files are larger, not worse-looking, for flat fringe colours.
   std::string preset = "ultrafast";
-  bool png_sequence = false;     // also write DIR/NAME_000000.png per frame
+  bool png_sequence = false;  // also write DIR/NAME_000000.png per frame
 };
 
 // One line of a plot (plot.hpp).
 struct PlotSeries {
-  std::string label;             // legend entry
-  std::vector<double> x, y;      // same length
-  bool markers = false;          // draw a marker at each point as well as the line
+  std::string label;         // legend entry
+  std::vector<double> x, y;  // same length
+  bool markers = false;      // draw a marker at each point as well as the line
 };
 
 // A 2D line plot (VTK charts, offscreen).
@@ -140,7 +140,7 @@ struct PlotSettings {
   std::string y_label;  // with its unit, e.g. "kinetic energy [J/m]"
   bool legend = true;
   bool log_y = false;
-  int font_size = 18;   // axis title size [px]
+  int font_size = 18;  // axis title size [px]
 };
 
 }  // namespace granfem::render

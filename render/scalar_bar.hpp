@@ -14,8 +14,8 @@
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper2D.h>
 #include <vtkRenderer.h>
-#include <vtkTextActor.h>
 #include <vtkSmartPointer.h>
+#include <vtkTextActor.h>
 
 #include "render/colormap.hpp"
 #include "render/fringe_renderer.hpp"  // format_bar_label

@@ -33,8 +33,7 @@ json parse_json_text(const std::string& text, const std::string& origin) {
     std::string what = e.what();
     const auto p = what.find(": syntax error");
     if (p != std::string::npos) what = what.substr(p + 2);
-    throw ConfigError(origin + ":" + std::to_string(line) + ":" + std::to_string(col) +
-                      ": malformed JSON: " + what);
+    throw ConfigError(origin + ":" + std::to_string(line) + ":" + std::to_string(col) + ": malformed JSON: " + what);
   }
 }
 
@@ -75,8 +74,8 @@ json load_recursive(const fs::path& path, std::set<std::string>& chain) {
   if (doc.contains("extends")) {
     const json ext = doc["extends"];
     if (!ext.is_string())
-      throw ConfigError("/extends = " + JsonReader::show(ext) +
-                        ": must be a path (string) relative to " + path.string());
+      throw ConfigError("/extends = " + JsonReader::show(ext) + ": must be a path (string) relative to " +
+                        path.string());
     doc.erase("extends");
     const std::string name = ext.get<std::string>();
     const fs::path base = resolve_extends(name, path.parent_path());
@@ -115,8 +114,7 @@ json merge(const json& base, const json& overlay) {
 
 void apply_set(json& doc, const std::string& assignment) {
   const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw ConfigError("--set " + assignment + ": must be key.path=value");
+  if (eq == std::string::npos || eq == 0) throw ConfigError("--set " + assignment + ": must be key.path=value");
   const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   json value;
@@ -160,20 +158,20 @@ std::string value_text(const json& v) {
 std::string safe_folder(const std::string& s) {
   std::string out;
   for (char c : s) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '.' || c == '-' || c == '_' || c == '=';
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+                    c == '-' || c == '_' || c == '=';
     out += ok ? c : '_';
   }
   return out;
 }
 
 SweepAxis read_axis(const json& j, const std::string& where) {
-  if (!j.is_object()) throw ConfigError(where + " = " + JsonReader::show(j) + ": must be an object with key and values");
+  if (!j.is_object())
+    throw ConfigError(where + " = " + JsonReader::show(j) + ": must be an object with key and values");
   SweepAxis a;
   for (const auto& [k, v] : j.items())
     if (k != "key" && k != "values" && k != "name")
-      throw ConfigError(where + "/" + k + " = " + JsonReader::show(v) +
-                        ": unknown key (allowed: key, name, values)");
+      throw ConfigError(where + "/" + k + " = " + JsonReader::show(v) + ": unknown key (allowed: key, name, values)");
   auto bad_key = [&]() {
     throw ConfigError(where + "/key" + (j.contains("key") ? " = " + JsonReader::show(j["key"]) : "") +
                       ": must be a JSON pointer such as \"/contact/friction/grain-grain\", or an array of them");
@@ -198,7 +196,8 @@ SweepAxis read_axis(const json& j, const std::string& where) {
   for (const auto& v : j["values"]) a.values.push_back(v);
   a.name = a.pointers.front().substr(a.pointers.front().rfind('/') + 1);
   if (j.contains("name")) {
-    if (!j["name"].is_string()) throw ConfigError(where + "/name = " + JsonReader::show(j["name"]) + ": must be a string");
+    if (!j["name"].is_string())
+      throw ConfigError(where + "/name = " + JsonReader::show(j["name"]) + ": must be a string");
     a.name = j["name"].get<std::string>();
   }
   return a;

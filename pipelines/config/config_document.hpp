@@ -38,8 +38,8 @@ void apply_set(nlohmann::json& doc, const std::string& assignment);
 // ("" for a config without sweep).
 struct RunDocument {
   nlohmann::json doc;
-  std::string folder;                  // e.g. "mu_grain-grain=0.25"
-  std::vector<std::string> labels;     // e.g. {"grain-grain = 0.25"} for legends
+  std::string folder;               // e.g. "mu_grain-grain=0.25"
+  std::vector<std::string> labels;  // e.g. {"grain-grain = 0.25"} for legends
 };
 
 // Expands "sweep": {"key": "/json/pointer", "values": [...], "name": "..."} or

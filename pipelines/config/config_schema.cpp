@@ -99,8 +99,9 @@ json value_schema(const KeyDoc& r) {
     return {{"type", "object"}, {"additionalProperties", {{"type", "object"}, {"additionalProperties", false}}}};
   if (t == "object") return {{"type", "object"}, {"additionalProperties", false}};
   if (t == "object or array")  // /sweep
-    return {{"oneOf", json::array({{{"$ref", "#/$defs/sweep_axis"}},
-                                    {{"type", "array"}, {"minItems", 1}, {"items", {{"$ref", "#/$defs/sweep_axis"}}}}})}};
+    return {
+        {"oneOf", json::array({{{"$ref", "#/$defs/sweep_axis"}},
+                               {{"type", "array"}, {"minItems", 1}, {"items", {{"$ref", "#/$defs/sweep_axis"}}}}})}};
   throw std::logic_error("config schema: key table type \"" + t + "\" of " + r.pointer + " has no schema form");
 }
 
@@ -126,10 +127,14 @@ std::string description(const KeyDoc& r) {
 json& node_at(json& root, const std::string& pointer) {
   json* n = &root;
   for (const std::string& tok : split(pointer.substr(1), "/")) {
-    if (tok == "*") n = &(*n)["items"];
-    else if (tok == "<name>") n = &(*n)["additionalProperties"];
-    else if (tok == "<group>-<group>") n = &(*n)["patternProperties"]["^[^-]+-.+$"];
-    else n = &(*n)["properties"][tok];
+    if (tok == "*")
+      n = &(*n)["items"];
+    else if (tok == "<name>")
+      n = &(*n)["additionalProperties"];
+    else if (tok == "<group>-<group>")
+      n = &(*n)["patternProperties"]["^[^-]+-.+$"];
+    else
+      n = &(*n)["properties"][tok];
   }
   return *n;
 }
@@ -151,9 +156,10 @@ std::string config_schema_json() {
       {"additionalProperties", false},
       {"required", json::array({"key", "values"})},
       {"properties",
-       {{"key", {{"oneOf", json::array({{{"type", "string"}, {"pattern", "^/"}},
-                                        {{"type", "array"}, {"minItems", 1},
-                                         {"items", {{"type", "string"}, {"pattern", "^/"}}}}})}}},
+       {{"key",
+         {{"oneOf",
+           json::array({{{"type", "string"}, {"pattern", "^/"}},
+                        {{"type", "array"}, {"minItems", 1}, {"items", {{"type", "string"}, {"pattern", "^/"}}}}})}}},
         {"values", {{"type", "array"}, {"minItems", 1}}},
         {"name", {{"type", "string"}}}}}};
   const KeyTable table = document_keys();  // a named object: rows() refers into it
@@ -163,20 +169,22 @@ std::string config_schema_json() {
     if (r.pointer == "/contact/friction/<group>-<group>") {
       // mu, or a law object (read_run_config.cpp: static, dynamic, decay).
       json mu = number_schema(r);
-      json law = {{"type", "object"},
-                  {"additionalProperties", false},
-                  {"properties",
-                   {{"static", {{"type", "number"}, {"minimum", 0}, {"description", "static coefficient [-]"}}},
-                    {"dynamic", {{"type", "number"}, {"minimum", 0},
-                                 {"description", "dynamic coefficient [-] (default: static)"}}},
-                    {"decay", {{"type", "number"}, {"minimum", 0},
-                               {"description", "decay with slip speed [s/m]"}}}}}};
+      json law = {
+          {"type", "object"},
+          {"additionalProperties", false},
+          {"properties",
+           {{"static", {{"type", "number"}, {"minimum", 0}, {"description", "static coefficient [-]"}}},
+            {"dynamic",
+             {{"type", "number"}, {"minimum", 0}, {"description", "dynamic coefficient [-] (default: static)"}}},
+            {"decay", {{"type", "number"}, {"minimum", 0}, {"description", "decay with slip speed [s/m]"}}}}}};
       v = {{"oneOf", json::array({mu, law})}};
     }
     // Children may have been placed already (items, properties): merge.
     for (auto& [k, val] : v.items()) {
-      if (n.contains(k) && n[k].is_object() && val.is_object()) n[k].merge_patch(val);
-      else if (!n.contains(k)) n[k] = val;
+      if (n.contains(k) && n[k].is_object() && val.is_object())
+        n[k].merge_patch(val);
+      else if (!n.contains(k))
+        n[k] = val;
     }
     n["description"] = description(r);
     if (!r.default_value.empty() && r.default_value.find('<') == std::string::npos) {

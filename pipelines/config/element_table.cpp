@@ -4,7 +4,8 @@ namespace granfem::config {
 
 const std::vector<ElementEntry>& element_table() {
   static const std::vector<ElementEntry> table = {
-      {"quad4_1pt", ElementKind::quad4_1pt, "4-node quad, one-point integration + Flanagan-Belytschko hourglass control"},
+      {"quad4_1pt", ElementKind::quad4_1pt,
+       "4-node quad, one-point integration + Flanagan-Belytschko hourglass control"},
       {"quad4_full", ElementKind::quad4_full, "4-node quad, 2x2 Gauss integration"},
       {"tri3", ElementKind::tri3, "3-node constant-strain triangle"},
   };

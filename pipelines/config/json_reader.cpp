@@ -23,8 +23,8 @@ bool Bounds::contains(Real v) const {
 
 std::string Bounds::describe() const {
   if (lo && hi)
-    return std::string("in ") + (lo_open ? "(" : "[") + format_number(*lo) + ", " +
-           format_number(*hi) + (hi_open ? ")" : "]");
+    return std::string("in ") + (lo_open ? "(" : "[") + format_number(*lo) + ", " + format_number(*hi) +
+           (hi_open ? ")" : "]");
   if (lo) return std::string(lo_open ? "> " : ">= ") + format_number(*lo);
   if (hi) return std::string(hi_open ? "< " : "<= ") + format_number(*hi);
   return "any finite value";
@@ -46,9 +46,12 @@ JsonReader::JsonReader(const json* node, std::string pointer, KeyTable* docs)
 std::string JsonReader::escape(std::string_view token) {
   std::string out;
   for (char c : token) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
   }
   return out;
 }
@@ -64,9 +67,7 @@ std::string JsonReader::show(const json& v) {
   return s;
 }
 
-bool JsonReader::has(std::string_view key) const {
-  return node_ && node_->is_object() && node_->contains(key);
-}
+bool JsonReader::has(std::string_view key) const { return node_ && node_->is_object() && node_->contains(key); }
 
 const json* JsonReader::raw(std::string_view key) const {
   if (!has(key)) return nullptr;
@@ -86,8 +87,7 @@ void JsonReader::fail_here(std::string_view what) const {
 void JsonReader::document(std::string_view key, std::string type, std::string unit, std::string def,
                           std::string allowed, std::string_view doc) const {
   if (docs_)
-    docs_->add({child(key), std::move(type), std::move(unit), std::move(def), std::move(allowed),
-                std::string(doc)});
+    docs_->add({child(key), std::move(type), std::move(unit), std::move(def), std::move(allowed), std::string(doc)});
 }
 
 void JsonReader::declare(std::string_view key, KeyDoc row) const {
@@ -122,21 +122,20 @@ std::vector<JsonReader> JsonReader::objects(std::string_view key, std::string_vi
   if (!v->is_array()) fail(key, "must be an array of objects");
   for (std::size_t i = 0; i < v->size(); ++i) {
     const std::string where = child(key) + "/" + std::to_string(i);
-    if (!(*v)[i].is_object())
-      throw ConfigError(where + " = " + show((*v)[i]) + ": must be an object");
+    if (!(*v)[i].is_object()) throw ConfigError(where + " = " + show((*v)[i]) + ": must be an object");
     out.push_back(JsonReader(&(*v)[i], where, nullptr));
   }
   return out;
 }
 
-std::vector<std::pair<std::string, JsonReader>> JsonReader::named_objects(
-    std::string_view key, std::string_view doc_name, std::string_view doc) const {
+std::vector<std::pair<std::string, JsonReader>> JsonReader::named_objects(std::string_view key,
+                                                                          std::string_view doc_name,
+                                                                          std::string_view doc) const {
   note(key);
   std::vector<std::pair<std::string, JsonReader>> out;
   if (docs_) {
     document(key, "object of named objects", "", "", "", doc);
-    out.emplace_back(std::string(doc_name),
-                     JsonReader(nullptr, child(key) + "/" + std::string(doc_name), docs_));
+    out.emplace_back(std::string(doc_name), JsonReader(nullptr, child(key) + "/" + std::string(doc_name), docs_));
     return out;
   }
   const json* v = raw(key);
@@ -158,8 +157,8 @@ std::string unit_list(Quantity q) {
 }
 std::string number_kind(Quantity q) {
   if (q == Quantity::none) return "must be a number [-]";
-  return "must be a number [" + std::string(si_symbol(q)) + "] or a string with a " +
-         std::string(quantity_name(q)) + " unit (" + unit_list(q) + ")";
+  return "must be a number [" + std::string(si_symbol(q)) + "] or a string with a " + std::string(quantity_name(q)) +
+         " unit (" + unit_list(q) + ")";
 }
 }  // namespace
 
@@ -180,8 +179,7 @@ Real JsonReader::number_value(const json& v, const std::string& where, Quantity 
   return x;
 }
 
-void JsonReader::number(std::string_view key, Real& v, Quantity q, Bounds b,
-                        std::string_view doc) const {
+void JsonReader::number(std::string_view key, Real& v, Quantity q, Bounds b, std::string_view doc) const {
   note(key);
   if (docs_) {
     document(key, "number", std::string(si_symbol(q)), format_number(v), b.describe(), doc);
@@ -191,8 +189,7 @@ void JsonReader::number(std::string_view key, Real& v, Quantity q, Bounds b,
   if (const json* j = raw(key)) v = number_value(*j, child(key), q, b);
 }
 
-void JsonReader::numbers(std::string_view key, std::vector<Real>& v, Quantity q, Bounds b,
-                         std::string_view doc) const {
+void JsonReader::numbers(std::string_view key, std::vector<Real>& v, Quantity q, Bounds b, std::string_view doc) const {
   note(key);
   if (docs_) {
     std::string def = "[";
@@ -218,8 +215,7 @@ bool integral(const json& j) {
 }
 }  // namespace
 
-void JsonReader::integer(std::string_view key, std::int64_t& v, Bounds b,
-                         std::string_view doc) const {
+void JsonReader::integer(std::string_view key, std::int64_t& v, Bounds b, std::string_view doc) const {
   note(key);
   if (docs_) {
     document(key, "integer", "", std::to_string(v), b.describe(), doc);
@@ -256,8 +252,7 @@ void JsonReader::integer(std::string_view key, std::uint64_t& v, std::string_vie
   v = j->get<std::uint64_t>();
 }
 
-void JsonReader::integers(std::string_view key, std::vector<int>& v, Bounds b,
-                          std::string_view doc) const {
+void JsonReader::integers(std::string_view key, std::vector<int>& v, Bounds b, std::string_view doc) const {
   note(key);
   if (docs_) {
     std::string def = "[";
@@ -275,8 +270,7 @@ void JsonReader::integers(std::string_view key, std::vector<int>& v, Bounds b,
     const std::string where = child(key) + "/" + std::to_string(i);
     if (!integral(e) || std::abs(e.get<double>()) > 2e9)
       throw ConfigError(where + " = " + show(e) + ": must be an integer");
-    if (!b.contains(e.get<double>()))
-      throw ConfigError(where + " = " + show(e) + ": must be " + b.describe());
+    if (!b.contains(e.get<double>())) throw ConfigError(where + " = " + show(e) + ": must be " + b.describe());
     v.push_back(static_cast<int>(e.get<double>()));
   }
 }
@@ -305,8 +299,8 @@ void JsonReader::string(std::string_view key, std::string& v, std::string_view d
   v = j->get<std::string>();
 }
 
-bool JsonReader::keyword(std::string_view key, std::string& text,
-                         const std::vector<std::string>& names, std::string_view doc) const {
+bool JsonReader::keyword(std::string_view key, std::string& text, const std::vector<std::string>& names,
+                         std::string_view doc) const {
   note(key);
   std::string list;
   for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;

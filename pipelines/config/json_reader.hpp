@@ -70,8 +70,7 @@ class JsonReader {
   std::vector<JsonReader> objects(std::string_view key, std::string_view doc) const;
   // An object of named objects (e.g. /materials/steel): (name, reader) in key
   // order. Document mode: one entry named `doc_name` (e.g. "<name>").
-  std::vector<std::pair<std::string, JsonReader>> named_objects(std::string_view key,
-                                                                std::string_view doc_name,
+  std::vector<std::pair<std::string, JsonReader>> named_objects(std::string_view key, std::string_view doc_name,
                                                                 std::string_view doc) const;
 
   // A physical number: a JSON number in SI, or a string "value unit" of q's
@@ -84,8 +83,7 @@ class JsonReader {
   void boolean(std::string_view key, bool& v, std::string_view doc) const;
   void string(std::string_view key, std::string& v, std::string_view doc) const;
   // A list of physical numbers (each as in number()).
-  void numbers(std::string_view key, std::vector<Real>& v, Quantity q, Bounds b,
-               std::string_view doc) const;
+  void numbers(std::string_view key, std::vector<Real>& v, Quantity q, Bounds b, std::string_view doc) const;
   // A list of integers.
   void integers(std::string_view key, std::vector<int>& v, Bounds b, std::string_view doc) const;
 
@@ -129,8 +127,8 @@ class JsonReader {
   JsonReader(const nlohmann::json* node, std::string pointer, KeyTable* docs);
   std::string child(std::string_view key) const { return pointer_ + "/" + escape(key); }
   void note(std::string_view key) const { declared_->insert(std::string(key)); }
-  void document(std::string_view key, std::string type, std::string unit, std::string def,
-                std::string allowed, std::string_view doc) const;
+  void document(std::string_view key, std::string type, std::string unit, std::string def, std::string allowed,
+                std::string_view doc) const;
   Real number_value(const nlohmann::json& v, const std::string& where, Quantity q, Bounds b) const;
 
   const nlohmann::json* node_ = nullptr;  // the object read; null when absent or documenting

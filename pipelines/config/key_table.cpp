@@ -6,8 +6,10 @@ namespace {
 std::string cell(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '|') out += "\\|";
-    else out += c;
+    if (c == '|')
+      out += "\\|";
+    else
+      out += c;
   }
   return out;
 }
@@ -19,8 +21,8 @@ void KeyTable::add(KeyDoc row) {
   rows_.push_back(std::move(row));
 }
 
-void KeyTable::set_bounds(const std::string& pointer, std::optional<double> lo, bool lo_open,
-                          std::optional<double> hi, bool hi_open) {
+void KeyTable::set_bounds(const std::string& pointer, std::optional<double> lo, bool lo_open, std::optional<double> hi,
+                          bool hi_open) {
   for (auto& r : rows_)
     if (r.pointer == pointer) {
       r.lo = lo;

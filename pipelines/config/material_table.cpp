@@ -17,7 +17,8 @@ Material read_linear_elastic(const JsonReader& r) {
 
 const std::vector<MaterialEntry>& material_table() {
   static const std::vector<MaterialEntry> table = {
-      {"linear_elastic", &read_linear_elastic, "isotropic linear elastic in the co-rotated frame: E [Pa], nu [-], rho [kg/m^3]"},
+      {"linear_elastic", &read_linear_elastic,
+       "isotropic linear elastic in the co-rotated frame: E [Pa], nu [-], rho [kg/m^3]"},
   };
   return table;
 }

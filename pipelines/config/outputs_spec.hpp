@@ -15,11 +15,11 @@ namespace granfem::config {
 // every `every` seconds, and at the final state.
 struct ImageSeriesSpec {
   bool enabled = false;
-  Real every = 0;              // [s]; 0 = only at `times` (and the end)
-  std::vector<Real> times;     // [s]
-  bool at_end = true;          // also the state at the end of the run
-  std::string folder;          // relative folder for the PNGs
-  bool force_chains = false;   // fringe images: draw force chains over them
+  Real every = 0;             // [s]; 0 = only at `times` (and the end)
+  std::vector<Real> times;    // [s]
+  bool at_end = true;         // also the state at the end of the run
+  std::string folder;         // relative folder for the PNGs
+  bool force_chains = false;  // fringe images: draw force chains over them
 };
 
 struct MovieSpec {
@@ -35,17 +35,17 @@ struct MovieSpec {
 // point at t = 0, or the maximum over a grain's elements.
 struct VonMisesSample {
   enum class Kind { element, point, grain_max } kind = Kind::element;
-  int element = -1;    // global element id (blocks in order)
-  Real x = 0, y = 0;   // [m] point (kind point)
-  int grain = -1;      // body id (kind grain_max)
+  int element = -1;   // global element id (blocks in order)
+  Real x = 0, y = 0;  // [m] point (kind point)
+  int grain = -1;     // body id (kind grain_max)
 };
 
 struct HistoriesSpec {
   bool enabled = false;
-  Real every = 0;                       // sampling interval [s]; 0 = t_end / 500
-  bool energy = true;                   // the whole energy ledger per sample
-  bool cell_kinetic_energy = true;      // kinetic energy of all grains
-  std::vector<int> grains;              // per-grain kinetic energy of these body ids
+  Real every = 0;                   // sampling interval [s]; 0 = t_end / 500
+  bool energy = true;               // the whole energy ledger per sample
+  bool cell_kinetic_energy = true;  // kinetic energy of all grains
+  std::vector<int> grains;          // per-grain kinetic energy of these body ids
   std::vector<VonMisesSample> von_mises;
   std::string folder = "histories";
 };
@@ -54,24 +54,24 @@ struct HistoriesSpec {
 // [from, to] (the paper's Fig. 4 velocity profile, Fig. 11b solid fraction).
 struct ProfilesSpec {
   bool enabled = false;
-  int bins = 20;                        // [-]
-  Real from = 0;                        // window start [s]
-  Real to = 0;                          // window end [s]; 0 = t_end
-  Real every = 0;                       // sampling interval in the window [s]; 0 = window / 100
-  bool velocity = true;                 // u/U against y/H
-  bool solid_fraction = true;           // area fraction per bin
+  int bins = 20;               // [-]
+  Real from = 0;               // window start [s]
+  Real to = 0;                 // window end [s]; 0 = t_end
+  Real every = 0;              // sampling interval in the window [s]; 0 = window / 100
+  bool velocity = true;        // u/U against y/H
+  bool solid_fraction = true;  // area fraction per bin
   std::string folder = "profiles";
 };
 
 struct VtuSpec {
   bool enabled = false;
-  Real every = 0;                       // [s]; 0 = t_end / 50
-  std::string folder = "vtu";           // VTU files + series.pvd
+  Real every = 0;              // [s]; 0 = t_end / 50
+  std::string folder = "vtu";  // VTU files + series.pvd
 };
 
 struct CheckpointSpec {
   bool enabled = false;
-  Real every = 0;                       // [s]; 0 = t_end / 10
+  Real every = 0;  // [s]; 0 = t_end / 10
   std::string folder = "checkpoints";
 };
 
@@ -83,7 +83,7 @@ struct OutputsSpec {
   ProfilesSpec profiles;
   VtuSpec vtu;
   CheckpointSpec checkpoints;
-  bool plots = true;                    // PNG plots beside the history/profile CSVs
+  bool plots = true;  // PNG plots beside the history/profile CSVs
 };
 
 }  // namespace granfem::config

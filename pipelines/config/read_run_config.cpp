@@ -18,25 +18,21 @@ using nlohmann::json;
 namespace {
 
 constexpr Keyword<GrainShape> shape_keywords[] = {
-    {"round", GrainShape::round},         {"diamond", GrainShape::diamond},
-    {"triangle", GrainShape::triangle},   {"rectangle", GrainShape::rectangle},
-    {"polygon", GrainShape::polygon},     {"outline", GrainShape::outline},
+    {"round", GrainShape::round},         {"diamond", GrainShape::diamond}, {"triangle", GrainShape::triangle},
+    {"rectangle", GrainShape::rectangle}, {"polygon", GrainShape::polygon}, {"outline", GrainShape::outline},
 };
 constexpr Keyword<MassScalingKind> mass_scaling_keywords[] = {
     {"none", MassScalingKind::none}, {"uniform", MassScalingKind::uniform}, {"selective", MassScalingKind::selective}};
-constexpr Keyword<PlaneMode> plane_keywords[] = {
-    {"plane_strain", PlaneMode::plane_strain}, {"plane_stress", PlaneMode::plane_stress}};
-constexpr Keyword<InitialVelocitySpec::Mode> initial_keywords[] = {
-    {"rest", InitialVelocitySpec::Mode::rest},
-    {"k_grains", InitialVelocitySpec::Mode::k_grains},
-    {"all", InitialVelocitySpec::Mode::all},
-    {"gaussian", InitialVelocitySpec::Mode::gaussian}};
-constexpr Keyword<PackingMethod> packing_keywords[] = {
-    {"automatic", PackingMethod::automatic},
-    {"random_sequential", PackingMethod::random_sequential},
-    {"lattice_shaken", PackingMethod::lattice_shaken}};
-constexpr Keyword<DisplayUnits> display_keywords[] = {{"SI", DisplayUnits::si},
-                                                      {"inch", DisplayUnits::inch}};
+constexpr Keyword<PlaneMode> plane_keywords[] = {{"plane_strain", PlaneMode::plane_strain},
+                                                 {"plane_stress", PlaneMode::plane_stress}};
+constexpr Keyword<InitialVelocitySpec::Mode> initial_keywords[] = {{"rest", InitialVelocitySpec::Mode::rest},
+                                                                   {"k_grains", InitialVelocitySpec::Mode::k_grains},
+                                                                   {"all", InitialVelocitySpec::Mode::all},
+                                                                   {"gaussian", InitialVelocitySpec::Mode::gaussian}};
+constexpr Keyword<PackingMethod> packing_keywords[] = {{"automatic", PackingMethod::automatic},
+                                                       {"random_sequential", PackingMethod::random_sequential},
+                                                       {"lattice_shaken", PackingMethod::lattice_shaken}};
+constexpr Keyword<DisplayUnits> display_keywords[] = {{"SI", DisplayUnits::si}, {"inch", DisplayUnits::inch}};
 
 // Index of `name` in `names`, appending it when new (contact groups).
 Index group_index(std::vector<std::string>& names, const std::string& name) {
@@ -53,8 +49,7 @@ std::string joined(const std::vector<std::string>& v) {
 }
 
 // A relative output path inside the run folder (absolute or ".." refused).
-void read_output_path(const JsonReader& r, std::string_view key, std::string& v,
-                      std::string_view doc) {
+void read_output_path(const JsonReader& r, std::string_view key, std::string& v, std::string_view doc) {
   r.string(key, v, doc);
   if (!r.documenting() && r.has(key) && !output::is_safe_relative_path(v))
     r.fail(key, "must be a relative path inside the output folder (not absolute, no \"..\")");
@@ -81,8 +76,7 @@ std::vector<std::array<Real, 2>> read_outline_file(const JsonReader& r, const st
   return pts;
 }
 
-constexpr Keyword<WallKind> wall_kind_keywords[] = {{"rigid", WallKind::rigid},
-                                                     {"deformable", WallKind::deformable}};
+constexpr Keyword<WallKind> wall_kind_keywords[] = {{"rigid", WallKind::rigid}, {"deformable", WallKind::deformable}};
 
 // [in] materials: the /materials names (a deformable wall names one);
 // periodic_x: the cell's (a deformable wall in a closed cell must not move along x).
@@ -116,8 +110,9 @@ void read_wall(const JsonReader& w, WallSpec& s, std::vector<std::string>& group
   w.reject_unknown_keys();
   if (w.documenting() || s.kind != WallKind::deformable) return;
   if (!periodic_x && s.vx != 0)
-    w.fail("vx", "a deformable wall in a closed cell (periodic_x false) must have vx = 0 (the strip would run "
-                 "into a side wall)");
+    w.fail("vx",
+           "a deformable wall in a closed cell (periodic_x false) must have vx = 0 (the strip would run "
+           "into a side wall)");
 }
 
 void read_grain_kind(const JsonReader& g, GrainKindSpec& k, const std::vector<std::string>& materials,
@@ -141,8 +136,8 @@ void read_grain_kind(const JsonReader& g, GrainKindSpec& k, const std::vector<st
 
   // Outline: inline [[x, y], ...] (a length unit per number allowed) or a text
   // file of "x y" lines; scaled to the grain area by the scene builder.
-  g.declare("outline", {"", "array of [x, y]", "m", "", ">= 3 points, counter-clockwise",
-                        "outline shape: the polygon inline"});
+  g.declare("outline",
+            {"", "array of [x, y]", "m", "", ">= 3 points, counter-clockwise", "outline shape: the polygon inline"});
   std::string file;
   g.string("outline_file", file, "outline shape: a text file of \"x y\" lines (relative to the config file)");
   if (g.documenting()) return;
@@ -155,7 +150,8 @@ void read_grain_kind(const JsonReader& g, GrainKindSpec& k, const std::vector<st
         throw ConfigError(where + " = " + JsonReader::show(p) + ": must be a point [x, y]");
       std::array<Real, 2> xy{};
       for (int c = 0; c < 2; ++c) {
-        if (p[c].is_number()) xy[c] = p[c].get<double>();
+        if (p[c].is_number())
+          xy[c] = p[c].get<double>();
         else if (auto v = p[c].is_string() ? parse_quantity(p[c].get<std::string>(), Quantity::length) : std::nullopt)
           xy[c] = *v;
         else
@@ -179,8 +175,7 @@ void read_scene(const JsonReader& s, RunConfig& c, std::vector<std::string>& gro
   s.enum_of("plane", sc.plane, plane_keywords, "plane strain (default) or plane stress");
   s.number("thickness", sc.thickness, Quantity::length, positive(),
            "out-of-plane thickness (forces and energies are per this thickness)");
-  s.number("grain_area", sc.grain_area, Quantity::area, positive(),
-           "area of every grain (the paper: 0.07 in^2)");
+  s.number("grain_area", sc.grain_area, Quantity::area, positive(), "area of every grain (the paper: 0.07 in^2)");
 
   const JsonReader cell = s.object("cell", "the shear cell");
   cell.number("length", sc.cell.length, Quantity::length, positive(), "x extent (the paper: 12 in)");
@@ -229,8 +224,8 @@ void read_scene(const JsonReader& s, RunConfig& c, std::vector<std::string>& gro
   iv.number("sigma", sc.initial.sigma, Quantity::velocity, non_negative(),
             "gaussian: standard deviation per component");
   iv.reject_unknown_keys();
-  if (!s.documenting() && sc.initial.mode == InitialVelocitySpec::Mode::k_grains &&
-      sc.packing.count > 0 && sc.initial.count > sc.packing.count)
+  if (!s.documenting() && sc.initial.mode == InitialVelocitySpec::Mode::k_grains && sc.packing.count > 0 &&
+      sc.initial.count > sc.packing.count)
     iv.fail("count", "must be <= /scene/packing/count (" + std::to_string(sc.packing.count) + ")");
   s.reject_unknown_keys();
 }
@@ -354,8 +349,8 @@ void read_render(const JsonReader& r, RenderSpec& rs) {
     r.fail("range_max", "must be > range_min for range fixed");
 }
 
-void read_image_series(const JsonReader& parent, std::string_view key, ImageSeriesSpec& s,
-                       std::string_view doc, bool fringe) {
+void read_image_series(const JsonReader& parent, std::string_view key, ImageSeriesSpec& s, std::string_view doc,
+                       bool fringe) {
   s.enabled = !parent.documenting() && parent.has(key);
   const JsonReader r = parent.object(key, doc);
   r.boolean("enabled", s.enabled, "requested (default: true when the section is present)");
@@ -487,13 +482,13 @@ void check_consistency(const JsonReader& root, const RunConfig& c) {
 
 void read_all(const JsonReader& root, RunConfig& c) {
   root.string("description", c.description, "one line: what this config reproduces");
-  root.enum_of("display_units", c.display_units, display_keywords,
-               "units of labels: SI (Pa, m) or inch (psi, in)");
+  root.enum_of("display_units", c.display_units, display_keywords, "units of labels: SI (Pa, m) or inch (psi, in)");
   root.declare("extends", {"", "string", "", "", "a config file",
-                           "inherit this config (relative path, or granfem:NAME for a shipped one); objects merge, arrays and values replace"});
-  root.declare("sweep", {"", "object or array", "", "",
-                         "{\"key\": \"/json/pointer\", \"values\": [...], \"name\": \"...\"}",
-                         "one run per value (several: cartesian product), each in its own folder"});
+                           "inherit this config (relative path, or granfem:NAME for a shipped one); objects merge, "
+                           "arrays and values replace"});
+  root.declare("sweep",
+               {"", "object or array", "", "", "{\"key\": \"/json/pointer\", \"values\": [...], \"name\": \"...\"}",
+                "one run per value (several: cartesian product), each in its own folder"});
   read_materials(root, c);
   std::vector<std::string> groups = {"grain", "wall"};
   read_scene(root.object("scene", "the scene: cell, walls, grains, packing, initial velocities"), c, groups);

@@ -20,10 +20,10 @@
 namespace granfem::config {
 
 struct RunConfig {
-  std::string description;                 // what the config reproduces (one line)
+  std::string description;  // what the config reproduces (one line)
   DisplayUnits display_units = DisplayUnits::si;
   SceneSpec scene;
-  std::vector<std::string> material_names; // parallel to scene.materials
+  std::vector<std::string> material_names;  // parallel to scene.materials
   SolverSettings solver;
   ContactSettings contact;
   RenderSpec render;

@@ -13,8 +13,8 @@ namespace granfem::output {
 
 void CsvTable::add_row(const std::vector<Real>& row) {
   if (row.size() != columns_.size())
-    throw Error("CSV row has " + std::to_string(row.size()) + " values for " +
-                std::to_string(columns_.size()) + " columns");
+    throw Error("CSV row has " + std::to_string(row.size()) + " values for " + std::to_string(columns_.size()) +
+                " columns");
   rows_.insert(rows_.end(), row.begin(), row.end());
 }
 
@@ -46,7 +46,8 @@ CsvTable read_csv(const std::filesystem::path& path) {
   std::string cell;
   while (std::getline(hs, cell, ',')) {
     const auto lb = cell.rfind(" [");
-    if (lb == std::string::npos || cell.back() != ']') throw Error(path.string() + ": header cell '" + cell + "' has no [unit]");
+    if (lb == std::string::npos || cell.back() != ']')
+      throw Error(path.string() + ": header cell '" + cell + "' has no [unit]");
     cols.push_back({cell.substr(0, lb), cell.substr(lb + 2, cell.size() - lb - 3)});
   }
   CsvTable t(cols);

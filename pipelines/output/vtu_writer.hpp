@@ -17,8 +17,8 @@ namespace granfem::output {
 std::string vtu_text(const frame::Frame& f);
 
 struct PvdEntry {
-  double time = 0;     // [s]
-  std::string file;    // relative to the .pvd
+  double time = 0;   // [s]
+  std::string file;  // relative to the .pvd
 };
 std::string pvd_text(const std::vector<PvdEntry>& entries);
 

@@ -24,9 +24,8 @@ constexpr char magic_v2[8] = {'G', 'F', 'E', 'M', 'C', 'K', 'P', '2'};
 // M: Model or const Model (write reads, restore writes through the same list).
 template <class M, class V = std::conditional_t<std::is_const_v<M>, const std::vector<Real>, std::vector<Real>>>
 std::vector<std::pair<std::string, V*>> model_arrays(M& m, V& walls) {
-  return {{"x", &m.nodes.x},   {"y", &m.nodes.y},   {"vx", &m.nodes.vx},
-          {"vy", &m.nodes.vy}, {"fx", &m.nodes.fx}, {"fy", &m.nodes.fy},
-          {"wall displacement", &walls}};
+  return {{"x", &m.nodes.x},   {"y", &m.nodes.y},   {"vx", &m.nodes.vx},          {"vy", &m.nodes.vy},
+          {"fx", &m.nodes.fx}, {"fy", &m.nodes.fy}, {"wall displacement", &walls}};
 }
 
 template <class T>
@@ -64,9 +63,12 @@ CheckpointHeader read_header(std::istream& in, const std::filesystem::path& p) {
   char m[8];
   CheckpointHeader h;
   if (!in.read(m, 8)) throw Error(p.string() + ": not a granfem checkpoint");
-  if (std::memcmp(m, magic_v2, 8) == 0) h.version = 2;
-  else if (std::memcmp(m, magic_v1, 8) == 0) h.version = 1;
-  else throw Error(p.string() + ": not a granfem checkpoint");
+  if (std::memcmp(m, magic_v2, 8) == 0)
+    h.version = 2;
+  else if (std::memcmp(m, magic_v1, 8) == 0)
+    h.version = 1;
+  else
+    throw Error(p.string() + ": not a granfem checkpoint");
   h.key = read_string(in, p);
   h.step = get<Step>(in, p);
   h.time = get<Real>(in, p);

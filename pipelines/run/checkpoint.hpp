@@ -27,10 +27,10 @@
 namespace granfem::run {
 
 struct CheckpointHeader {
-  std::string key;   // solver cache key of the run that wrote it
+  std::string key;  // solver cache key of the run that wrote it
   Step step = 0;
-  Real time = 0;     // [s]
-  int version = 2;   // file layout; 1 = no solver state (cannot be restored)
+  Real time = 0;    // [s]
+  int version = 2;  // file layout; 1 = no solver state (cannot be restored)
 };
 
 // Writes the solver's current state (atomically). [in] key: solver cache key;

@@ -144,8 +144,10 @@ frame::Frame make_frame(ExplicitSolver& s, bool with_von_mises, bool with_contac
   f.y_min = ylo;
   f.y_max = yhi;
   for (const auto& w : m.walls) {
-    if (std::abs(w.nx) < 1e-12) f.walls.push_back(wall_polyline(w, xlo, xhi));
-    else f.walls.push_back({{w.px + w.ux, w.px + w.ux}, {ylo, yhi}});
+    if (std::abs(w.nx) < 1e-12)
+      f.walls.push_back(wall_polyline(w, xlo, xhi));
+    else
+      f.walls.push_back({{w.px + w.ux, w.px + w.ux}, {ylo, yhi}});
   }
   f.scalars["kinetic_energy"] = s.energy().kinetic;
   return f;

@@ -31,10 +31,16 @@ HistorySampler::HistorySampler(const config::HistoriesSpec& spec, const Model& m
   using output::CsvColumn;
   using output::CsvTable;
   if (spec.energy) {
-    tables_.emplace_back("energy", CsvTable({{"time", "s"}, {"step", "-"}, {"kinetic", "J/m"}, {"internal", "J/m"},
-                                             {"hourglass", "J/m"}, {"contact", "J/m"},
-                                             {"friction_dissipated", "J/m"}, {"damping_dissipated", "J/m"},
-                                             {"deactivation", "J/m"}, {"external_work", "J/m"},
+    tables_.emplace_back("energy", CsvTable({{"time", "s"},
+                                             {"step", "-"},
+                                             {"kinetic", "J/m"},
+                                             {"internal", "J/m"},
+                                             {"hourglass", "J/m"},
+                                             {"contact", "J/m"},
+                                             {"friction_dissipated", "J/m"},
+                                             {"damping_dissipated", "J/m"},
+                                             {"deactivation", "J/m"},
+                                             {"external_work", "J/m"},
                                              {"balance_error", "-"}}));
     energy_ = &tables_.back().second;
   }
@@ -116,8 +122,7 @@ void HistorySampler::sample(ExplicitSolver& s) {
   if (energy_) {
     const EnergyLedger& l = s.energy();
     energy_->add_row({t, static_cast<Real>(s.step_count()), l.kinetic, l.internal, l.hourglass, l.contact,
-                      l.friction_dissipated, l.damping_dissipated, l.deactivation, l.external_work,
-                      l.balance_error()});
+                      l.friction_dissipated, l.damping_dissipated, l.deactivation, l.external_work, l.balance_error()});
   }
   if (cell_ke_) {
     // Every deformable body of the model is a grain (walls are rigid), so the

@@ -82,9 +82,10 @@ int init_command(const fs::path& dir) {
     std::fprintf(stderr, "granfem init: %s\n", e.what());
     return 1;
   }
-  std::printf("granfem init: wrote %s (extends granfem:%s), README.md and .gitignore in %s\n"
-              "next: cd %s && granfem nightly configs --out out\n",
-              kStarterConfig, kStarterBase, dir.string().c_str(), dir.string().c_str());
+  std::printf(
+      "granfem init: wrote %s (extends granfem:%s), README.md and .gitignore in %s\n"
+      "next: cd %s && granfem nightly configs --out out\n",
+      kStarterConfig, kStarterBase, dir.string().c_str(), dir.string().c_str());
   return 0;
 }
 

@@ -67,11 +67,15 @@ void restore_pipeline_state(PipelineRecords& r, const std::vector<char>& in, con
   for (std::uint64_t i = 0; i < no; ++i) r.outputs.push_back(rd.get_string("output"));
   std::vector<char> part;
   rd.get_bytes(part, "history sampler section");
-  if (r.hist) r.hist->restore_state(part);
-  else if (!part.empty()) throw Error(from.string() + ": has histories, this config records none");
+  if (r.hist)
+    r.hist->restore_state(part);
+  else if (!part.empty())
+    throw Error(from.string() + ": has histories, this config records none");
   rd.get_bytes(part, "profile sampler section");
-  if (r.prof) r.prof->restore_state(part);
-  else if (!part.empty()) throw Error(from.string() + ": has profiles, this config records none");
+  if (r.prof)
+    r.prof->restore_state(part);
+  else if (!part.empty())
+    throw Error(from.string() + ": has profiles, this config records none");
   rd.finish();
 }
 

@@ -13,9 +13,7 @@ Step step_of_time(Real t, Real dt) {
 namespace {
 
 // Interval in steps of a time interval (at least one step).
-Step interval_steps(Real every, Real dt) {
-  return std::max<Step>(1, static_cast<Step>(std::llround(every / dt)));
-}
+Step interval_steps(Real every, Real dt) { return std::max<Step>(1, static_cast<Step>(std::llround(every / dt))); }
 
 Schedule image_schedule(const config::ImageSeriesSpec& s, Real dt, Step last) {
   Schedule sc;
@@ -59,8 +57,7 @@ Plan make_plan(const config::RunConfig& c, Real dt, Step max_steps, bool render_
     p.profiles.active = true;
     p.profiles.from = step_of_time(o.profiles.from, dt);
     p.profiles.to = step_of_time(to, dt);
-    p.profiles.interval =
-        interval_steps(o.profiles.every > 0 ? o.profiles.every : (to - o.profiles.from) / 100, dt);
+    p.profiles.interval = interval_steps(o.profiles.every > 0 ? o.profiles.every : (to - o.profiles.from) / 100, dt);
     // A --steps run that ends before the window still writes its profile of
     // the last state, so a smoke run shows every requested output.
     if (p.last_step < p.profiles.from) {

@@ -26,13 +26,13 @@ struct Skipped {
 };
 
 struct Plan {
-  Step last_step = 0;            // the run ends at this step
-  Real dt = 0;                   // [s]
+  Step last_step = 0;  // the run ends at this step
+  Real dt = 0;         // [s]
   Schedule fringes, force_chains, movie, vtu, histories, profiles, checkpoints;
-  bool any_frames = false;       // any of fringes, force_chains, movie, vtu
-  bool render_images = false;    // fringe/force-chain PNGs or movie frames (needs a GL context)
-  bool render_plots = false;     // history/profile plots (needs a GL context)
-  bool encoder = false;          // a movie is encoded
+  bool any_frames = false;     // any of fringes, force_chains, movie, vtu
+  bool render_images = false;  // fringe/force-chain PNGs or movie frames (needs a GL context)
+  bool render_plots = false;   // history/profile plots (needs a GL context)
+  bool encoder = false;        // a movie is encoded
   std::vector<Skipped> skipped;
 
   bool frame_due(Step s) const {

@@ -4,8 +4,7 @@
 
 namespace granfem::run {
 
-std::vector<PreparedRun> prepare_runs(const std::filesystem::path& config_file,
-                                      const std::vector<std::string>& sets) {
+std::vector<PreparedRun> prepare_runs(const std::filesystem::path& config_file, const std::vector<std::string>& sets) {
   nlohmann::json doc = config::load_config(config_file);
   for (const auto& s : sets) config::apply_set(doc, s);
   std::vector<PreparedRun> runs;

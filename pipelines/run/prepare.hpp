@@ -20,7 +20,6 @@ struct PreparedRun {
 };
 
 // Throws config::ConfigError (CLI: exit 2). [in] sets: "--set" assignments in order.
-std::vector<PreparedRun> prepare_runs(const std::filesystem::path& config_file,
-                                      const std::vector<std::string>& sets);
+std::vector<PreparedRun> prepare_runs(const std::filesystem::path& config_file, const std::vector<std::string>& sets);
 
 }  // namespace granfem::run

@@ -7,8 +7,14 @@
 namespace granfem::run {
 
 Progress::Progress(std::string label, Step first, Step total, Real dt, bool quiet)
-    : label_(std::move(label)), first_(first), total_(total), dt_(dt), quiet_(quiet),
-      tty_(::isatty(2) == 1), start_(std::chrono::steady_clock::now()), last_print_(start_) {}
+    : label_(std::move(label)),
+      first_(first),
+      total_(total),
+      dt_(dt),
+      quiet_(quiet),
+      tty_(::isatty(2) == 1),
+      start_(std::chrono::steady_clock::now()),
+      last_print_(start_) {}
 
 void Progress::update(Step step) {
   if (quiet_ || (step & 63) != 0) return;
@@ -36,8 +42,8 @@ void Progress::print(Step step, bool final) {
     char bar[width + 1];
     for (int i = 0; i < width; ++i) bar[i] = i < frac * width ? '#' : '.';
     bar[width] = 0;
-    std::fprintf(stderr, "\r%s [%s] %5.1f%% t = %.4e s, %.0f steps/s, ETA %.0f s   %s", label_.c_str(), bar,
-                 100 * frac, static_cast<double>(step) * dt_, rate, eta, final ? "\n" : "");
+    std::fprintf(stderr, "\r%s [%s] %5.1f%% t = %.4e s, %.0f steps/s, ETA %.0f s   %s", label_.c_str(), bar, 100 * frac,
+                 static_cast<double>(step) * dt_, rate, eta, final ? "\n" : "");
   } else {
     std::fprintf(stderr, "%s: step %lld/%lld (%.0f%%), t = %.4e s, %.0f steps/s, ETA %.0f s\n", label_.c_str(),
                  static_cast<long long>(step), static_cast<long long>(total_), 100 * frac,

@@ -17,8 +17,13 @@ using nlohmann::json;
 json to_json(const std::vector<FrameEntry>& frames) {
   json a = json::array();
   for (const auto& f : frames)
-    a.push_back({{"step", f.step}, {"time", f.time}, {"file", f.file}, {"fringe", f.fringe},
-                 {"chains", f.chains}, {"movie", f.movie}, {"vtu", f.vtu}});
+    a.push_back({{"step", f.step},
+                 {"time", f.time},
+                 {"file", f.file},
+                 {"fringe", f.fringe},
+                 {"chains", f.chains},
+                 {"movie", f.movie},
+                 {"vtu", f.vtu}});
   return a;
 }
 
@@ -51,7 +56,7 @@ render::FringeSettings fringe_settings(const config::RunConfig& c) {
   s.height = r.height + (r.height % 2);
   s.colormap = colormap_of(r.colormap);
   s.bands = r.bands;
-  s.range = r.range == "fixed" ? render::RangeMode::fixed
+  s.range = r.range == "fixed"   ? render::RangeMode::fixed
             : r.range == "frame" ? render::RangeMode::per_frame
                                  : render::RangeMode::global;
   s.range_min = r.range_min;
@@ -244,8 +249,8 @@ std::vector<fs::path> render_sweep_figures(const fs::path& out_dir, const config
   if (profiles.empty() && energies.empty()) return out;
   const render::FringeSettings base = fringe_settings(c);
   LazyContext lc{render::parse_backend(c.render.backend), base.width, base.height, nullptr};
-  const auto overlay = [&](const std::vector<render::PlotSeries>& series, const char* title,
-                           const char* x_label, const char* y_label, const char* file) {
+  const auto overlay = [&](const std::vector<render::PlotSeries>& series, const char* title, const char* x_label,
+                           const char* y_label, const char* file) {
     if (series.empty()) return;
     render::PlotSettings ps;
     ps.title = title;

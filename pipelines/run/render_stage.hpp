@@ -18,8 +18,8 @@ namespace granfem::run {
 // One recorded frame and who wants it.
 struct FrameEntry {
   Step step = 0;
-  Real time = 0;       // [s]
-  std::string file;    // relative to the run folder
+  Real time = 0;     // [s]
+  std::string file;  // relative to the run folder
   bool fringe = false, chains = false, movie = false, vtu = false;
 };
 nlohmann::json to_json(const std::vector<FrameEntry>& frames);
@@ -28,8 +28,8 @@ std::vector<FrameEntry> frames_from_json(const nlohmann::json& j);
 struct RenderOutcome {
   std::vector<std::filesystem::path> outputs;  // files written
   std::vector<Skipped> skipped;
-  std::int64_t gl_contexts = 0;                // contexts created by this stage
-  std::int64_t encoders = 0;                   // encoders opened by this stage
+  std::int64_t gl_contexts = 0;  // contexts created by this stage
+  std::int64_t encoders = 0;     // encoders opened by this stage
 };
 
 // [in] run_dir: the run folder; c: its config; frames: from the solve stage;

@@ -34,8 +34,8 @@ CommandResult run_all(const std::vector<PreparedRun>& runs, const fs::path& out,
     // Always said, also with --quiet (which silences progress only): what ran,
     // what was skipped and why.
     std::fprintf(stderr, "granfem: %s: %s; %s; %s -> %s/report.json\n", label.c_str(),
-                   status == "ok" ? "ok" : ("FAILED: " + status).c_str(), o.solve_note.c_str(),
-                   o.render_note.c_str(), dir.string().c_str());
+                 status == "ok" ? "ok" : ("FAILED: " + status).c_str(), o.solve_note.c_str(), o.render_note.c_str(),
+                 dir.string().c_str());
     res.summary.push_back({{"run", label},
                            {"folder", dir.string()},
                            {"status", status},
@@ -132,8 +132,10 @@ int nightly_command(const fs::path& config_dir, const RunOptions& opt) {
   summary["solve_skipped"] = reused;
   summary["rendered"] = rendered;
   output::write_file_atomic(opt.out / "nightly.json", summary.dump(2) + "\n");
-  std::fprintf(stderr, "granfem nightly: %zu config(s): %d run(s) solved, %d re-solve(s) skipped (cache current), %d rendered -> %s\n",
-               configs.size(), solved, reused, rendered, (opt.out / "nightly.json").string().c_str());
+  std::fprintf(
+      stderr,
+      "granfem nightly: %zu config(s): %d run(s) solved, %d re-solve(s) skipped (cache current), %d rendered -> %s\n",
+      configs.size(), solved, reused, rendered, (opt.out / "nightly.json").string().c_str());
   return exit_code;
 }
 

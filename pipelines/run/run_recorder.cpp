@@ -79,7 +79,7 @@ void RunRecorder::record_frame(Step k) {
 
 void RunRecorder::record_checkpoint(Step k) {
   const fs::path p = dir_ / c_.outputs.checkpoints.folder / numbered("checkpoint_%09lld.ckpt", k);
-  flush(false);                    // histories so far, consistent with the checkpoint
+  flush(false);                      // histories so far, consistent with the checkpoint
   outputs_.push_back(rel(p, dir_));  // listed in its own pipeline state: a restart lists it once
   write_checkpoint(p, key_, solver_, save_pipeline_state(records()));
 }
@@ -93,8 +93,7 @@ void RunRecorder::flush(bool final) {
     output::write_file_atomic(p, output::pvd_text(pvd_));
     written.push_back(p);
   }
-  if (!frames_.empty())
-    output::write_file_atomic(dir_ / "frames" / "index.json", to_json(frames_).dump(2) + "\n");
+  if (!frames_.empty()) output::write_file_atomic(dir_ / "frames" / "index.json", to_json(frames_).dump(2) + "\n");
   if (final)
     for (const auto& w : written) outputs_.push_back(rel(w, dir_));
 }

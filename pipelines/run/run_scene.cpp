@@ -12,7 +12,6 @@
 #include "pipelines/run/cache_key.hpp"
 #include "pipelines/run/checkpoint.hpp"
 #include "pipelines/run/frame_builder.hpp"
-#include "solver/activity/activity_manager.hpp"
 #include "pipelines/run/history_sampler.hpp"
 #include "pipelines/run/pipeline_state.hpp"
 #include "pipelines/run/plan.hpp"
@@ -21,6 +20,7 @@
 #include "pipelines/run/render_stage.hpp"
 #include "pipelines/run/run_recorder.hpp"
 #include "pipelines/run/solve_report.hpp"
+#include "solver/activity/activity_manager.hpp"
 #include "solver/core/errors.hpp"
 #include "solver/core/state_blob.hpp"
 #include "solver/scene/scene_spec.hpp"
@@ -56,7 +56,6 @@ json skipped_json(const std::vector<Skipped>& s) {
   return a;
 }
 
-
 // Everything the solve stage produces and the report needs; stored as
 // solve.json (the cache stamp) so that a cache hit reports the same.
 struct SolveResult {
@@ -69,9 +68,16 @@ struct SolveResult {
 };
 
 json to_json(const SolveResult& r, const std::string& key) {
-  return {{"key", key},          {"status", r.status},     {"scene", r.scene},   {"solver", r.solver},
-          {"energy", r.energy},  {"contact", r.contact},   {"counters", r.counters},
-          {"frames", to_json(r.frames)}, {"outputs", r.outputs}, {"skipped", skipped_json(r.skipped)},
+  return {{"key", key},
+          {"status", r.status},
+          {"scene", r.scene},
+          {"solver", r.solver},
+          {"energy", r.energy},
+          {"contact", r.contact},
+          {"counters", r.counters},
+          {"frames", to_json(r.frames)},
+          {"outputs", r.outputs},
+          {"skipped", skipped_json(r.skipped)},
           {"stages", r.stages}};
 }
 
@@ -89,7 +95,6 @@ SolveResult solve_from_json(const json& j) {
   r.stages = j.at("stages");
   return r;
 }
-
 
 // The solve stage. Fills r; throws on failure (the caller reports it), after
 // writing whatever was recorded so far (histories, frames index).
@@ -204,7 +209,7 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
       }
     }
     if (!cached) {
-      out.solve_note = opt.force ? "solved (--force)"
+      out.solve_note = opt.force    ? "solved (--force)"
                        : opt.resume ? "solved (--resume)"
                        : stamp      ? "solved: solver-relevant settings or granfem version changed"
                                     : "solved: no cached results";

@@ -14,10 +14,10 @@
 namespace granfem::run {
 
 struct RunOutcome {
-  int exit_code = 0;        // 0 ok, 1 failed (report.json says why)
-  bool solved = false;      // false: solver results reused from the cache
-  bool rendered = false;    // false: render reused or nothing to render
-  std::string solve_note;   // why solved or not ("cache key ... unchanged", "--force", ...)
+  int exit_code = 0;       // 0 ok, 1 failed (report.json says why)
+  bool solved = false;     // false: solver results reused from the cache
+  bool rendered = false;   // false: render reused or nothing to render
+  std::string solve_note;  // why solved or not ("cache key ... unchanged", "--force", ...)
   std::string render_note;
   nlohmann::json report;
 };

@@ -10,11 +10,11 @@ namespace granfem::run {
 
 struct Schedule {
   bool active = false;
-  Step interval = 0;             // 0 = no periodic samples
-  Step from = 0;                 // window [from, to] in steps
-  Step to = -1;                  // -1 = up to the last step
-  std::set<Step> steps;          // explicitly chosen steps
-  bool at_end = false;           // also the last step of the run
+  Step interval = 0;     // 0 = no periodic samples
+  Step from = 0;         // window [from, to] in steps
+  Step to = -1;          // -1 = up to the last step
+  std::set<Step> steps;  // explicitly chosen steps
+  bool at_end = false;   // also the last step of the run
 
   // [in] s: step index (0 = initial state); last: the run's last step.
   bool due(Step s, Step last) const {

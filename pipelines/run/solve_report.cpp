@@ -61,9 +61,12 @@ json counters_report(const ExplicitSolver& solver, const SolveTotals& t) {
 }  // namespace
 
 json scene_report(const SceneReport& s) {
-  json j = {{"particles", s.particles},           {"elements", s.elements},
-            {"nodes", s.nodes},                   {"solid_fraction", s.solid_fraction},
-            {"grain_diameter", s.grain_diameter}, {"packing_method", s.packing_method},
+  json j = {{"particles", s.particles},
+            {"elements", s.elements},
+            {"nodes", s.nodes},
+            {"solid_fraction", s.solid_fraction},
+            {"grain_diameter", s.grain_diameter},
+            {"packing_method", s.packing_method},
             {"notes", s.notes}};
   // Deformable (meshed) walls: which, and their mesh (empty for rigid walls).
   j["deformable_walls"] = json::array();
@@ -105,17 +108,17 @@ void solver_report(ExplicitSolver& solver, const config::RunConfig& c, const Sol
                 {"t_end", c.solver.t_end},
                 {"time_reached", solver.time()},
                 {"wall_seconds", t.wall_s},
-                {"ns_per_element_step",
-                 element_steps > 0 ? 1e9 * t.wall_s / static_cast<double>(element_steps) : 0.0},
+                {"ns_per_element_step", element_steps > 0 ? 1e9 * t.wall_s / static_cast<double>(element_steps) : 0.0},
                 {"threads", solver.threads()},
                 {"added_mass_fraction", solver.added_mass_fraction()},
                 {"mass_scaling", mass_scaling_name(c)},
                 {"resumed_from_step", t.resume_step},
                 // --resume restarts from the checkpoint's state: the steps this
                 // process solved, and those at or before the checkpoint (0).
-                {"resume", {{"restored_from_step", t.resume_step},
-                            {"steps_replayed", t.steps_replayed},
-                            {"steps_solved", steps - t.steps0}}},
+                {"resume",
+                 {{"restored_from_step", t.resume_step},
+                  {"steps_replayed", t.steps_replayed},
+                  {"steps_solved", steps - t.steps0}}},
                 {"cpu", cpu_model()}};
   energy = ledger_json(solver.energy());
   contact = contact_report(solver);

@@ -13,11 +13,11 @@ namespace granfem::run {
 
 // The run's own figures, besides what the solver holds.
 struct SolveTotals {
-  double wall_s = 0;             // the solve loop's wall time [s]
-  Step updates0 = 0;             // element updates before the loop (a resumed run's)
-  Step steps0 = 0;               // the step the loop started from
-  Step resume_step = -1;         // the checkpoint's step, -1 = not resumed
-  Step steps_replayed = 0;       // steps solved at or before the checkpoint (0)
+  double wall_s = 0;        // the solve loop's wall time [s]
+  Step updates0 = 0;        // element updates before the loop (a resumed run's)
+  Step steps0 = 0;          // the step the loop started from
+  Step resume_step = -1;    // the checkpoint's step, -1 = not resumed
+  Step steps_replayed = 0;  // steps solved at or before the checkpoint (0)
   Step frames_recorded = 0;
   Step history_von_mises_cost = 0;  // element evaluations per history sample
 };
@@ -25,8 +25,7 @@ struct SolveTotals {
 nlohmann::json scene_report(const SceneReport& s);
 nlohmann::json ledger_json(const EnergyLedger& l);
 // The solver, energy, contact and counters sections of a finished run.
-void solver_report(ExplicitSolver& solver, const config::RunConfig& c, const SolveTotals& t,
-                   nlohmann::json& solver_out, nlohmann::json& energy, nlohmann::json& contact,
-                   nlohmann::json& counters);
+void solver_report(ExplicitSolver& solver, const config::RunConfig& c, const SolveTotals& t, nlohmann::json& solver_out,
+                   nlohmann::json& energy, nlohmann::json& contact, nlohmann::json& counters);
 
 }  // namespace granfem::run

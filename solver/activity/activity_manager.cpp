@@ -54,8 +54,10 @@ ActivityManager::Circle ActivityManager::circle(const Model& model, Index b) con
   Real m = 0, mx = 0, my = 0, px = 0, py = 0;
   for (Index i = body.node_begin; i < body.node_end; ++i) {
     m += n.mass[i];
-    mx += n.mass[i] * n.x[i]; my += n.mass[i] * n.y[i];
-    px += n.mass[i] * n.vx[i]; py += n.mass[i] * n.vy[i];
+    mx += n.mass[i] * n.x[i];
+    my += n.mass[i] * n.y[i];
+    px += n.mass[i] * n.vx[i];
+    py += n.mass[i] * n.vy[i];
   }
   const Real cx = mx / m, cy = my / m;
   // A deformed grain's nodes may lie outside the reference circle: take the
@@ -71,8 +73,10 @@ ActivityManager::Circle ActivityManager::circle(const Model& model, Index b) con
     c.x0 = c.x1 = n.x[body.node_begin];
     c.y0 = c.y1 = n.y[body.node_begin];
     for (Index i = body.node_begin; i < body.node_end; ++i) {
-      c.x0 = std::min(c.x0, n.x[i]); c.x1 = std::max(c.x1, n.x[i]);
-      c.y0 = std::min(c.y0, n.y[i]); c.y1 = std::max(c.y1, n.y[i]);
+      c.x0 = std::min(c.x0, n.x[i]);
+      c.x1 = std::max(c.x1, n.x[i]);
+      c.y0 = std::min(c.y0, n.y[i]);
+      c.y1 = std::max(c.y1, n.y[i]);
     }
   }
   return c;
@@ -102,8 +106,10 @@ Real ActivityManager::gap(const Circle& a, const Circle& b) const {
     // Nearest periodic image. Centres are kept inside the cell (wrap_periodic,
     // advance), so |dx| < len and one shift suffices (a branch, not std::round:
     // this runs for every pair at every check).
-    if (dx > 0.5 * len) dx -= len;
-    else if (dx < -0.5 * len) dx += len;
+    if (dx > 0.5 * len)
+      dx -= len;
+    else if (dx < -0.5 * len)
+      dx += len;
   }
   // sqrt of the sum of squares, not hypot: no overflow is possible at cell
   // scale, and glibc's correctly rounded hypot cost 10 % of a skipping step.
@@ -120,8 +126,7 @@ Real ActivityManager::wall_gap(const Circle& c, const RigidWall& w) const {
 
 Real ActivityManager::wall_clearance(const Circle& c, const RigidWall& w) const {
   // Capped at the circle's radius: beyond that the exact value is not needed.
-  return circle_wall_clearance(w, wall_wraps(model_, w), model_.x_max - model_.x_min, c.cx, c.cy,
-                               c.r, c.r);
+  return circle_wall_clearance(w, wall_wraps(model_, w), model_.x_max - model_.x_min, c.cx, c.cy, c.r, c.r);
 }
 
 void ActivityManager::recompute_safe_times(const Model& model, Real t, Real s_max, bool full,
@@ -177,8 +182,8 @@ void ActivityManager::recompute_safe_times(const Model& model, Real t, Real s_ma
   }
 }
 
-Real ActivityManager::check(Model& model, Real t, Real dt,
-                            const std::function<Real(Index)>& elastic_energy, Real cell_energy) {
+Real ActivityManager::check(Model& model, Real t, Real dt, const std::function<Real(Index)>& elastic_energy,
+                            Real cell_energy) {
   if (!settings_.enabled) return 0;
   s_max_ = std::sqrt(2 * std::max<Real>(cell_energy, 0) / m_min_) + wall_speed_;
   const Index nb = model.n_bodies();
@@ -274,8 +279,10 @@ void ActivityManager::advance(Real dt) {
     advance_free_flight(s, dt);
     if (vibrating_[b]) vib_[b].tau += dt;
     if (model_.periodic_x) {
-      if (s.cx >= model_.x_max) s.cx -= len;
-      else if (s.cx < model_.x_min) s.cx += len;
+      if (s.cx >= model_.x_max)
+        s.cx -= len;
+      else if (s.cx < model_.x_min)
+        s.cx += len;
     }
   }
 }
@@ -290,8 +297,10 @@ Real ActivityManager::next_wake_time() const {
 void ActivityManager::place_all(Model& model, Real dt) const {
   for (Index b = 0; b < model.n_bodies(); ++b)
     if (!active_[b]) {
-      if (vibrating_[b]) place_vibrating_body(model, b, rigid_[b], modes_[mode_of_body_[b]], vib_[b], dt);
-      else place_rigid_body(model, b, rigid_[b], 0.5 * dt);
+      if (vibrating_[b])
+        place_vibrating_body(model, b, rigid_[b], modes_[mode_of_body_[b]], vib_[b], dt);
+      else
+        place_rigid_body(model, b, rigid_[b], 0.5 * dt);
     }
 }
 
@@ -424,7 +433,8 @@ void ActivityManager::restore_state(const std::vector<char>& in) {
   r.get(checks_since_full_);
   r.get_vector(mode_of_body_, "mode set of each body", nb);
   const auto n_sets = r.get<std::int64_t>();
-  if (n_sets < 0 || n_sets > nb) throw Error("activity state: " + std::to_string(n_sets) + " mode sets for " + std::to_string(nb) + " bodies");
+  if (n_sets < 0 || n_sets > nb)
+    throw Error("activity state: " + std::to_string(n_sets) + " mode sets for " + std::to_string(nb) + " bodies");
   modes_.assign(static_cast<size_t>(n_sets), GrainModes{});
   mode_keys_.assign(static_cast<size_t>(n_sets), {});
   for (std::int64_t m = 0; m < n_sets; ++m) {
@@ -439,7 +449,8 @@ void ActivityManager::restore_state(const std::vector<char>& in) {
     r.get_vector(mode_keys_[m], "mode set key");
   }
   for (Index b = 0; b < static_cast<Index>(nb); ++b)
-    if (mode_of_body_[b] >= n_sets) throw Error("activity state: body " + std::to_string(b) + " names a missing mode set");
+    if (mode_of_body_[b] >= n_sets)
+      throw Error("activity state: body " + std::to_string(b) + " names a missing mode set");
   r.get_vector(vibrating_, "vibrating flags", nb);
   vib_.assign(static_cast<size_t>(nb), ModalState{});
   for (ModalState& q : vib_) {

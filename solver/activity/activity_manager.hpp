@@ -44,8 +44,7 @@ class ActivityManager {
   // the strain + hourglass energy of body b [J/m] at the current positions.
   // Deactivated bodies are projected onto their rigid motion (placed, stress-free).
   // Returns the elastic energy dropped [J/m] (the ledger's deactivation term).
-  Real check(Model& model, Real t, Real dt, const std::function<Real(Index)>& elastic_energy,
-             Real cell_energy);
+  Real check(Model& model, Real t, Real dt, const std::function<Real(Index)>& elastic_energy, Real cell_energy);
 
   // Wakes the quiescent bodies whose t_safe <= t: places them (rigid field plus
   // their kept vibration, velocities at t - dt/2) and marks them active; the
@@ -105,7 +104,7 @@ class ActivityManager {
     Real x0 = 0, x1 = 0, y0 = 0, y1 = 0;
   };
   Circle circle(const Model& model, Index b) const;
-  Real gap(const Circle& a, const Circle& b) const;       // clearance, periodic images [m]
+  Real gap(const Circle& a, const Circle& b) const;          // clearance, periodic images [m]
   Real wall_gap(const Circle& c, const RigidWall& w) const;  // above the asperity tops [m]
   // Lower bound on the clearance to the wall's line and asperities [m].
   Real wall_clearance(const Circle& c, const RigidWall& w) const;
@@ -122,8 +121,8 @@ class ActivityManager {
   void recompute_safe_times(const Model& model, Real t, Real s_max, bool full,
                             const std::vector<Circle>* circles = nullptr);
   static constexpr int kStaticRefreshChecks = 16;
-  std::vector<Circle> circles_;  // scratch of recompute_safe_times
-  std::vector<Real> t_static_;   // [s] quiescent bodies: bound from quiescent bodies and walls
+  std::vector<Circle> circles_;                    // scratch of recompute_safe_times
+  std::vector<Real> t_static_;                     // [s] quiescent bodies: bound from quiescent bodies and walls
   std::vector<Index> active_ids_, quiescent_ids_;  // scratch of recompute_safe_times
   Step checks_since_full_ = 0;
 
@@ -148,13 +147,13 @@ class ActivityManager {
   Real reach_ = 0;
   std::vector<std::uint8_t> active_;
   std::vector<std::uint8_t> pinned_;
-  std::vector<RigidState> rigid_;   // valid for quiescent bodies
-  std::vector<Real> t_safe_;        // [s], quiescent bodies
-  std::vector<Real> radius_;        // reference bounding radius per body [m]
-  Real m_min_ = 0;                  // smallest body mass [kg/m]
-  Real energy_floor_ = 0;           // 1e-18 c_max^2: round-off energy per unit mass [J/kg]
-  Real wall_speed_ = 0;             // largest wall speed [m/s]
-  Real s_max_ = 0;                  // speed bound of the last check [m/s]
+  std::vector<RigidState> rigid_;  // valid for quiescent bodies
+  std::vector<Real> t_safe_;       // [s], quiescent bodies
+  std::vector<Real> radius_;       // reference bounding radius per body [m]
+  Real m_min_ = 0;                 // smallest body mass [kg/m]
+  Real energy_floor_ = 0;          // 1e-18 c_max^2: round-off energy per unit mass [J/kg]
+  Real wall_speed_ = 0;            // largest wall speed [m/s]
+  Real s_max_ = 0;                 // speed bound of the last check [m/s]
   Index n_active_ = 0;
   std::uint64_t generation_ = 0;
   Index n_deactivations_ = 0, n_wakes_ = 0;

@@ -7,7 +7,7 @@
 namespace granfem {
 
 struct ActivitySettings {
-  bool enabled = false;        // off: every element is updated every step (the reference run)
+  bool enabled = false;  // off: every element is updated every step (the reference run)
   // A grain may become quiescent when its elastic energy (strain + hourglass
   // energy + kinetic energy of its motion relative to its rigid-body motion) is
   // at most energy_ratio x its rigid-body kinetic energy [-].
@@ -17,9 +17,9 @@ struct ActivitySettings {
   // at the exact time the bound allows (checked every step), so the reach only
   // has to cover a step's travel, not a check interval's.
   Real reach = 0;
-  Step check_interval = 50;    // steps between deactivation checks of active grains
-  Real max_jump = 0;           // largest step while no grain is active [s]; 0 = no limit
-  bool jumps = true;           // false: keep the stable step even when no grain is active
+  Step check_interval = 50;  // steps between deactivation checks of active grains
+  Real max_jump = 0;         // largest step while no grain is active [s]; 0 = no limit
+  bool jumps = true;         // false: keep the stable step even when no grain is active
   // What happens to a grain's vibration when it falls asleep:
   //  modal: it is kept, carried exactly by the grain's normal modes in closed
   //         form (solver/activity/grain_modes.hpp), and given back on waking;

@@ -36,8 +36,7 @@ GrainModes build_grain_modes(const Model& model, Index b, const BodyForceFunctio
   const Real h = 1e-7 * size;
 
   // K by central differences about the reference (stress-free) positions.
-  std::vector<Real> x = nd.x0, y = nd.y0, fxp(nd.n_nodes()), fyp(nd.n_nodes()), fxm(nd.n_nodes()),
-                    fym(nd.n_nodes());
+  std::vector<Real> x = nd.x0, y = nd.y0, fxp(nd.n_nodes()), fyp(nd.n_nodes()), fxm(nd.n_nodes()), fym(nd.n_nodes());
   Eigen::MatrixXd K(n, n);
   for (Index j = 0; j < n; ++j) {
     const Index node = body.node_begin + j / 2;
@@ -58,8 +57,7 @@ GrainModes build_grain_modes(const Model& model, Index b, const BodyForceFunctio
   // symmetric; the difference quotient is so to O(h^2) and round-off).
   Eigen::MatrixXd A(n, n);
   for (Index j = 0; j < n; ++j)
-    for (Index i = 0; i < n; ++i)
-      A(i, j) = 0.5 * (K(i, j) + K(j, i)) / (g.sqrt_mass[i] * g.sqrt_mass[j]);
+    for (Index i = 0; i < n; ++i) A(i, j) = 0.5 * (K(i, j) + K(j, i)) / (g.sqrt_mass[i] * g.sqrt_mass[j]);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A);
   if (es.info() != Eigen::Success)
     throw Error("grain modes: eigen-decomposition of body " + std::to_string(b) + " failed");
@@ -132,8 +130,7 @@ inline void arm(const Nodes& nd, const RigidState& s, Index k, Real& px, Real& p
 
 }  // namespace
 
-ModalState project_vibration(const Model& model, Index b, const RigidState& s,
-                             const GrainModes& modes, Real dt) {
+ModalState project_vibration(const Model& model, Index b, const RigidState& s, const GrainModes& modes, Real dt) {
   const Nodes& nd = model.nodes;
   const Body& body = model.bodies[b];
   const Index n = modes.n_dof();
@@ -217,8 +214,8 @@ Real vibration_energy(const GrainModes& modes, const ModalState& q) {
   return e;
 }
 
-void place_vibrating_body(Model& model, Index b, const RigidState& s, const GrainModes& modes,
-                          const ModalState& q, Real dt) {
+void place_vibrating_body(Model& model, Index b, const RigidState& s, const GrainModes& modes, const ModalState& q,
+                          Real dt) {
   Nodes& nd = model.nodes;
   const Body& body = model.bodies[b];
   const Index n = modes.n_dof();

@@ -31,17 +31,16 @@ namespace granfem {
 // Internal nodal forces of body b's elements at node positions x, y (global
 // node arrays; only body b's entries are read and written) [N/m].
 // [out] fx, fy: global node arrays, body b's entries overwritten.
-using BodyForceFunction =
-    std::function<void(Index b, const Real* x, const Real* y, Real* fx, Real* fy)>;
+using BodyForceFunction = std::function<void(Index b, const Real* x, const Real* y, Real* fx, Real* fy)>;
 
 struct GrainModes {
-  Index n_nodes = 0;             // nodes of the body (dofs: 2 n_nodes, x then y per node)
-  std::vector<Real> sqrt_mass;   // per dof [sqrt(kg/m)]
+  Index n_nodes = 0;            // nodes of the body (dofs: 2 n_nodes, x then y per node)
+  std::vector<Real> sqrt_mass;  // per dof [sqrt(kg/m)]
   // Eigenvectors psi of M^-1/2 K M^-1/2, column j at [j * n_dof, (j + 1) n_dof);
   // the mode shapes are phi_j = M^-1/2 psi_j (M-orthonormal) [-].
   std::vector<Real> psi;
-  std::vector<Real> omega;       // natural frequencies [rad/s]; 0 for the rigid modes
-  Real omega_min = 0;            // lowest non-zero frequency [rad/s]
+  std::vector<Real> omega;  // natural frequencies [rad/s]; 0 for the rigid modes
+  Real omega_min = 0;       // lowest non-zero frequency [rad/s]
   // Degenerate pairs (a disk's modes of one angular order come in pairs of
   // equal frequency): partner[j] = the other mode of j's pair, or -1; and
   // gyro[j] = psi_j^T J psi_partner, J the per-node rotation by +90 degrees.
@@ -67,18 +66,17 @@ GrainModes build_grain_modes(const Model& model, Index b, const BodyForceFunctio
 // Vibration state of a sleeping grain: per mode, q(tau) = a cos(W tau) + c sin(W tau),
 // tau the time since it fell asleep.
 struct ModalState {
-  std::vector<Real> a, c;  // [sqrt(kg/m) m]
-  std::vector<Real> w;     // discrete frequencies W for the step in use [rad/s]
-  Real tau = 0;            // time since projection [s]
-  Real spin = 0;           // the grain's angular velocity Omega [rad/s] (free: constant)
-  Real dt = 0;             // the step the discrete frequencies are for [s]
+  std::vector<Real> a, c;       // [sqrt(kg/m) m]
+  std::vector<Real> w;          // discrete frequencies W for the step in use [rad/s]
+  Real tau = 0;                 // time since projection [s]
+  Real spin = 0;                // the grain's angular velocity Omega [rad/s] (free: constant)
+  Real dt = 0;                  // the step the discrete frequencies are for [s]
   Real displacement_bound = 0;  // bound on any node's vibration displacement [m]
 };
 
 // Projects body b's current state (positions x^n, velocities v^{n-1/2}) onto
 // its rigid fit s plus modal vibration in the body frame. [in] dt: the step.
-ModalState project_vibration(const Model& model, Index b, const RigidState& s,
-                             const GrainModes& modes, Real dt);
+ModalState project_vibration(const Model& model, Index b, const RigidState& s, const GrainModes& modes, Real dt);
 
 // The vibration's energy at q.tau in the ledger's central-difference form,
 // sum over modes of (1/2) p_{-1/2} p_{+1/2} + (1/2) omega^2 q^2, an exact
@@ -90,7 +88,7 @@ Real vibration_energy(const GrainModes& modes, const ModalState& q);
 // Writes body b's nodes at the rigid state s plus the vibration at time tau:
 // positions at s's time, velocities at s's time - dt/2 (central differences).
 // [out] model.nodes.x, y, vx, vy of body b.
-void place_vibrating_body(Model& model, Index b, const RigidState& s, const GrainModes& modes,
-                          const ModalState& q, Real dt);
+void place_vibrating_body(Model& model, Index b, const RigidState& s, const GrainModes& modes, const ModalState& q,
+                          Real dt);
 
 }  // namespace granfem

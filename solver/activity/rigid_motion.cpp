@@ -13,13 +13,19 @@ RigidState fit_rigid_motion(const Model& model, Index b) {
   for (Index i = body.node_begin; i < body.node_end; ++i) {
     const Real m = n.mass[i];
     s.mass += m;
-    mx0 += m * n.x0[i]; my0 += m * n.y0[i];
-    mx += m * n.x[i];   my += m * n.y[i];
-    px += m * n.vx[i];  py += m * n.vy[i];
+    mx0 += m * n.x0[i];
+    my0 += m * n.y0[i];
+    mx += m * n.x[i];
+    my += m * n.y[i];
+    px += m * n.vx[i];
+    py += m * n.vy[i];
   }
-  s.cx0 = mx0 / s.mass; s.cy0 = my0 / s.mass;
-  s.cx = mx / s.mass;   s.cy = my / s.mass;
-  s.vx = px / s.mass;   s.vy = py / s.mass;
+  s.cx0 = mx0 / s.mass;
+  s.cy0 = my0 / s.mass;
+  s.cx = mx / s.mass;
+  s.cy = my / s.mass;
+  s.vx = px / s.mass;
+  s.vy = py / s.mass;
   // 2D Kabsch: the rotation minimising sum m |q - R P|^2 has
   // tan(theta) = sum m (P x q) / sum m (P . q)  (P reference, q current arms).
   Real dot = 0, cross = 0, ang = 0;

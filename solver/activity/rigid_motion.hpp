@@ -18,14 +18,14 @@ namespace granfem {
 //   x_i = cx + R(theta) (X_i - CX0),   v_i = V + omega e_z x (x_i - c)
 // with X_i the reference coordinates and CX0 the reference mass centre.
 struct RigidState {
-  Real cx = 0, cy = 0;      // mass centre now [m]
-  Real cx0 = 0, cy0 = 0;    // mass centre of the reference configuration [m]
-  Real theta = 0;           // rotation from the reference configuration [rad]
-  Real vx = 0, vy = 0;      // mass-centre velocity [m/s]
-  Real omega = 0;           // angular velocity [rad/s]
-  Real mass = 0;            // [kg/m]
-  Real inertia = 0;         // polar moment about the mass centre, sum m |X - CX0|^2 [kg m^2/m]
-  Real radius = 0;          // bounding radius about the mass centre [m]
+  Real cx = 0, cy = 0;    // mass centre now [m]
+  Real cx0 = 0, cy0 = 0;  // mass centre of the reference configuration [m]
+  Real theta = 0;         // rotation from the reference configuration [rad]
+  Real vx = 0, vy = 0;    // mass-centre velocity [m/s]
+  Real omega = 0;         // angular velocity [rad/s]
+  Real mass = 0;          // [kg/m]
+  Real inertia = 0;       // polar moment about the mass centre, sum m |X - CX0|^2 [kg m^2/m]
+  Real radius = 0;        // bounding radius about the mass centre [m]
 };
 
 // Best rigid fit of body `b` at positions x (time t_n) and velocities v

@@ -12,10 +12,10 @@ void asperity_slots(const SlotContext& c, const CandidateSlots& slots, SlotOutpu
   run_slots(c.threads, slots.n_slots(), o, [&](Index i) {
     SlotResult r;
     const RigidWall& w = c.model.walls[slots.slot_wall[i]];
-    const AsperityPoint q = asperity_to_segments(w, wall_wraps(c.model, w), c.period, slots.slot_asperity[i], c.X,
-                                                 c.Y, S.seg_a.data(), S.seg_b.data(), S.seg_prev.data(),
-                                                 S.seg_next.data(), slots.item.data() + slots.slot_begin[i],
-                                                 slots.slot_begin[i + 1] - slots.slot_begin[i]);
+    const AsperityPoint q =
+        asperity_to_segments(w, wall_wraps(c.model, w), c.period, slots.slot_asperity[i], c.X, c.Y, S.seg_a.data(),
+                             S.seg_b.data(), S.seg_prev.data(), S.seg_next.data(),
+                             slots.item.data() + slots.slot_begin[i], slots.slot_begin[i + 1] - slots.slot_begin[i]);
     if (q.seg >= 0 && q.phi < 0) {
       const Real pen = -q.phi;
       const Index a = S.seg_a[q.seg], b = S.seg_b[q.seg];

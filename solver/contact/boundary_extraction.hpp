@@ -27,24 +27,24 @@ namespace granfem {
 struct BoundarySurface {
   // Segments (structure of arrays), grouped by body, each body's chains in
   // order; segment i runs from node seg_a[i] to node seg_b[i].
-  std::vector<Index> seg_a, seg_b;      // node ids
-  std::vector<Index> seg_body;          // owning body
-  std::vector<Index> seg_prev, seg_next;  // neighbouring segments in the chain (for vertex normals)
+  std::vector<Index> seg_a, seg_b;            // node ids
+  std::vector<Index> seg_body;                // owning body
+  std::vector<Index> seg_prev, seg_next;      // neighbouring segments in the chain (for vertex normals)
   std::vector<Index> seg_block, seg_element;  // the element that owns the segment
-  std::vector<Real> seg_stiffness;      // normal penalty k = f_s K L^2 / A_e x thickness [N/m]
-  std::vector<Real> seg_size;           // sqrt(A_e) of the owning element [m] (local element size)
-  std::vector<Real> seg_length0;        // reference length [m]
+  std::vector<Real> seg_stiffness;            // normal penalty k = f_s K L^2 / A_e x thickness [N/m]
+  std::vector<Real> seg_size;                 // sqrt(A_e) of the owning element [m] (local element size)
+  std::vector<Real> seg_length0;              // reference length [m]
 
   // Boundary nodes (sorted by id, hence grouped by body).
-  std::vector<Index> node;              // node ids
-  std::vector<Real> node_stiffness;     // mean k of the node's two boundary segments [N/m]
-  std::vector<Real> node_size;          // mean element size of those segments [m]
+  std::vector<Index> node;           // node ids
+  std::vector<Real> node_stiffness;  // mean k of the node's two boundary segments [N/m]
+  std::vector<Real> node_size;       // mean element size of those segments [m]
 
   // Per body: ranges into the segment and boundary-node arrays, and the
   // closed chains (chain c spans segments [chain_begin[c], chain_begin[c+1])).
   std::vector<Index> body_seg_begin, body_seg_end;
   std::vector<Index> body_node_begin, body_node_end;
-  std::vector<Index> chain_begin;       // n_chains + 1 entries
+  std::vector<Index> chain_begin;  // n_chains + 1 entries
 
   Index n_segments() const { return static_cast<Index>(seg_a.size()); }
   Index n_nodes() const { return static_cast<Index>(node.size()); }

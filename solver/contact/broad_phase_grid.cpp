@@ -18,7 +18,10 @@ struct BroadPhaseGrid::GridLayout {
 
   Index col_of(Real x) const {  // column of an x (wrapped when periodic)
     Index c = static_cast<Index>(std::floor((x - x0) / cell_x));
-    if (periodic) { c %= ncx; if (c < 0) c += ncx; }
+    if (periodic) {
+      c %= ncx;
+      if (c < 0) c += ncx;
+    }
     return std::clamp<Index>(c, 0, ncx - 1);
   }
   Index row_of(Real y) const {
@@ -30,12 +33,20 @@ struct BroadPhaseGrid::GridLayout {
     const Index r0 = row_of(by0), r1 = row_of(by1);
     Index c0 = static_cast<Index>(std::floor((bx0 - x0) / cell_x));
     Index c1 = static_cast<Index>(std::floor((bx1 - x0) / cell_x));
-    if (!periodic) { c0 = std::clamp<Index>(c0, 0, ncx - 1); c1 = std::clamp<Index>(c1, 0, ncx - 1); }
-    else if (c1 - c0 + 1 >= ncx) { c0 = 0; c1 = ncx - 1; }
+    if (!periodic) {
+      c0 = std::clamp<Index>(c0, 0, ncx - 1);
+      c1 = std::clamp<Index>(c1, 0, ncx - 1);
+    } else if (c1 - c0 + 1 >= ncx) {
+      c0 = 0;
+      c1 = ncx - 1;
+    }
     for (Index r = r0; r <= r1; ++r)
       for (Index c = c0; c <= c1; ++c) {
         Index cw = c;
-        if (periodic) { cw %= ncx; if (cw < 0) cw += ncx; }
+        if (periodic) {
+          cw %= ncx;
+          if (cw < 0) cw += ncx;
+        }
         fn(r * ncx + cw);
       }
   }
@@ -44,8 +55,8 @@ struct BroadPhaseGrid::GridLayout {
 // The cell size: the largest padded extent, so a box overlaps at most 2 cells
 // per direction; grown while the cell count exceeds a few cells per segment,
 // so sparse scenes do not pay for empty cells.
-BroadPhaseGrid::GridLayout BroadPhaseGrid::grid_layout(const Model& model, Index ns, Real extent, Real x_lo,
-                                                       Real x_hi, Real y_lo, Real y_hi) {
+BroadPhaseGrid::GridLayout BroadPhaseGrid::grid_layout(const Model& model, Index ns, Real extent, Real x_lo, Real x_hi,
+                                                       Real y_lo, Real y_hi) {
   GridLayout g;
   g.periodic = model.periodic_x;
   const Real period = model.x_max - model.x_min;
@@ -96,20 +107,28 @@ void BroadPhaseGrid::build(const Model& model, const BoundarySurface& surf, Real
 }
 
 // The segment boxes padded by the skin, and the grid over them.
-BroadPhaseGrid::GridLayout BroadPhaseGrid::pad_segment_boxes(const Model& model, const BoundarySurface& surf, Real skin) {
+BroadPhaseGrid::GridLayout BroadPhaseGrid::pad_segment_boxes(const Model& model, const BoundarySurface& surf,
+                                                             Real skin) {
   const Index ns = surf.n_segments();
   const auto& X = model.nodes.x;
   const auto& Y = model.nodes.y;
-  box_x0_.resize(ns); box_x1_.resize(ns); box_y0_.resize(ns); box_y1_.resize(ns);
+  box_x0_.resize(ns);
+  box_x1_.resize(ns);
+  box_y0_.resize(ns);
+  box_y1_.resize(ns);
   Real extent = 0;
   Real y_lo = Y[surf.node[0]], y_hi = y_lo, x_lo = X[surf.node[0]], x_hi = x_lo;
   for (Index s = 0; s < ns; ++s) {
     const Index a = surf.seg_a[s], b = surf.seg_b[s];
-    box_x0_[s] = std::min(X[a], X[b]) - skin; box_x1_[s] = std::max(X[a], X[b]) + skin;
-    box_y0_[s] = std::min(Y[a], Y[b]) - skin; box_y1_[s] = std::max(Y[a], Y[b]) + skin;
+    box_x0_[s] = std::min(X[a], X[b]) - skin;
+    box_x1_[s] = std::max(X[a], X[b]) + skin;
+    box_y0_[s] = std::min(Y[a], Y[b]) - skin;
+    box_y1_[s] = std::max(Y[a], Y[b]) + skin;
     extent = std::max({extent, box_x1_[s] - box_x0_[s], box_y1_[s] - box_y0_[s]});
-    x_lo = std::min(x_lo, box_x0_[s]); x_hi = std::max(x_hi, box_x1_[s]);
-    y_lo = std::min(y_lo, box_y0_[s]); y_hi = std::max(y_hi, box_y1_[s]);
+    x_lo = std::min(x_lo, box_x0_[s]);
+    x_hi = std::max(x_hi, box_x1_[s]);
+    y_lo = std::min(y_lo, box_y0_[s]);
+    y_hi = std::max(y_hi, box_y1_[s]);
   }
   if (!std::isfinite(extent) || !std::isfinite(x_lo + x_hi + y_lo + y_hi))
     throw Error("contact broad phase: non-finite boundary node position");

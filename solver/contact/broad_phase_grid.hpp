@@ -43,8 +43,7 @@ class BroadPhaseGrid {
 
  private:
   struct GridLayout;
-  static GridLayout grid_layout(const Model& model, Index ns, Real extent, Real x_lo, Real x_hi, Real y_lo,
-                                Real y_hi);
+  static GridLayout grid_layout(const Model& model, Index ns, Real extent, Real x_lo, Real x_hi, Real y_lo, Real y_hi);
   GridLayout pad_segment_boxes(const Model& model, const BoundarySurface& surface, Real skin);
   void node_slots(const Model& model, const BoundarySurface& surface, Real skin, Index bn, Index cell,
                   SegmentCandidates& out) const;

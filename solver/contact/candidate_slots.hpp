@@ -30,8 +30,7 @@ struct CandidateSlots {
   Index n_slots() const { return slot_begin.empty() ? 0 : static_cast<Index>(slot_begin.size()) - 1; }
   // Empties every column: a list of no slots.
   void clear() {
-    for (std::vector<Index>* c : {&slot_node, &slot_body, &slot_wall, &slot_asperity, &slot_gid, &item})
-      c->clear();
+    for (std::vector<Index>* c : {&slot_node, &slot_body, &slot_wall, &slot_asperity, &slot_gid, &item}) c->clear();
     slot_begin.assign(1, 0);
   }
 };

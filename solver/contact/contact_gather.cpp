@@ -29,12 +29,12 @@ struct ContactSystem::Impl::Gather {
   Real dt;
   Real* FX;
   Real* FY;
-  Index nb;                // bodies
-  std::int64_t key_base;   // pair key a * key_base + b
-  bool record;             // per-pair resultants wanted
+  Index nb;               // bodies
+  std::int64_t key_base;  // pair key a * key_base + b
+  bool record;            // per-pair resultants wanted
   Real stored = 0, fric = 0, damp = 0, work = 0, pen_max = 0, pen_rel_max = 0;
   Index n_active = 0;
-  Index cur_body = 0;      // directed pairs noted up to this slave body
+  Index cur_body = 0;  // directed pairs noted up to this slave body
   std::vector<PairEntry> entries;
 
   // Directed (slave body -> master) pairs, unique per slave body, for the
@@ -79,15 +79,20 @@ struct ContactSystem::Impl::Gather {
     const Index bn = I.seg_cand.slot_node[i];
     const Index ns = S.node[bn];
     if (r.deep)
-      note_deep(bn, ns, r, "is inside body " + std::to_string(S.seg_body[r.master]) + " beyond segment " +
-                               std::to_string(r.master) + " (pass-through)");
+      note_deep(bn, ns, r,
+                "is inside body " + std::to_string(S.seg_body[r.master]) + " beyond segment " +
+                    std::to_string(r.master) + " (pass-through)");
     if (!r.active) return;
     // Reaction on the master's four curve nodes with the curve weights (the
     // exact gradient of the gap, smooth_segment.hpp).
     const Index id[4] = {S.seg_a[S.seg_prev[r.master]], S.seg_a[r.master], S.seg_b[r.master],
                          S.seg_b[S.seg_next[r.master]]};
-    FX[ns] += r.fx; FY[ns] += r.fy;
-    for (int q = 0; q < 4; ++q) { FX[id[q]] -= r.w[q] * r.fx; FY[id[q]] -= r.w[q] * r.fy; }
+    FX[ns] += r.fx;
+    FY[ns] += r.fy;
+    for (int q = 0; q < 4; ++q) {
+      FX[id[q]] -= r.w[q] * r.fx;
+      FY[id[q]] -= r.w[q] * r.fy;
+    }
     const Index ba = model.nodes.body[ns], bb = S.seg_body[r.master];
     add_touching(r, ba, bb, static_cast<std::int64_t>(std::min(ba, bb)) * key_base + std::max(ba, bb));
   }
@@ -100,7 +105,8 @@ struct ContactSystem::Impl::Gather {
     const Index w = I.wall_cand.slot_wall[j];
     if (r.deep) note_deep(bn, ns, r, "is behind wall " + std::to_string(w) + " (" + model.walls[w].name + ")");
     if (!r.active) return;
-    FX[ns] += r.fx; FY[ns] += r.fy;
+    FX[ns] += r.fx;
+    FY[ns] += r.fy;
     add_wall_work(r, w);
     // Wall pairs sort after all body pairs of the same body: key (a, nb + w).
     const Index ba = model.nodes.body[ns];
@@ -116,12 +122,15 @@ struct ContactSystem::Impl::Gather {
     const Index a = S.seg_a[r.master], b = S.seg_b[r.master];
     if (r.deep) {
       const Index bn = static_cast<Index>(std::lower_bound(S.node.begin(), S.node.end(), a) - S.node.begin());
-      note_deep(bn, a, r, "has asperity " + std::to_string(AC.slot_asperity[k]) + " of wall " + std::to_string(w) +
-                              " (" + model.walls[w].name + ") inside beyond segment " + std::to_string(r.master));
+      note_deep(bn, a, r,
+                "has asperity " + std::to_string(AC.slot_asperity[k]) + " of wall " + std::to_string(w) + " (" +
+                    model.walls[w].name + ") inside beyond segment " + std::to_string(r.master));
     }
     if (!r.active) return;
-    FX[a] += (1 - r.xi) * r.fx; FY[a] += (1 - r.xi) * r.fy;
-    FX[b] += r.xi * r.fx; FY[b] += r.xi * r.fy;
+    FX[a] += (1 - r.xi) * r.fx;
+    FY[a] += (1 - r.xi) * r.fy;
+    FX[b] += r.xi * r.fx;
+    FY[b] += r.xi * r.fy;
     add_wall_work(r, w);
     add_touching(r, body, nb + w, static_cast<std::int64_t>(body) * key_base + nb + w);
   }
@@ -142,8 +151,10 @@ struct ContactSystem::Impl::Gather {
         const Index body_next = model.nodes.body[I.surf.node[bn_next]];
         while (q < AC.n_slots() && AC.slot_body[q] <= body_next) asperity(q++);
       }
-      if (take_seg) segment(i++);
-      else wall(j++);
+      if (take_seg)
+        segment(i++);
+      else
+        wall(j++);
     }
     while (q < AC.n_slots()) asperity(q++);
     while (cur_body < nb) I.dir_begin[++cur_body] = static_cast<Index>(I.dir_master.size());
@@ -156,7 +167,8 @@ namespace {
 // force-weighted contact point, from the entries sorted by key.
 void sum_pair_resultants(std::vector<PairEntry>& entries, std::int64_t key_base, Index nb,
                          std::vector<PairResultant>& pairs) {
-  std::stable_sort(entries.begin(), entries.end(), [](const PairEntry& p, const PairEntry& q) { return p.key < q.key; });
+  std::stable_sort(entries.begin(), entries.end(),
+                   [](const PairEntry& p, const PairEntry& q) { return p.key < q.key; });
   for (std::size_t e = 0; e < entries.size();) {
     PairResultant pr;
     const std::int64_t key = entries[e].key;
@@ -164,7 +176,10 @@ void sum_pair_resultants(std::vector<PairEntry>& entries, std::int64_t key_base,
     Real wx = 0, wy = 0, fn = 0, ft = 0;
     std::size_t f = e;
     for (; f < entries.size() && entries[f].key == key; ++f) {
-      fn += entries[f].fn; ft += entries[f].ft; wx += entries[f].wx; wy += entries[f].wy;
+      fn += entries[f].fn;
+      ft += entries[f].ft;
+      wx += entries[f].wx;
+      wy += entries[f].wy;
     }
     pr.body_a = a;
     pr.body_b = b < nb ? b : -(b - nb) - 1;
@@ -172,7 +187,10 @@ void sum_pair_resultants(std::vector<PairEntry>& entries, std::int64_t key_base,
     pr.ft = ft;
     // Force-weighted contact point; an all-zero-force pair (damping clamped)
     // has no meaningful point and is dropped.
-    if (!(fn > 0)) { e = f; continue; }
+    if (!(fn > 0)) {
+      e = f;
+      continue;
+    }
     pr.px = wx / fn;
     pr.py = wy / fn;
     pairs.push_back(pr);
@@ -189,7 +207,10 @@ Index ContactSystem::Impl::count_active_pairs(Index nb) const {
   for (Index a = 0; a < nb; ++a)
     for (Index d = dir_begin[a]; d < dir_begin[a + 1]; ++d) {
       const Index m = dir_master[d];
-      if (m >= nb || a < m) { ++active_pairs; continue; }
+      if (m >= nb || a < m) {
+        ++active_pairs;
+        continue;
+      }
       bool seen = false;  // A > B: counted already if B's list holds A
       for (Index e = dir_begin[m]; e < dir_begin[m + 1] && !seen; ++e) seen = dir_master[e] == a;
       if (!seen) ++active_pairs;
@@ -201,8 +222,23 @@ void ContactSystem::Impl::gather(Model& model, Real dt, Real& stored_energy, Rea
                                  Real& damping_dissipated, Real& wall_work) {
   const Index nb = model.n_bodies();
   const std::int64_t key_base = static_cast<std::int64_t>(nb) + static_cast<std::int64_t>(model.walls.size()) + 1;
-  Gather g{*this, model, dt, model.nodes.fx.data(), model.nodes.fy.data(), nb, key_base,
-           settings.record_pair_forces, 0, 0, 0, 0, 0, 0, 0, 0, {}};
+  Gather g{*this,
+           model,
+           dt,
+           model.nodes.fx.data(),
+           model.nodes.fy.data(),
+           nb,
+           key_base,
+           settings.record_pair_forces,
+           0,
+           0,
+           0,
+           0,
+           0,
+           0,
+           0,
+           0,
+           {}};
   pairs.clear();
   stamp.assign(nb + model.walls.size(), -1);
   dir_begin.assign(nb + 1, 0);

@@ -18,11 +18,11 @@
 namespace granfem {
 
 struct ContactResponse {
-  Real fn = 0;                 // normal force on the slave, along +n [N/m]
-  Real ft = 0;                 // tangential force on the slave, along +t [N/m]
-  Real stored = 0;             // penalty + elastic-slip energy [J/m]
-  Real friction_dissipated = 0;// this step [J/m]
-  Real damping_dissipated = 0; // this step [J/m]
+  Real fn = 0;                   // normal force on the slave, along +n [N/m]
+  Real ft = 0;                   // tangential force on the slave, along +t [N/m]
+  Real stored = 0;               // penalty + elastic-slip energy [J/m]
+  Real friction_dissipated = 0;  // this step [J/m]
+  Real damping_dissipated = 0;   // this step [J/m]
 };
 
 // [in] p: penetration >= 0 [m]; k: normal penalty [N/m per m]; kt: tangential

@@ -31,11 +31,11 @@ struct ContactSettings {
   // and keeps penetrations ~2 % of an element in a squeezed pile
   // (tests/verification/test_dense_pile.cpp).
   Real penalty_scale = 0.1;
-  Real tangential_scale = 1.0;     // tangential (elastic-slip) penalty / normal penalty [-], >= 0
-  Real damping_ratio = 0.0;        // normal contact damping, fraction of critical [-]
-  Real skin = 0;                   // broad-phase skin [m]; 0 = automatic: half the mean boundary segment length
+  Real tangential_scale = 1.0;         // tangential (elastic-slip) penalty / normal penalty [-], >= 0
+  Real damping_ratio = 0.0;            // normal contact damping, fraction of critical [-]
+  Real skin = 0;                       // broad-phase skin [m]; 0 = automatic: half the mean boundary segment length
   std::vector<FrictionPair> friction;  // pairs not listed are frictionless; decay 0 = mu_static throughout
-  bool record_pair_forces = false; // keep per-body-pair resultants (force chains)
+  bool record_pair_forces = false;     // keep per-body-pair resultants (force chains)
 };
 
 }  // namespace granfem

@@ -21,16 +21,16 @@ namespace granfem {
 
 // One candidate slot's result for this step (written by one thread only).
 struct SlotResult {
-  Real fx = 0, fy = 0;    // contact force on the slave node [N/m]
-  Real fn = 0, ft = 0;    // normal and tangential parts [N/m]
-  Real px = 0, py = 0;    // contact point [m]
-  Real xi = 0;            // master segment coordinate (body contacts) [-]
+  Real fx = 0, fy = 0;                         // contact force on the slave node [N/m]
+  Real fn = 0, ft = 0;                         // normal and tangential parts [N/m]
+  Real px = 0, py = 0;                         // contact point [m]
+  Real xi = 0;                                 // master segment coordinate (body contacts) [-]
   Real stored = 0, friction = 0, damping = 0;  // [J/m]
   Real penetration = 0, penetration_rel = 0;   // [m], [-]
-  Index master = -1;      // master segment (body contact) or asperity (wall; -1 = line)
-  Real w[4] = {0, 0, 0, 0}; // master weights of (prev, a, b, next) (smooth_segment.hpp) [-]
-  char active = 0;        // 1 = force applied
-  char deep = 0;          // 1 = node beyond the pass-through depth
+  Index master = -1;                           // master segment (body contact) or asperity (wall; -1 = line)
+  Real w[4] = {0, 0, 0, 0};                    // master weights of (prev, a, b, next) (smooth_segment.hpp) [-]
+  char active = 0;                             // 1 = force applied
+  char deep = 0;                               // 1 = node beyond the pass-through depth
 };
 
 // Fraction of the master element size beyond which a node inside a body is

@@ -30,8 +30,7 @@
 
 namespace granfem {
 
-ContactSystem::ContactSystem(const Model& model, const ContactSettings& settings)
-    : impl_(std::make_unique<Impl>()) {
+ContactSystem::ContactSystem(const Model& model, const ContactSettings& settings) : impl_(std::make_unique<Impl>()) {
   Impl& I = *impl_;
   I.settings = settings;
   if (settings.damping_ratio < 0)
@@ -164,9 +163,12 @@ void ContactSystem::Impl::rebuild(const Model& model) {
     while (i < old_node.size() && j < new_node.size() && i < old_hist.size()) {
       const auto ko = std::make_pair(old_node[i], old_master[i]);
       const auto kn = std::make_pair(new_node[j], new_master[j]);
-      if (ko == kn) new_hist[j++] = old_hist[i++];
-      else if (ko < kn) ++i;   // that contact is gone (separated beyond the skin)
-      else ++j;                // a new candidate: no history
+      if (ko == kn)
+        new_hist[j++] = old_hist[i++];
+      else if (ko < kn)
+        ++i;  // that contact is gone (separated beyond the skin)
+      else
+        ++j;  // a new candidate: no history
     }
   };
   carry(seg_cand_old.slot_node, seg_cand_old.slot_body, seg_hist_old, seg_cand.slot_node, seg_cand.slot_body, seg_hist);
@@ -195,8 +197,8 @@ void ContactSystem::Impl::rebuild(const Model& model) {
   asp_flag.resize(asp_cand.n_slots());
   built = true;
   ++stats.broad_phase_rebuilds;
-  stats.candidate_pairs = static_cast<Index>(seg_cand.item.size()) + wall_cand.n_slots() +
-                          static_cast<Index>(asp_cand.item.size());
+  stats.candidate_pairs =
+      static_cast<Index>(seg_cand.item.size()) + wall_cand.n_slots() + static_cast<Index>(asp_cand.item.size());
 }
 
 // Broad phase for the smooth surface (smooth_segment.hpp). A node that is no
@@ -229,8 +231,8 @@ void ContactSystem::Impl::update_curve_pad(const Model& model) {
   const Real margin = 2 * bulge;
   offset_bound = margin;
   curve_pad = std::max(Real(0), margin - 0.75 * skin);
-  rebuild_travel = bulge > 0 ? std::min(0.5 * skin, (skin + curve_pad - margin) / (1 + smooth_segment_motion_weight))
-                             : 0.5 * skin;
+  rebuild_travel =
+      bulge > 0 ? std::min(0.5 * skin, (skin + curve_pad - margin) / (1 + smooth_segment_motion_weight)) : 0.5 * skin;
 }
 
 namespace {
@@ -240,9 +242,11 @@ template <class Keep>
 CandidateSlots kept_slots(const CandidateSlots& in, Keep keep) {
   CandidateSlots f;
   f.clear();
-  const std::pair<const std::vector<Index>*, std::vector<Index>*> columns[] = {
-      {&in.slot_node, &f.slot_node}, {&in.slot_body, &f.slot_body}, {&in.slot_wall, &f.slot_wall},
-      {&in.slot_asperity, &f.slot_asperity}, {&in.slot_gid, &f.slot_gid}};
+  const std::pair<const std::vector<Index>*, std::vector<Index>*> columns[] = {{&in.slot_node, &f.slot_node},
+                                                                               {&in.slot_body, &f.slot_body},
+                                                                               {&in.slot_wall, &f.slot_wall},
+                                                                               {&in.slot_asperity, &f.slot_asperity},
+                                                                               {&in.slot_gid, &f.slot_gid}};
   for (Index i = 0; i < in.n_slots(); ++i) {
     if (!keep(i)) continue;
     for (const auto& [from, to] : columns)
@@ -385,9 +389,9 @@ void ContactSystem::save_state(std::vector<char>& out) const {
   // Candidate lists of the last build and what they were built at.
   w.put(static_cast<std::uint8_t>(I.built));
   for (const auto* v : {&I.seg_cand.slot_node, &I.seg_cand.slot_body, &I.seg_cand.slot_begin, &I.seg_cand.item,
-                        &I.wall_cand.slot_node, &I.wall_cand.slot_wall, &I.wall_cand.slot_begin,
-                        &I.wall_cand.item, &I.asp_cand.slot_body, &I.asp_cand.slot_wall,
-                        &I.asp_cand.slot_asperity, &I.asp_cand.slot_gid, &I.asp_cand.slot_begin, &I.asp_cand.item})
+                        &I.wall_cand.slot_node, &I.wall_cand.slot_wall, &I.wall_cand.slot_begin, &I.wall_cand.item,
+                        &I.asp_cand.slot_body, &I.asp_cand.slot_wall, &I.asp_cand.slot_asperity, &I.asp_cand.slot_gid,
+                        &I.asp_cand.slot_begin, &I.asp_cand.item})
     w.put_vector(*v);
   w.put_vector(I.seg_hist);
   w.put_vector(I.wall_hist);

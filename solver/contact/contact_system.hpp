@@ -20,25 +20,25 @@ namespace granfem {
 // body_b < 0 means wall number (-body_b - 1).
 struct PairResultant {
   Index body_a = 0, body_b = 0;
-  Real fn = 0;            // total normal force magnitude [N/m]
-  Real ft = 0;            // total tangential force magnitude [N/m]
-  Real px = 0, py = 0;    // force-weighted contact point [m]
+  Real fn = 0;          // total normal force magnitude [N/m]
+  Real ft = 0;          // total tangential force magnitude [N/m]
+  Real px = 0, py = 0;  // force-weighted contact point [m]
 };
 
 struct ContactStats {
-  Real max_penetration = 0;           // largest penetration over the run [m]
-  Real max_penetration_rel = 0;       // ... relative to the local element size [-]
-  Index active_pairs = 0;             // body pairs in contact now
-  Index max_active_pairs = 0;         // over the run
-  Index broad_phase_rebuilds = 0;     // over the run
-  Index pass_through_events = 0;      // nodes found on the wrong side beyond a segment
+  Real max_penetration = 0;        // largest penetration over the run [m]
+  Real max_penetration_rel = 0;    // ... relative to the local element size [-]
+  Index active_pairs = 0;          // body pairs in contact now
+  Index max_active_pairs = 0;      // over the run
+  Index broad_phase_rebuilds = 0;  // over the run
+  Index pass_through_events = 0;   // nodes found on the wrong side beyond a segment
   // Added by the contact implementation (additive):
-  Real penetration_now = 0;           // largest penetration at the last add_forces [m]
-  Real penetration_rel_now = 0;       // ... relative to the local element size [-]
-  Index active_contacts = 0;          // active node contacts at the last add_forces
-  Index candidate_pairs = 0;          // node-segment + node-wall candidates in the current list
-  Step calls = 0;                     // add_forces calls so far
-  std::string last_pass_through;      // what the latest pass-through was ("" = none)
+  Real penetration_now = 0;       // largest penetration at the last add_forces [m]
+  Real penetration_rel_now = 0;   // ... relative to the local element size [-]
+  Index active_contacts = 0;      // active node contacts at the last add_forces
+  Index candidate_pairs = 0;      // node-segment + node-wall candidates in the current list
+  Step calls = 0;                 // add_forces calls so far
+  std::string last_pass_through;  // what the latest pass-through was ("" = none)
 };
 
 class ContactSystem {
@@ -53,8 +53,8 @@ class ContactSystem {
   // stored NOW (overwritten) [J/m]; friction_dissipated, damping_dissipated,
   // wall_work: this step's INCREMENTS, added to the given references [J/m].
   // A non-finite boundary position throws Error (broad phase) naming it.
-  void add_forces(Model& model, Real dt, Real& stored_energy, Real& friction_dissipated,
-                  Real& damping_dissipated, Real& wall_work);
+  void add_forces(Model& model, Real dt, Real& stored_energy, Real& friction_dissipated, Real& damping_dissipated,
+                  Real& wall_work);
 
   // Largest step the penalty springs allow [s] (so contact stiffness never
   // silently breaks stability).

@@ -22,9 +22,9 @@ struct ContactSystem::Impl {
 
   BoundarySurface surf;
   BroadPhaseGrid grid;
-  CandidateSlots seg_cand, seg_cand_old;     // node-to-segment
-  CandidateSlots wall_cand, wall_cand_old;   // node-to-wall
-  CandidateSlots asp_cand, asp_cand_old;     // rough walls: asperity against grain chords
+  CandidateSlots seg_cand, seg_cand_old;       // node-to-segment
+  CandidateSlots wall_cand, wall_cand_old;     // node-to-wall
+  CandidateSlots asp_cand, asp_cand_old;       // rough walls: asperity against grain chords
   std::vector<Real> asp_hist, asp_hist_old;    // per asperity slot [N/m]
   std::vector<Real> seg_hist, seg_hist_old;    // elastic-slip force per body slot [N/m]
   std::vector<Real> wall_hist, wall_hist_old;  // per wall slot [N/m]
@@ -35,9 +35,9 @@ struct ContactSystem::Impl {
   // superlinear part of the contact-scaling benchmark.
   std::vector<SlotResult> seg_out, wall_out, asp_out;
   std::vector<std::uint8_t> seg_flag, wall_flag, asp_flag;
-  std::vector<Real> x_build, y_build;          // boundary node positions at the last build [m]
+  std::vector<Real> x_build, y_build;  // boundary node positions at the last build [m]
   std::vector<Real> wall_ux_build, wall_uy_build;
-  std::vector<char> deep_prev, deep_now;       // per boundary node: beyond the pass-through depth
+  std::vector<char> deep_prev, deep_now;  // per boundary node: beyond the pass-through depth
   bool built = false;
   Real skin = 0;
   Real max_segment_length = 0;  // longest boundary segment (reference, x 1.25 for stretch) [m]

@@ -57,8 +57,10 @@ inline Real distance_to_segment(Real xs, Real ys, Real xa, Real ya, Real xb, Rea
 // centroid leaves the cell; larger differences fall back to std::round.
 inline Real nearest_image(Real dx, Real period) {
   const Real half = 0.5 * period;
-  if (dx > half) dx -= period;
-  else if (dx < -half) dx += period;
+  if (dx > half)
+    dx -= period;
+  else if (dx < -half)
+    dx += period;
   if (dx > half || dx < -half) dx -= period * std::round(dx / period);
   return dx;
 }
@@ -89,16 +91,40 @@ inline void segment_normal(Real xp, Real yp, Real xq, Real yq, Real& nx, Real& n
 // half the corner angle on a flat face.
 constexpr Real sharp_corner_cos = 0.8660254037844386;  // cos(30 deg)
 inline void smoothed_normal(Real npx, Real npy, Real nsx, Real nsy, Real nnx, Real nny, Real xi, Real& nx, Real& ny) {
-  if (npx * nsx + npy * nsy < sharp_corner_cos) { npx = nsx; npy = nsy; }
-  if (nnx * nsx + nny * nsy < sharp_corner_cos) { nnx = nsx; nny = nsy; }
+  if (npx * nsx + npy * nsy < sharp_corner_cos) {
+    npx = nsx;
+    npy = nsy;
+  }
+  if (nnx * nsx + nny * nsy < sharp_corner_cos) {
+    nnx = nsx;
+    nny = nsy;
+  }
   Real ax = npx + nsx, ay = npy + nsy, bx = nsx + nnx, by = nsy + nny;
   const Real la = std::sqrt(ax * ax + ay * ay), lb = std::sqrt(bx * bx + by * by);
-  if (la > 0) { ax /= la; ay /= la; } else { ax = nsx; ay = nsy; }
-  if (lb > 0) { bx /= lb; by /= lb; } else { bx = nsx; by = nsy; }
+  if (la > 0) {
+    ax /= la;
+    ay /= la;
+  } else {
+    ax = nsx;
+    ay = nsy;
+  }
+  if (lb > 0) {
+    bx /= lb;
+    by /= lb;
+  } else {
+    bx = nsx;
+    by = nsy;
+  }
   nx = (1 - xi) * ax + xi * bx;
   ny = (1 - xi) * ay + xi * by;
   const Real l = std::sqrt(nx * nx + ny * ny);
-  if (l > 0) { nx /= l; ny /= l; } else { nx = nsx; ny = nsy; }
+  if (l > 0) {
+    nx /= l;
+    ny /= l;
+  } else {
+    nx = nsx;
+    ny = nsy;
+  }
 }
 
 }  // namespace granfem

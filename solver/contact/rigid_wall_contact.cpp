@@ -85,7 +85,9 @@ void build_asperity_candidates(const Model& model, const BoundarySurface& surf, 
     seg_in[bn_of(surf.seg_b[sg])] = sg;
   }
   // (body, gid, segment) triples, then grouped.
-  struct Entry { Index body, gid, seg; };
+  struct Entry {
+    Index body, gid, seg;
+  };
   std::vector<Entry> e;
   for (Index i = 0; i < nodes.n_slots(); ++i) {
     const Index bn = nodes.slot_node[i];

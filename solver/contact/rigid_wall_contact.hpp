@@ -31,9 +31,7 @@ using WallCandidates = CandidateSlots;
 
 // Whether asperity images wrap with the period (wall parallel to x in an
 // x-periodic scene).
-inline bool wall_wraps(const Model& m, const RigidWall& w) {
-  return m.periodic_x && std::abs(w.ny) > 1 - 1e-12;
-}
+inline bool wall_wraps(const Model& m, const RigidWall& w) { return m.periodic_x && std::abs(w.ny) > 1 - 1e-12; }
 
 // [in] model (current positions, walls with current ux, uy), surface, skin [m],
 // asperity_reach [m] (<= 0: skin).
@@ -69,28 +67,34 @@ struct WallDistance {
 // Signed distance of a point to one asperity of wall w (a half-disk on the
 // line). [in] h, s: the point's height above the line and position along the
 // tangent [m]; a: asperity id. [out] normal (nx, ny). Returns phi [m].
-inline Real asperity_distance(const RigidWall& w, bool wraps, Real period, Real h, Real s, Index a,
-                              Real& nx, Real& ny) {
+inline Real asperity_distance(const RigidWall& w, bool wraps, Real period, Real h, Real s, Index a, Real& nx,
+                              Real& ny) {
   const Real tx = -w.ny, ty = w.nx;
   const Real r = w.asperity_radius;
   Real ds = s - w.asperity_s[a];
   if (wraps) ds -= period * std::round(ds / period);
   if (h >= 0) {  // above the line: exact distance to the half-disk's arc
     const Real dist = std::sqrt(ds * ds + h * h);
-    if (dist > 0) { nx = (ds * tx + h * w.nx) / dist; ny = (ds * ty + h * w.ny) / dist; }
-    else { nx = w.nx; ny = w.ny; }
+    if (dist > 0) {
+      nx = (ds * tx + h * w.nx) / dist;
+      ny = (ds * ty + h * w.ny) / dist;
+    } else {
+      nx = w.nx;
+      ny = w.ny;
+    }
     return dist - r;
   }
   // Below the line (only reached after a deep penetration): depth below the
   // disk's top at this ds, pushed out along the wall normal.
-  nx = w.nx; ny = w.ny;
+  nx = w.nx;
+  ny = w.ny;
   return std::abs(ds) < r ? h - std::sqrt(r * r - ds * ds) : h;
 }
 
 // Signed distance of a point to wall w's obstacle, testing the line and the
 // given asperities. [in] node position (xs, ys) [m]; asp: n_asp asperity ids.
-inline WallDistance wall_distance(const RigidWall& w, bool wraps, Real period, Real xs, Real ys,
-                                  const Index* asp, Index n_asp) {
+inline WallDistance wall_distance(const RigidWall& w, bool wraps, Real period, Real xs, Real ys, const Index* asp,
+                                  Index n_asp) {
   const Real tx = -w.ny, ty = w.nx;  // wall tangent (model.hpp: t = (-ny, nx))
   const Real rx = xs - (w.px + w.ux), ry = ys - (w.py + w.uy);
   const Real h = rx * w.nx + ry * w.ny;  // height above the line [m]
@@ -107,11 +111,11 @@ inline WallDistance wall_distance(const RigidWall& w, bool wraps, Real period, R
 // The deepest point of asperity a of wall w into a body's boundary polygon,
 // over candidate segments segs[0..n) (straight chords of the mesh).
 struct AsperityPoint {
-  Real phi = 1e300;        // signed clearance: centre-to-boundary distance (negative inside) - r_a [m]
-  Index seg = -1;          // the segment with the closest point (-1: none)
-  Real xi = 0;             // its parameter in [0, 1] (0 at seg_a) [-]
-  Real nx = 0, ny = 0;     // unit direction from the asperity into the grain (the push on the grain) [-]
-  Real px = 0, py = 0;     // the closest point on the grain's boundary [m]
+  Real phi = 1e300;     // signed clearance: centre-to-boundary distance (negative inside) - r_a [m]
+  Index seg = -1;       // the segment with the closest point (-1: none)
+  Real xi = 0;          // its parameter in [0, 1] (0 at seg_a) [-]
+  Real nx = 0, ny = 0;  // unit direction from the asperity into the grain (the push on the grain) [-]
+  Real px = 0, py = 0;  // the closest point on the grain's boundary [m]
 };
 
 // The closest boundary point P of the candidate chords to the asperity centre
@@ -129,10 +133,9 @@ struct AsperityPoint {
 // so a centre still clear of the grain would be taken as inside it, by
 // |P - C| + r_a, and the corner node thrown by that penalty force.
 // [in] seg_prev, seg_next: each segment's neighbours in its boundary chain.
-inline AsperityPoint asperity_to_segments(const RigidWall& w, bool wraps, Real period, Index a,
-                                          const Real* X, const Real* Y, const Index* seg_a,
-                                          const Index* seg_b, const Index* seg_prev, const Index* seg_next,
-                                          const Index* segs, Index n) {
+inline AsperityPoint asperity_to_segments(const RigidWall& w, bool wraps, Real period, Index a, const Real* X,
+                                          const Real* Y, const Index* seg_a, const Index* seg_b, const Index* seg_prev,
+                                          const Index* seg_next, const Index* segs, Index n) {
   const Real tx = -w.ny, ty = w.nx;
   const Real s = w.asperity_s[a];
   const Real cx0 = w.px + w.ux + s * tx, cy = w.py + w.uy + s * ty;
@@ -193,8 +196,7 @@ inline AsperityPoint asperity_to_segments(const RigidWall& w, bool wraps, Real p
 // at cap. Used to let a grain in a rough wall's valley, or above the row
 // between two passing asperities, be quiescent: the band gap (height above
 // the asperity tops) is negative there although nothing touches.
-inline Real circle_wall_clearance(const RigidWall& w, bool wraps, Real period, Real cx, Real cy,
-                                  Real rc, Real cap) {
+inline Real circle_wall_clearance(const RigidWall& w, bool wraps, Real period, Real cx, Real cy, Real rc, Real cap) {
   const Real tx = -w.ny, ty = w.nx;
   const Real rx = cx - (w.px + w.ux), ry = cy - (w.py + w.uy);
   const Real h = rx * w.nx + ry * w.ny;

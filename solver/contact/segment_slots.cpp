@@ -84,7 +84,10 @@ struct SegmentSlot {
       const SegmentProjection q = chord(ns, s, shift);
       if (q.xi < -0.5 || q.xi > 1.5) continue;
       if (q.gap >= offset_bound) {  // far outside: cannot touch; a weaker bound, no neighbour loads
-        if (n_near == max_near) { overflow = true; continue; }
+        if (n_near == max_near) {
+          overflow = true;
+          continue;
+        }
         near[n_near++] = {q.gap - offset_bound, q.xi, shift, s};
         continue;
       }
@@ -95,7 +98,10 @@ struct SegmentSlot {
       Real lo, hi;
       curve_offset_range(px, py, sharp[s] != 0, sharp[c.surf.seg_next[s]] != 0, q.nx, q.ny, lo, hi);
       may_touch = may_touch || q.gap < hi;
-      if (n_near == max_near) { overflow = true; continue; }
+      if (n_near == max_near) {
+        overflow = true;
+        continue;
+      }
       near[n_near++] = {std::max({Real(0), q.gap - hi, lo - q.gap}), q.xi, shift, s};
     }
     return may_touch;
@@ -149,8 +155,8 @@ struct SegmentSlot {
     const Real vry = c.VY[ns] - (w[0] * c.VY[id[0]] + w[1] * c.VY[a] + w[2] * c.VY[b] + w[3] * c.VY[id[3]]);
     const Real mm = (1 - xi) * c.M[a] + xi * c.M[b];
     const Real m_eff = (c.M[ns] > 0 && mm > 0) ? c.M[ns] * mm / (c.M[ns] + mm) : 0;
-    const ContactResponse cr = c.respond(pen, k, nx, ny, vrx, vry, m_eff, c.group_of_node(ns),
-                                         c.model.bodies[S.seg_body[f.seg]].group, hist);
+    const ContactResponse cr =
+        c.respond(pen, k, nx, ny, vrx, vry, m_eff, c.group_of_node(ns), c.model.bodies[S.seg_body[f.seg]].group, hist);
     r.master = f.seg;
     r.xi = xi;
     for (int j = 0; j < 4; ++j) r.w[j] = w[j];

@@ -79,13 +79,13 @@ constexpr Real smooth_segment_bulge_weight = 1.0 / 12.0;
 constexpr Real smooth_segment_motion_weight = 13.0 / 12.0;
 
 struct CurveProjection {
-  Real t = 0;              // curve parameter of the closest point, 0 at a, 1 at b [-]
-  Real gap = 0;            // signed distance, > 0 outside the master body [m]
-  Real cx = 0, cy = 0;     // closest point on the curve [m]
-  Real nx = 0, ny = 0;     // outward unit normal at t [-]
-  Real tx = 0, ty = 0;     // unit tangent (direction a -> b) at t [-]
-  Real w[4] = {0, 0, 0, 0};// weights of prev, a, b, next in c(t) (sharp ends folded in) [-]
-  bool ok = false;         // Newton converged to a closest point (a local minimum of the distance)
+  Real t = 0;                // curve parameter of the closest point, 0 at a, 1 at b [-]
+  Real gap = 0;              // signed distance, > 0 outside the master body [m]
+  Real cx = 0, cy = 0;       // closest point on the curve [m]
+  Real nx = 0, ny = 0;       // outward unit normal at t [-]
+  Real tx = 0, ty = 0;       // unit tangent (direction a -> b) at t [-]
+  Real w[4] = {0, 0, 0, 0};  // weights of prev, a, b, next in c(t) (sharp ends folded in) [-]
+  bool ok = false;           // Newton converged to a closest point (a local minimum of the distance)
 };
 
 // Closest point of the slave (xs, ys) on the curve of segment a -> b (body on
@@ -137,7 +137,10 @@ inline CurveProjection project_on_curve(Real xs, Real ys, const Real x[4], const
   dx = Bx + t * (2 * Cx + 3 * t * Dx);
   dy = By + t * (2 * Cy + 3 * t * Dy);
   const Real l = std::sqrt(dx * dx + dy * dy);
-  if (!(l > 0)) { p.ok = false; return p; }
+  if (!(l > 0)) {
+    p.ok = false;
+    return p;
+  }
   p.t = t;
   p.cx = cx;
   p.cy = cy;
@@ -179,12 +182,17 @@ inline Real curve_bulge_bound(const Real x[4], const Real y[4], bool sharp_a, bo
 // a < 0: the curve is inside by up to |a|/12 near it and outside by at most
 // |a|/48). No square root: the per-candidate bound of the narrow phase.
 // [in] as project_on_curve, plus the chord normal. [out] lo <= 0 <= hi.
-inline void curve_offset_range(const Real x[4], const Real y[4], bool sharp_a, bool sharp_b, Real nx, Real ny,
-                               Real& lo, Real& hi) {
+inline void curve_offset_range(const Real x[4], const Real y[4], bool sharp_a, bool sharp_b, Real nx, Real ny, Real& lo,
+                               Real& hi) {
   lo = hi = 0;
   auto add = [&](Real a) {
-    if (a >= 0) { hi += a / 12; lo -= a / 48; }
-    else { hi -= a / 48; lo += a / 12; }
+    if (a >= 0) {
+      hi += a / 12;
+      lo -= a / 48;
+    } else {
+      hi -= a / 48;
+      lo += a / 12;
+    }
   };
   if (!sharp_a) add((x[0] - 2 * x[1] + x[2]) * nx + (y[0] - 2 * y[1] + y[2]) * ny);
   if (!sharp_b) add((x[3] - 2 * x[2] + x[1]) * nx + (y[3] - 2 * y[2] + y[1]) * ny);

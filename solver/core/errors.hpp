@@ -32,8 +32,7 @@ class SceneError : public Error {
 // The run became unstable or unphysical; the message says where and what.
 class StabilityError : public Error {
  public:
-  StabilityError(Step step, Real time, std::string what)
-      : Error(format(step, time, what)), step_(step), time_(time) {}
+  StabilityError(Step step, Real time, std::string what) : Error(format(step, time, what)), step_(step), time_(time) {}
   Step step() const { return step_; }
   Real time() const { return time_; }
 
@@ -48,9 +47,8 @@ class StabilityError : public Error {
 #ifdef NDEBUG
 #define GRANFEM_ASSERT(cond, msg) ((void)0)
 #else
-#define GRANFEM_ASSERT(cond, msg)                                                 \
-  do {                                                                            \
-    if (!(cond)) throw ::granfem::Error(std::string("internal assertion failed: ") \
-                                        + #cond + ": " + (msg));                  \
+#define GRANFEM_ASSERT(cond, msg)                                                                           \
+  do {                                                                                                      \
+    if (!(cond)) throw ::granfem::Error(std::string("internal assertion failed: ") + #cond + ": " + (msg)); \
   } while (0)
 #endif

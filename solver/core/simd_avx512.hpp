@@ -48,9 +48,7 @@ GRANFEM_AVX512 inline Real8 operator-(Real8 a, Real8 b) { return {_mm512_sub_pd(
 GRANFEM_AVX512 inline Real8 operator*(Real8 a, Real8 b) { return {_mm512_mul_pd(a.v, b.v)}; }
 GRANFEM_AVX512 inline Real8 operator/(Real8 a, Real8 b) { return {_mm512_div_pd(a.v, b.v)}; }
 // Exact negation (sign bit flipped), as unary minus on a double.
-GRANFEM_AVX512 inline Real8 operator-(Real8 a) {
-  return {_mm512_xor_pd(a.v, _mm512_set1_pd(-0.0))};
-}
+GRANFEM_AVX512 inline Real8 operator-(Real8 a) { return {_mm512_xor_pd(a.v, _mm512_set1_pd(-0.0))}; }
 GRANFEM_AVX512 inline Real8 operator+(double a, Real8 b) { return broadcast(a) + b; }
 GRANFEM_AVX512 inline Real8 operator-(double a, Real8 b) { return broadcast(a) - b; }
 GRANFEM_AVX512 inline Real8 operator-(Real8 a, double b) { return a - broadcast(b); }
@@ -88,7 +86,8 @@ GRANFEM_AVX512 inline void store_pairs8(double* p, Real8 a, Real8 b) {
 // compare: NaNs and signed zeros compare by their bits).
 GRANFEM_AVX512 inline bool same_pairs8(const double* p, Real8 a, Real8 b) {
   const __m512i lo = _mm512_castpd_si512(_mm512_permutex2var_pd(a.v, _mm512_set_epi64(11, 3, 10, 2, 9, 1, 8, 0), b.v));
-  const __m512i hi = _mm512_castpd_si512(_mm512_permutex2var_pd(a.v, _mm512_set_epi64(15, 7, 14, 6, 13, 5, 12, 4), b.v));
+  const __m512i hi =
+      _mm512_castpd_si512(_mm512_permutex2var_pd(a.v, _mm512_set_epi64(15, 7, 14, 6, 13, 5, 12, 4), b.v));
   return (_mm512_cmpneq_epi64_mask(_mm512_loadu_si512(p), lo) |
           _mm512_cmpneq_epi64_mask(_mm512_loadu_si512(p + 8), hi)) == 0;
 }

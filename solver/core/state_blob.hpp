@@ -100,7 +100,9 @@ class StateReader {
     return v;
   }
   template <class T>
-  void get(T& v) { v = get<T>(); }
+  void get(T& v) {
+    v = get<T>();
+  }
 
   // Reads an array. [in] expected_size: the length the caller's object has
   // (-1 = any); a different length throws Error naming `field`.

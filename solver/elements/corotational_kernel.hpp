@@ -31,8 +31,7 @@ namespace granfem::corotational {
 // components (e12 is the tensor shear, half the engineering one). V is double,
 // or simd::Real8 for eight elements at once (the same operations lane by lane).
 template <class V>
-[[gnu::always_inline]] inline void polar_strain(V f11, V f12, V f21, V f22, V& c, V& s, V& e11,
-                                                V& e22, V& e12) {
+[[gnu::always_inline]] inline void polar_strain(V f11, V f12, V f21, V f22, V& c, V& s, V& e11, V& e22, V& e12) {
   using std::sqrt;
   const V p = f11 + f22, q = f21 - f12;
   const V inv_r = 1.0 / sqrt(p * p + q * q);  // r = 0 only if det F <= 0 (caught)
@@ -49,9 +48,8 @@ template <class V>
 // back. [in] w: weight times thickness [m^2 m]; [in,out] w_int: the strain
 // energy 1/2 w eps:S added when Energy [J]. V as in polar_strain.
 template <class V, bool Energy>
-[[gnu::always_inline]] inline void weighted_piola(V f11, V f12, V f21, V f22, Real lambda,
-                                                  Real two_mu, V w, V& w_int, V& p11, V& p12,
-                                                  V& p21, V& p22) {
+[[gnu::always_inline]] inline void weighted_piola(V f11, V f12, V f21, V f22, Real lambda, Real two_mu, V w, V& w_int,
+                                                  V& p11, V& p12, V& p21, V& p22) {
   V c, s, e11, e22, e12;
   polar_strain(f11, f12, f21, f22, c, s, e11, e22, e12);
   const V tr = e11 + e22;
@@ -87,16 +85,13 @@ struct KernelView {
 };
 
 inline KernelView view_of(const ElementReference& r) {
-  return {r.n,         r.conn.data(),  r.gx.data(), r.gy.data(), r.wt.data(),
-          r.gamma.data(), r.k_hg.data(), r.lambda,    2 * r.mu};
+  return {r.n, r.conn.data(), r.gx.data(), r.gy.data(), r.wt.data(), r.gamma.data(), r.k_hg.data(), r.lambda, 2 * r.mu};
 }
 
 template <int NPE, int NPT, bool Hourglass, bool Energy>
-[[gnu::always_inline]] inline int element_forces_one(const KernelView v,
-                                                     const Real* __restrict x,
-                                                     const Real* __restrict y, Index e,
-                                                     Real* __restrict cf, Real& w_int,
-                                                     Real& w_hg) {
+[[gnu::always_inline]] inline int element_forces_one(const KernelView v, const Real* __restrict x,
+                                                     const Real* __restrict y, Index e, Real* __restrict cf,
+                                                     Real& w_int, Real& w_hg) {
   const Index n = v.n;
   const Index* __restrict conn = v.conn;
   const Real* __restrict gx = v.gx;
@@ -118,13 +113,14 @@ template <int NPE, int NPT, bool Hourglass, bool Energy>
 #pragma GCC unroll 4
     for (int a = 0; a < NPE; ++a) {
       const Real gxa = gx[(p * NPE + a) * n + e], gya = gy[(p * NPE + a) * n + e];
-      f11 += xa[a] * gxa; f12 += xa[a] * gya;
-      f21 += ya[a] * gxa; f22 += ya[a] * gya;
+      f11 += xa[a] * gxa;
+      f12 += xa[a] * gya;
+      f21 += ya[a] * gxa;
+      f22 += ya[a] * gya;
     }
     bad |= !(f11 * f22 - f12 * f21 > 0);  // inverted, degenerate or NaN
     Real p11, p12, p21, p22;
-    weighted_piola<Real, Energy>(f11, f12, f21, f22, lambda, two_mu, wt[p * n + e], w_int, p11, p12,
-                                 p21, p22);
+    weighted_piola<Real, Energy>(f11, f12, f21, f22, lambda, two_mu, wt[p * n + e], w_int, p11, p12, p21, p22);
 #pragma GCC unroll 4
     for (int a = 0; a < NPE; ++a) {
       const Real gxa = gx[(p * NPE + a) * n + e], gya = gy[(p * NPE + a) * n + e];
@@ -174,10 +170,9 @@ template <int NPE, int NPT, bool Hourglass, bool Energy>
 // [N]; det: det F (the caller flags det <= 0); w_int, w_hg: energies added
 // when Energy [J].
 template <class V, bool Energy>
-[[gnu::always_inline]] inline void quad4_1pt_core(const V (&x)[4], const V (&y)[4], V bx0, V bx1,
-                                                  V by0, V by1, V w, V g0, V g1, V k,
-                                                  Real lambda, Real two_mu, V (&fx)[4],
-                                                  V (&fy)[4], V& det, V& w_int, V& w_hg) {
+[[gnu::always_inline]] inline void quad4_1pt_core(const V (&x)[4], const V (&y)[4], V bx0, V bx1, V by0, V by1, V w,
+                                                  V g0, V g1, V k, Real lambda, Real two_mu, V (&fx)[4], V (&fy)[4],
+                                                  V& det, V& w_int, V& w_hg) {
   const V x02 = x[0] - x[2], x13 = x[1] - x[3], y02 = y[0] - y[2], y13 = y[1] - y[3];
   const V f11 = x02 * bx0 + x13 * bx1, f12 = x02 * by0 + x13 * by1;
   const V f21 = y02 * bx0 + y13 * bx1, f22 = y02 * by0 + y13 * by1;
@@ -206,9 +201,8 @@ template <class V, bool Energy>
 // arrays, 2 for (x, y) pairs (x = xy, y = xy + 1: the AVX-512 kernel's tail).
 template <bool Energy, int Stride = 1>
 [[gnu::always_inline]] inline int quad4_1pt_forces_one(const KernelView v, const Real* __restrict x,
-                                                       const Real* __restrict y, Index e,
-                                                       Real* __restrict cf, Real& w_int,
-                                                       Real& w_hg) {
+                                                       const Real* __restrict y, Index e, Real* __restrict cf,
+                                                       Real& w_int, Real& w_hg) {
   const Index n = v.n;
   const Index* __restrict conn = v.conn;
   const std::size_t i0 = Stride * static_cast<std::size_t>(conn[e]),
@@ -218,9 +212,8 @@ template <bool Energy, int Stride = 1>
   const Real xa[4] = {x[i0], x[i1], x[i2], x[i3]};
   const Real ya[4] = {y[i0], y[i1], y[i2], y[i3]};
   Real fx[4], fy[4], det;
-  quad4_1pt_core<Real, Energy>(xa, ya, v.gx[e], v.gx[n + e], v.gy[e], v.gy[n + e], v.wt[e],
-                               v.gamma[e], v.gamma[n + e], v.k_hg[e], v.lambda, v.two_mu, fx, fy,
-                               det, w_int, w_hg);
+  quad4_1pt_core<Real, Energy>(xa, ya, v.gx[e], v.gx[n + e], v.gy[e], v.gy[n + e], v.wt[e], v.gamma[e], v.gamma[n + e],
+                               v.k_hg[e], v.lambda, v.two_mu, fx, fy, det, w_int, w_hg);
 #pragma GCC unroll 4
   for (int a = 0; a < 4; ++a) {
     cf[2 * (a * n + e)] = fx[a];
@@ -234,8 +227,8 @@ template <bool Energy, int Stride = 1>
 // `omp simd` asserts so that the compiler vectorises across elements.
 // Returns the count of elements with det F <= 0 (or non-finite) at some point.
 template <int NPE, int NPT, bool Hourglass>
-[[gnu::always_inline]] inline int forces(const ElementReference& r, const Real* x, const Real* y,
-                                         Index begin, Index end, Real* cf) {
+[[gnu::always_inline]] inline int forces(const ElementReference& r, const Real* x, const Real* y, Index begin,
+                                         Index end, Real* cf) {
   const KernelView v = view_of(r);
   int bad = 0;
 #pragma omp simd reduction(| : bad)
@@ -252,8 +245,8 @@ template <int NPE, int NPT, bool Hourglass>
 // As forces(), and adds the strain and hourglass energies of [begin, end) to
 // *en, summed serially in element order (deterministic; ledger steps only).
 template <int NPE, int NPT, bool Hourglass>
-inline int forces_with_energy(const ElementReference& r, const Real* x, const Real* y,
-                              Index begin, Index end, Real* cf, Energies* en) {
+inline int forces_with_energy(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* cf,
+                              Energies* en) {
   const KernelView v = view_of(r);
   int bad = 0;
   Real w_int = 0, w_hg = 0;
@@ -271,24 +264,26 @@ inline int forces_with_energy(const ElementReference& r, const Real* x, const Re
 // Co-rotated stresses of elements [begin, end) [Pa], slot p * n + e of each array
 // (the block's sxx, syy, sxy, szz layout is [e * NPT + p], written here).
 template <int NPE, int NPT>
-inline void stresses(const ElementReference& r, const Real* x, const Real* y, Index begin,
-                     Index end, Real* sxx, Real* syy, Real* sxy, Real* szz) {
+inline void stresses(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* sxx,
+                     Real* syy, Real* sxy, Real* szz) {
   const Index n = r.n;
   for (Index e = begin; e < end; ++e) {
     Real xa[NPE], ya[NPE];
-    #pragma GCC unroll 4
+#pragma GCC unroll 4
     for (int a = 0; a < NPE; ++a) {
       xa[a] = x[r.conn[a * n + e]];
       ya[a] = y[r.conn[a * n + e]];
     }
-    #pragma GCC unroll 4
+#pragma GCC unroll 4
     for (int p = 0; p < NPT; ++p) {
       Real f11 = 0, f12 = 0, f21 = 0, f22 = 0;
-      #pragma GCC unroll 4
+#pragma GCC unroll 4
       for (int a = 0; a < NPE; ++a) {
         const Real gxa = r.gx[(p * NPE + a) * n + e], gya = r.gy[(p * NPE + a) * n + e];
-        f11 += xa[a] * gxa; f12 += xa[a] * gya;
-        f21 += ya[a] * gxa; f22 += ya[a] * gya;
+        f11 += xa[a] * gxa;
+        f12 += xa[a] * gya;
+        f21 += ya[a] * gxa;
+        f22 += ya[a] * gya;
       }
       Real c, s, e11, e22, e12;
       polar_strain(f11, f12, f21, f22, c, s, e11, e22, e12);
@@ -307,15 +302,17 @@ template <int NPE, int NPT>
 inline Real min_det_f(const ElementReference& r, const Real* x, const Real* y, Index e) {
   const Index n = r.n;
   Real jmin = 0;
-  #pragma GCC unroll 4
+#pragma GCC unroll 4
   for (int p = 0; p < NPT; ++p) {
     Real f11 = 0, f12 = 0, f21 = 0, f22 = 0;
-    #pragma GCC unroll 4
+#pragma GCC unroll 4
     for (int a = 0; a < NPE; ++a) {
       const Real xa = x[r.conn[a * n + e]], ya = y[r.conn[a * n + e]];
       const Real gxa = r.gx[(p * NPE + a) * n + e], gya = r.gy[(p * NPE + a) * n + e];
-      f11 += xa * gxa; f12 += xa * gya;
-      f21 += ya * gxa; f22 += ya * gya;
+      f11 += xa * gxa;
+      f12 += xa * gya;
+      f21 += ya * gxa;
+      f22 += ya * gya;
     }
     const Real j = f11 * f22 - f12 * f21;
     if (p == 0 || !(j >= jmin)) jmin = j;

@@ -3,18 +3,21 @@
 
 namespace granfem {
 
-int element_forces(const ElementReference& r, const Real* x, const Real* y, Index begin,
-                   Index end, Real* cf, corotational::Energies* en) {
+int element_forces(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* cf,
+                   corotational::Energies* en) {
   switch (r.kind) {
-    case ElementKind::quad4_1pt: return quad4_1pt_forces(r, x, y, begin, end, cf, en);
-    case ElementKind::quad4_full: return quad4_full_forces(r, x, y, begin, end, cf, en);
-    case ElementKind::tri3: return tri3_forces(r, x, y, begin, end, cf, en);
+    case ElementKind::quad4_1pt:
+      return quad4_1pt_forces(r, x, y, begin, end, cf, en);
+    case ElementKind::quad4_full:
+      return quad4_full_forces(r, x, y, begin, end, cf, en);
+    case ElementKind::tri3:
+      return tri3_forces(r, x, y, begin, end, cf, en);
   }
   return 0;
 }
 
-void element_stresses(const ElementReference& r, const Real* x, const Real* y, Index begin,
-                      Index end, ElementBlock& block) {
+void element_stresses(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end,
+                      ElementBlock& block) {
   Real* sxx = block.sxx.data();
   Real* syy = block.syy.data();
   Real* sxy = block.sxy.data();
@@ -34,9 +37,12 @@ void element_stresses(const ElementReference& r, const Real* x, const Real* y, I
 
 Real element_min_det_f(const ElementReference& r, const Real* x, const Real* y, Index e) {
   switch (r.kind) {
-    case ElementKind::quad4_1pt: return corotational::min_det_f<4, 1>(r, x, y, e);
-    case ElementKind::quad4_full: return corotational::min_det_f<4, 4>(r, x, y, e);
-    case ElementKind::tri3: return corotational::min_det_f<3, 1>(r, x, y, e);
+    case ElementKind::quad4_1pt:
+      return corotational::min_det_f<4, 1>(r, x, y, e);
+    case ElementKind::quad4_full:
+      return corotational::min_det_f<4, 4>(r, x, y, e);
+    case ElementKind::tri3:
+      return corotational::min_det_f<3, 1>(r, x, y, e);
   }
   return 0;
 }

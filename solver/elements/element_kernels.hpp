@@ -13,28 +13,27 @@ namespace granfem {
 // pairs, slot s = a * r.n + e at cf[2 s], cf[2 s + 1] [N];
 // en: nullptr skips the energy sums (the fast path), else energies are added to it.
 // Returns the count of elements with det F <= 0 or non-finite at some point.
-int quad4_1pt_forces(const ElementReference& r, const Real* x, const Real* y, Index begin,
-                     Index end, Real* cf, corotational::Energies* en);
-int quad4_full_forces(const ElementReference& r, const Real* x, const Real* y, Index begin,
-                      Index end, Real* cf, corotational::Energies* en);
-int tri3_forces(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end,
-                Real* cf, corotational::Energies* en);
+int quad4_1pt_forces(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* cf,
+                     corotational::Energies* en);
+int quad4_full_forces(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* cf,
+                      corotational::Energies* en);
+int tri3_forces(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* cf,
+                corotational::Energies* en);
 
 // quad4_1pt_forces without energies, from the node coordinates as (x, y)
 // pairs, xy[2 i], xy[2 i + 1] [m], eight elements at a time with AVX-512
 // (quad4_1pt_avx512.cpp): the same bits as quad4_1pt_forces. Returns -1 and
 // does nothing where the CPU lacks AVX-512 F/DQ or r is not quad4_1pt.
-int quad4_1pt_forces_from_pairs(const ElementReference& r, const Real* xy, Index begin, Index end,
-                                Real* cf);
+int quad4_1pt_forces_from_pairs(const ElementReference& r, const Real* xy, Index begin, Index end, Real* cf);
 
 // Dispatch on r.kind (once per call).
-int element_forces(const ElementReference& r, const Real* x, const Real* y, Index begin,
-                   Index end, Real* cf, corotational::Energies* en);
+int element_forces(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* cf,
+                   corotational::Energies* en);
 
 // Co-rotated stresses [Pa] of elements [begin, end) into block.sxx/syy/sxy/szz
 // (sized points_per_element * n by the caller).
-void element_stresses(const ElementReference& r, const Real* x, const Real* y, Index begin,
-                      Index end, ElementBlock& block);
+void element_stresses(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end,
+                      ElementBlock& block);
 
 // Smallest det F over the element's integration points [-].
 Real element_min_det_f(const ElementReference& r, const Real* x, const Real* y, Index e);

@@ -29,8 +29,7 @@ Eigen::Matrix3d voigt_d(Real lambda, Real mu) {
 
 }  // namespace
 
-void element_corner_masses(const ElementReference& ref, const Nodes& nodes, Index e,
-                           Real thickness, Real m[4]) {
+void element_corner_masses(const ElementReference& ref, const Nodes& nodes, Index e, Real thickness, Real m[4]) {
   const Index n = ref.n;
   if (ref.kind == ElementKind::tri3) {
     // Row-sum of the consistent mass of a linear triangle: rho t A / 3 per corner.
@@ -54,9 +53,8 @@ void element_corner_masses(const ElementReference& ref, const Nodes& nodes, Inde
   }
 }
 
-ElementReference build_element_reference(const ElementBlock& block, const Nodes& nodes,
-                                         const LinearElastic& material, PlaneMode plane,
-                                         Real thickness, Real hourglass_coefficient) {
+ElementReference build_element_reference(const ElementBlock& block, const Nodes& nodes, const LinearElastic& material,
+                                         PlaneMode plane, Real thickness, Real hourglass_coefficient) {
   ElementReference r;
   r.kind = block.kind;
   r.n = block.n_elements();
@@ -97,8 +95,8 @@ ElementReference build_element_reference(const ElementBlock& block, const Nodes&
     if (r.kind == ElementKind::tri3) {
       const Real two_a = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
       if (!(two_a > 0))
-        throw SceneError(element_name(block, e) + ": degenerate or clockwise triangle, 2A = " +
-                         std::to_string(two_a) + " m^2");
+        throw SceneError(element_name(block, e) + ": degenerate or clockwise triangle, 2A = " + std::to_string(two_a) +
+                         " m^2");
       // Constant-strain triangle: grad N_a = (y_b - y_c, x_c - x_b) / 2A (Hughes 3.4).
       for (int a = 0; a < 3; ++a) {
         const int b = (a + 1) % 3, c = (a + 2) % 3;
@@ -109,8 +107,7 @@ ElementReference build_element_reference(const ElementBlock& block, const Nodes&
     } else if (r.kind == ElementKind::quad4_1pt) {
       const Real det = quad4::gradients(X, Y, 0, 0, g[0][0], g[0][1]);
       if (!(det > 0))
-        throw SceneError(element_name(block, e) + ": degenerate or clockwise quad, det J = " +
-                         std::to_string(det));
+        throw SceneError(element_name(block, e) + ": degenerate or clockwise quad, det J = " + std::to_string(det));
       // Opposite corners' centre gradients are opposite (the fast kernel
       // relies on it): store them exactly so.
       for (int d = 0; d < 2; ++d) {
@@ -120,11 +117,10 @@ ElementReference build_element_reference(const ElementBlock& block, const Nodes&
       w[0] = 4 * det * thickness;  // det J is linear in (xi, eta): 4 det J(0) is the exact area
     } else {
       for (int p = 0; p < 4; ++p) {
-        const Real det =
-            quad4::gradients(X, Y, quad4::gauss_xi[p], quad4::gauss_eta[p], g[p][0], g[p][1]);
+        const Real det = quad4::gradients(X, Y, quad4::gauss_xi[p], quad4::gauss_eta[p], g[p][0], g[p][1]);
         if (!(det > 0))
-          throw SceneError(element_name(block, e) + ": degenerate or non-convex quad, det J = " +
-                           std::to_string(det) + " at Gauss point " + std::to_string(p));
+          throw SceneError(element_name(block, e) + ": degenerate or non-convex quad, det J = " + std::to_string(det) +
+                           " at Gauss point " + std::to_string(p));
         w[p] = det * thickness;
       }
     }

@@ -18,14 +18,14 @@ namespace granfem {
 
 struct ElementReference {
   ElementKind kind = ElementKind::quad4_1pt;
-  Index n = 0;       // elements in the block
-  int npe = 4;       // nodes per element
-  int npt = 1;       // integration points per element
+  Index n = 0;  // elements in the block
+  int npe = 4;  // nodes per element
+  int npt = 1;  // integration points per element
 
   // Material in the plane mode of the model (plane_lame) [Pa]; lambda_zz is the
   // coefficient of tr(eps) in szz: lambda (3D) in plane strain, 0 in plane stress.
   Real lambda = 0, mu = 0, lambda_zz = 0;
-  Real rho = 0;      // density [kg/m^3]
+  Real rho = 0;  // density [kg/m^3]
 
   std::vector<Index> conn;  // [a * n + e]: node id of corner a (counter-clockwise)
   // Reference gradients grad_X N_a at integration point p: [(p * npe + a) * n + e] [1/m].
@@ -49,14 +49,12 @@ struct ElementReference {
 // configuration (det J <= 0 at an integration point).
 // [in] block, nodes (x0, y0 used), material, plane mode, thickness [m],
 //      hourglass_coefficient [-] (quad4_1pt).
-ElementReference build_element_reference(const ElementBlock& block, const Nodes& nodes,
-                                         const LinearElastic& material, PlaneMode plane,
-                                         Real thickness, Real hourglass_coefficient);
+ElementReference build_element_reference(const ElementBlock& block, const Nodes& nodes, const LinearElastic& material,
+                                         PlaneMode plane, Real thickness, Real hourglass_coefficient);
 
 // Lumped corner masses of one element by row-sum of the consistent mass matrix,
 // m_a = rho t integral N_a dA (exact 2x2 Gauss for quads; A/3 for tri3) [kg].
 // [in] ref, nodes (x0, y0), element e; [out] m[0..npe).
-void element_corner_masses(const ElementReference& ref, const Nodes& nodes, Index e,
-                           Real thickness, Real m[4]);
+void element_corner_masses(const ElementReference& ref, const Nodes& nodes, Index e, Real thickness, Real m[4]);
 
 }  // namespace granfem

@@ -21,8 +21,7 @@ void assemble_lumped_mass(Model& model, const std::vector<ElementReference>& ref
     if (!(nodes.mass[i] > 0))
       throw SceneError("node " + std::to_string(i) + " (body " +
                        std::to_string(nodes.body.empty() ? -1 : nodes.body[i]) +
-                       ") belongs to no element: its lumped mass is " +
-                       std::to_string(nodes.mass[i]) + " kg");
+                       ") belongs to no element: its lumped mass is " + std::to_string(nodes.mass[i]) + " kg");
 }
 
 }  // namespace granfem

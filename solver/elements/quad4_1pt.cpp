@@ -9,24 +9,22 @@ namespace granfem {
 namespace {
 
 GRANFEM_KERNEL_CLONES
-int quad4_1pt_fast(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end,
-               Real* cf) {
+int quad4_1pt_fast(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* cf) {
   return corotational::forces<4, 1, true>(r, x, y, begin, end, cf);
 }
 
 // Energy sums are a serial reduction in element order (deterministic); this
 // variant runs only on ledger steps.
-int quad4_1pt_energy(const ElementReference& r, const Real* x, const Real* y, Index begin,
-                 Index end, Real* cf, corotational::Energies* en) {
+int quad4_1pt_energy(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* cf,
+                     corotational::Energies* en) {
   return corotational::forces_with_energy<4, 1, true>(r, x, y, begin, end, cf, en);
 }
 
 }  // namespace
 
-int quad4_1pt_forces(const ElementReference& r, const Real* x, const Real* y, Index begin,
-                 Index end, Real* cf, corotational::Energies* en) {
-  return en ? quad4_1pt_energy(r, x, y, begin, end, cf, en)
-            : quad4_1pt_fast(r, x, y, begin, end, cf);
+int quad4_1pt_forces(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* cf,
+                     corotational::Energies* en) {
+  return en ? quad4_1pt_energy(r, x, y, begin, end, cf, en) : quad4_1pt_fast(r, x, y, begin, end, cf);
 }
 
 }  // namespace granfem

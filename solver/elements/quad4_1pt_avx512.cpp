@@ -18,10 +18,10 @@ namespace granfem {
 #if GRANFEM_HAVE_AVX512_LOOPS
 namespace {
 
-GRANFEM_AVX512 int quad4_1pt_pairs_x8(const corotational::KernelView v, const Real* __restrict xy,
-                                      Index begin, Index end, Real* __restrict cf) {
-  using simd::Real8;
+GRANFEM_AVX512 int quad4_1pt_pairs_x8(const corotational::KernelView v, const Real* __restrict xy, Index begin,
+                                      Index end, Real* __restrict cf) {
   using simd::load8;
+  using simd::Real8;
   const Index n = v.n;
   unsigned bad = 0;
   Index e = begin;
@@ -29,10 +29,10 @@ GRANFEM_AVX512 int quad4_1pt_pairs_x8(const corotational::KernelView v, const Re
     Real8 x[4], y[4];
     for (int a = 0; a < 4; ++a) simd::load_pairs8(xy, v.conn + a * n + e, x[a], y[a]);
     Real8 fx[4], fy[4], det, unused_int, unused_hg;
-    corotational::quad4_1pt_core<Real8, false>(
-        x, y, load8(v.gx + e), load8(v.gx + n + e), load8(v.gy + e), load8(v.gy + n + e),
-        load8(v.wt + e), load8(v.gamma + e), load8(v.gamma + n + e), load8(v.k_hg + e), v.lambda,
-        v.two_mu, fx, fy, det, unused_int, unused_hg);
+    corotational::quad4_1pt_core<Real8, false>(x, y, load8(v.gx + e), load8(v.gx + n + e), load8(v.gy + e),
+                                               load8(v.gy + n + e), load8(v.wt + e), load8(v.gamma + e),
+                                               load8(v.gamma + n + e), load8(v.k_hg + e), v.lambda, v.two_mu, fx, fy,
+                                               det, unused_int, unused_hg);
     bad |= simd::positive_lanes(det) != 0xFF;  // inverted, degenerate or NaN
     for (int a = 0; a < 4; ++a) simd::store_pairs8(cf + 2 * static_cast<std::size_t>(a * n + e), fx[a], fy[a]);
   }
@@ -46,8 +46,7 @@ GRANFEM_AVX512 int quad4_1pt_pairs_x8(const corotational::KernelView v, const Re
 }  // namespace
 #endif
 
-int quad4_1pt_forces_from_pairs(const ElementReference& r, const Real* xy, Index begin, Index end,
-                                Real* cf) {
+int quad4_1pt_forces_from_pairs(const ElementReference& r, const Real* xy, Index begin, Index end, Real* cf) {
 #if GRANFEM_HAVE_AVX512_LOOPS
   if (r.kind == ElementKind::quad4_1pt && cpu_has_avx512_loops())
     return quad4_1pt_pairs_x8(corotational::view_of(r), xy, begin, end, cf);

@@ -8,24 +8,22 @@ namespace granfem {
 namespace {
 
 GRANFEM_KERNEL_CLONES
-int quad4_full_fast(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end,
-               Real* cf) {
+int quad4_full_fast(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* cf) {
   return corotational::forces<4, 4, false>(r, x, y, begin, end, cf);
 }
 
 // Energy sums are a serial reduction in element order (deterministic); this
 // variant runs only on ledger steps.
-int quad4_full_energy(const ElementReference& r, const Real* x, const Real* y, Index begin,
-                 Index end, Real* cf, corotational::Energies* en) {
+int quad4_full_energy(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* cf,
+                      corotational::Energies* en) {
   return corotational::forces_with_energy<4, 4, false>(r, x, y, begin, end, cf, en);
 }
 
 }  // namespace
 
-int quad4_full_forces(const ElementReference& r, const Real* x, const Real* y, Index begin,
-                 Index end, Real* cf, corotational::Energies* en) {
-  return en ? quad4_full_energy(r, x, y, begin, end, cf, en)
-            : quad4_full_fast(r, x, y, begin, end, cf);
+int quad4_full_forces(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* cf,
+                      corotational::Energies* en) {
+  return en ? quad4_full_energy(r, x, y, begin, end, cf, en) : quad4_full_fast(r, x, y, begin, end, cf);
 }
 
 }  // namespace granfem

@@ -20,14 +20,11 @@ constexpr Real gauss = 0.57735026918962576451;  // 1/sqrt(3)
 constexpr std::array<Real, 4> gauss_xi = {-gauss, gauss, gauss, -gauss};
 constexpr std::array<Real, 4> gauss_eta = {-gauss, -gauss, gauss, gauss};
 
-inline Real shape(int a, Real xi, Real eta) {
-  return 0.25 * (1 + xi_a[a] * xi) * (1 + eta_a[a] * eta);
-}
+inline Real shape(int a, Real xi, Real eta) { return 0.25 * (1 + xi_a[a] * xi) * (1 + eta_a[a] * eta); }
 
 // Reference gradients grad_X N_a at (xi, eta) and det J of the map.
 // [in] X, Y: corner coordinates [m]; [out] gx, gy [1/m]; returns det J [m^2 / 4].
-inline Real gradients(const Real X[4], const Real Y[4], Real xi, Real eta, Real gx[4],
-                      Real gy[4]) {
+inline Real gradients(const Real X[4], const Real Y[4], Real xi, Real eta, Real gx[4], Real gy[4]) {
   Real dxi[4], deta[4];
   for (int a = 0; a < 4; ++a) {
     dxi[a] = 0.25 * xi_a[a] * (1 + eta_a[a] * eta);
@@ -35,8 +32,10 @@ inline Real gradients(const Real X[4], const Real Y[4], Real xi, Real eta, Real 
   }
   Real j11 = 0, j12 = 0, j21 = 0, j22 = 0;  // J = d(X,Y)/d(xi,eta)
   for (int a = 0; a < 4; ++a) {
-    j11 += X[a] * dxi[a]; j12 += X[a] * deta[a];
-    j21 += Y[a] * dxi[a]; j22 += Y[a] * deta[a];
+    j11 += X[a] * dxi[a];
+    j12 += X[a] * deta[a];
+    j21 += Y[a] * dxi[a];
+    j22 += Y[a] * deta[a];
   }
   const Real det = j11 * j22 - j12 * j21;
   // grad_X N = J^-T grad_xi N

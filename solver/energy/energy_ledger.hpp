@@ -28,16 +28,14 @@ struct EnergyLedger {
 
   // Sum of stored and dissipated energy minus work in, minus the start value.
   Real imbalance() const {
-    return kinetic + internal + hourglass + contact + friction_dissipated + damping_dissipated +
-           deactivation - external_work - initial_total;
+    return kinetic + internal + hourglass + contact + friction_dissipated + damping_dissipated + deactivation -
+           external_work - initial_total;
   }
   // |imbalance| relative to the largest energy seen (0 when nothing moved).
-  Real balance_error() const {
-    return max_energy_seen > 0 ? std::abs(imbalance()) / max_energy_seen : 0.0;
-  }
+  Real balance_error() const { return max_energy_seen > 0 ? std::abs(imbalance()) / max_energy_seen : 0.0; }
   void note_magnitudes() {
-    for (Real e : {kinetic, internal, hourglass, contact, friction_dissipated, damping_dissipated,
-                   deactivation, std::abs(external_work), initial_total})
+    for (Real e : {kinetic, internal, hourglass, contact, friction_dissipated, damping_dissipated, deactivation,
+                   std::abs(external_work), initial_total})
       max_energy_seen = std::max(max_energy_seen, std::abs(e));
   }
 };

@@ -58,10 +58,14 @@ GrainMesh mesh_round(Real area, int refine) {
   const auto perimeter_grid = [n, &grid_id](int k) {
     const int side = k / n, s = k % n;
     switch (side) {
-      case 0: return grid_id(n, s);
-      case 1: return grid_id(n - s, n);
-      case 2: return grid_id(0, n - s);
-      default: return grid_id(s, 0);
+      case 0:
+        return grid_id(n, s);
+      case 1:
+        return grid_id(n - s, n);
+      case 2:
+        return grid_id(0, n - s);
+      default:
+        return grid_id(s, 0);
     }
   };
   std::vector<Index> ring_prev(n_ring), ring_cur(n_ring);
@@ -92,8 +96,7 @@ GrainMesh mesh_round(Real area, int refine) {
   // Central square quads, counter-clockwise (x right, y up).
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i)
-      mesh.conn.insert(mesh.conn.end(),
-                       {grid_id(i, j), grid_id(i + 1, j), grid_id(i + 1, j + 1), grid_id(i, j + 1)});
+      mesh.conn.insert(mesh.conn.end(), {grid_id(i, j), grid_id(i + 1, j), grid_id(i + 1, j + 1), grid_id(i, j + 1)});
   return mesh;
 }
 

@@ -51,8 +51,7 @@ void mesh_centroid(const GrainMesh& mesh, Real& cx, Real& cy) {
 
 Real mesh_bounding_radius(const GrainMesh& mesh) {
   Real r2 = 0;
-  for (Index i = 0; i < mesh.n_nodes(); ++i)
-    r2 = std::max(r2, mesh.x[i] * mesh.x[i] + mesh.y[i] * mesh.y[i]);
+  for (Index i = 0; i < mesh.n_nodes(); ++i) r2 = std::max(r2, mesh.x[i] * mesh.x[i] + mesh.y[i] * mesh.y[i]);
   return std::sqrt(r2);
 }
 
@@ -61,8 +60,7 @@ std::vector<Index> mesh_boundary_loop(const GrainMesh& mesh) {
   // Directed edges; an edge is on the boundary when its reverse is absent.
   std::map<std::pair<Index, Index>, int> directed;
   for (Index e = 0; e < mesh.n_elements(); ++e)
-    for (int c = 0; c < npe; ++c)
-      directed[{mesh.conn[e * npe + c], mesh.conn[e * npe + (c + 1) % npe]}]++;
+    for (int c = 0; c < npe; ++c) directed[{mesh.conn[e * npe + c], mesh.conn[e * npe + (c + 1) % npe]}]++;
   std::map<Index, Index> next;  // boundary edge start -> end
   for (const auto& [edge, count] : directed) {
     if (directed.count({edge.second, edge.first})) continue;
@@ -103,14 +101,13 @@ std::vector<std::array<Real, 2>> mesh_boundary_corners(const GrainMesh& mesh) {
   return corners;
 }
 
-Index add_grain(Model& model, const GrainMesh& mesh, Real cx, Real cy, Real angle,
-                ElementKind kind, Index material, Index group, const std::string& shape) {
+Index add_grain(Model& model, const GrainMesh& mesh, Real cx, Real cy, Real angle, ElementKind kind, Index material,
+                Index group, const std::string& shape) {
   const Index body_id = model.n_bodies();
   const std::string who = "add_grain (body " + std::to_string(body_id) + ", " + shape + ")";
   if (mesh.nodes_per_element != nodes_per_element(kind))
     throw SceneError(who + ": mesh has " + std::to_string(mesh.nodes_per_element) +
-                     "-node elements but the element kind needs " +
-                     std::to_string(nodes_per_element(kind)));
+                     "-node elements but the element kind needs " + std::to_string(nodes_per_element(kind)));
   // The material need not exist yet (tests may add materials afterwards); the
   // solver checks block materials when it is built.
   if (material < 0) throw SceneError(who + ": material index " + std::to_string(material) + " < 0");
@@ -144,15 +141,13 @@ Index add_grain(Model& model, const GrainMesh& mesh, Real cx, Real cy, Real angl
   // Rigid placement x = c + Q(angle) x_local: counter-clockwise order is kept.
   const Real c = std::cos(angle), s = std::sin(angle);
   for (Index i = 0; i < mesh.n_nodes(); ++i)
-    model.nodes.add(cx + c * mesh.x[i] - s * mesh.y[i], cy + s * mesh.x[i] + c * mesh.y[i],
-                    body_id);
+    model.nodes.add(cx + c * mesh.x[i] - s * mesh.y[i], cy + s * mesh.x[i] + c * mesh.y[i], body_id);
   for (Index k : mesh.conn) {
     if (k < 0 || k >= mesh.n_nodes()) throw SceneError(who + ": connectivity names a missing node");
     block.conn.push_back(body.node_begin + k);
   }
   block.body.insert(block.body.end(), mesh.n_elements(), body_id);
-  const std::size_t n_points =
-      static_cast<std::size_t>(block.n_elements()) * points_per_element(kind);
+  const std::size_t n_points = static_cast<std::size_t>(block.n_elements()) * points_per_element(kind);
   block.sxx.resize(n_points, 0);
   block.syy.resize(n_points, 0);
   block.sxy.resize(n_points, 0);

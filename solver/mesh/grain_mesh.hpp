@@ -20,9 +20,9 @@ namespace granfem {
 // A single grain's mesh, centroid at the origin [m]. All elements are of one
 // node count (4 for quads, 3 for triangles), counter-clockwise.
 struct GrainMesh {
-  std::vector<Real> x, y;        // node coordinates [m]
-  std::vector<Index> conn;       // nodes_per_element node ids per element, counter-clockwise
-  int nodes_per_element = 4;     // 4 (quads) or 3 (triangles)
+  std::vector<Real> x, y;     // node coordinates [m]
+  std::vector<Index> conn;    // nodes_per_element node ids per element, counter-clockwise
+  int nodes_per_element = 4;  // 4 (quads) or 3 (triangles)
   Index n_elements() const { return static_cast<Index>(conn.size()) / nodes_per_element; }
   Index n_nodes() const { return static_cast<Index>(x.size()); }
 };
@@ -67,7 +67,7 @@ std::vector<std::array<Real, 2>> mesh_boundary_corners(const GrainMesh& mesh);
 // [in] mesh.nodes_per_element must equal nodes_per_element(kind), else SceneError.
 // [in] material: index into model.materials (>= 0; may be added to the model
 //      later, the solver checks it); group: index into model.group_names (must exist).
-Index add_grain(Model& model, const GrainMesh& mesh, Real cx, Real cy, Real angle,
-                ElementKind kind, Index material, Index group, const std::string& shape);
+Index add_grain(Model& model, const GrainMesh& mesh, Real cx, Real cy, Real angle, ElementKind kind, Index material,
+                Index group, const std::string& shape);
 
 }  // namespace granfem

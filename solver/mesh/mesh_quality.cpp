@@ -35,34 +35,44 @@ MeshQuality measure_mesh_quality(const GrainMesh& mesh) {
       Real ang = std::atan2(std::abs(jac), ax * bx + ay * by) * 180 / pi;
       if (jac < 0) ang = 360 - ang;
       const Real jrel = jac / mean_area;
-      if (jrel < q.min_jacobian_rel) { q.min_jacobian_rel = jrel; q.min_jacobian_element = e; }
-      if (ang < q.min_angle_deg) { q.min_angle_deg = ang; q.min_angle_element = e; }
-      if (ang > q.max_angle_deg) { q.max_angle_deg = ang; q.max_angle_element = e; }
+      if (jrel < q.min_jacobian_rel) {
+        q.min_jacobian_rel = jrel;
+        q.min_jacobian_element = e;
+      }
+      if (ang < q.min_angle_deg) {
+        q.min_angle_deg = ang;
+        q.min_angle_element = e;
+      }
+      if (ang > q.max_angle_deg) {
+        q.max_angle_deg = ang;
+        q.max_angle_element = e;
+      }
     }
     const Real ar = lmin > 0 ? lmax / lmin : std::numeric_limits<Real>::infinity();
-    if (ar > q.max_aspect_ratio) { q.max_aspect_ratio = ar; q.max_aspect_element = e; }
+    if (ar > q.max_aspect_ratio) {
+      q.max_aspect_ratio = ar;
+      q.max_aspect_element = e;
+    }
   }
   return q;
 }
 
-MeshQuality check_mesh_quality(const GrainMesh& mesh, const MeshQualityLimits& limits,
-                               const std::string& who) {
+MeshQuality check_mesh_quality(const GrainMesh& mesh, const MeshQualityLimits& limits, const std::string& who) {
   const MeshQuality q = measure_mesh_quality(mesh);
   std::ostringstream msg;
   msg.precision(4);
   if (!(q.min_jacobian_rel > 0)) {
-    msg << who << ": element " << q.min_jacobian_element
-        << " has a non-positive corner Jacobian (" << q.min_jacobian_rel
-        << " x mean element area): inverted or degenerate element";
+    msg << who << ": element " << q.min_jacobian_element << " has a non-positive corner Jacobian ("
+        << q.min_jacobian_rel << " x mean element area): inverted or degenerate element";
   } else if (q.min_angle_deg < limits.min_angle_deg) {
-    msg << who << ": element " << q.min_angle_element << " has minimum angle "
-        << q.min_angle_deg << " deg < limit " << limits.min_angle_deg << " deg";
+    msg << who << ": element " << q.min_angle_element << " has minimum angle " << q.min_angle_deg << " deg < limit "
+        << limits.min_angle_deg << " deg";
   } else if (q.max_angle_deg > limits.max_angle_deg) {
-    msg << who << ": element " << q.max_angle_element << " has maximum angle "
-        << q.max_angle_deg << " deg > limit " << limits.max_angle_deg << " deg";
+    msg << who << ": element " << q.max_angle_element << " has maximum angle " << q.max_angle_deg << " deg > limit "
+        << limits.max_angle_deg << " deg";
   } else if (q.max_aspect_ratio > limits.max_aspect_ratio) {
-    msg << who << ": element " << q.max_aspect_element << " has aspect ratio "
-        << q.max_aspect_ratio << " > limit " << limits.max_aspect_ratio;
+    msg << who << ": element " << q.max_aspect_element << " has aspect ratio " << q.max_aspect_ratio << " > limit "
+        << limits.max_aspect_ratio;
   } else {
     return q;
   }

@@ -26,20 +26,20 @@ namespace granfem {
 // Limits a generated grain mesh must meet (defaults suit explicit dynamics;
 // every generator of solver/scene meets them, see test_mesh_quality).
 struct MeshQualityLimits {
-  Real min_angle_deg = 15;        // smallest allowed interior angle [deg]
-  Real max_angle_deg = 165;       // largest allowed interior angle [deg]
-  Real max_aspect_ratio = 8;      // largest allowed longest/shortest edge [-]
+  Real min_angle_deg = 15;    // smallest allowed interior angle [deg]
+  Real max_angle_deg = 165;   // largest allowed interior angle [deg]
+  Real max_aspect_ratio = 8;  // largest allowed longest/shortest edge [-]
 };
 
 // Worst values over a mesh, and where they occur.
 struct MeshQuality {
-  Real min_jacobian_rel = 0;      // min corner Jacobian / (mean element area) [-]; must be > 0
+  Real min_jacobian_rel = 0;  // min corner Jacobian / (mean element area) [-]; must be > 0
   Index min_jacobian_element = -1;
-  Real min_angle_deg = 180;       // [deg]
+  Real min_angle_deg = 180;  // [deg]
   Index min_angle_element = -1;
-  Real max_angle_deg = 0;         // [deg]
+  Real max_angle_deg = 0;  // [deg]
   Index max_angle_element = -1;
-  Real max_aspect_ratio = 1;      // [-]
+  Real max_aspect_ratio = 1;  // [-]
   Index max_aspect_element = -1;
 };
 
@@ -49,7 +49,6 @@ MeshQuality measure_mesh_quality(const GrainMesh& mesh);
 // Throws SceneError naming `who` (e.g. "grain kind 2 (outline)"), the measure,
 // its value, the limit and the element when the mesh fails any limit;
 // returns the measures otherwise.
-MeshQuality check_mesh_quality(const GrainMesh& mesh, const MeshQualityLimits& limits,
-                               const std::string& who);
+MeshQuality check_mesh_quality(const GrainMesh& mesh, const MeshQualityLimits& limits, const std::string& who);
 
 }  // namespace granfem

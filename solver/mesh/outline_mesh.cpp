@@ -28,25 +28,22 @@ Real outline_signed_area(const Outline& poly) {
 namespace {
 
 // Orientation of the triangle (a, b, c): > 0 counter-clockwise.
-Real orient(const std::array<Real, 2>& a, const std::array<Real, 2>& b,
-            const std::array<Real, 2>& c) {
+Real orient(const std::array<Real, 2>& a, const std::array<Real, 2>& b, const std::array<Real, 2>& c) {
   return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
 }
 
-bool on_segment(const std::array<Real, 2>& a, const std::array<Real, 2>& b,
-                const std::array<Real, 2>& p) {
-  return std::min(a[0], b[0]) <= p[0] && p[0] <= std::max(a[0], b[0]) &&
-         std::min(a[1], b[1]) <= p[1] && p[1] <= std::max(a[1], b[1]);
+bool on_segment(const std::array<Real, 2>& a, const std::array<Real, 2>& b, const std::array<Real, 2>& p) {
+  return std::min(a[0], b[0]) <= p[0] && p[0] <= std::max(a[0], b[0]) && std::min(a[1], b[1]) <= p[1] &&
+         p[1] <= std::max(a[1], b[1]);
 }
 
 // Closed segments ab and cd touch or cross (standard orientation test,
 // e.g. Cormen et al., Introduction to Algorithms, sec. 33.1).
-bool segments_intersect(const std::array<Real, 2>& a, const std::array<Real, 2>& b,
-                        const std::array<Real, 2>& c, const std::array<Real, 2>& d) {
+bool segments_intersect(const std::array<Real, 2>& a, const std::array<Real, 2>& b, const std::array<Real, 2>& c,
+                        const std::array<Real, 2>& d) {
   const Real d1 = orient(c, d, a), d2 = orient(c, d, b);
   const Real d3 = orient(a, b, c), d4 = orient(a, b, d);
-  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
-    return true;
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
   if (d1 == 0 && on_segment(c, d, a)) return true;
   if (d2 == 0 && on_segment(c, d, b)) return true;
   if (d3 == 0 && on_segment(a, b, c)) return true;
@@ -58,22 +55,20 @@ bool segments_intersect(const std::array<Real, 2>& a, const std::array<Real, 2>&
 
 void check_simple_polygon(const Outline& poly, const std::string& who) {
   const std::size_t n = poly.size();
-  if (n < 3)
-    throw SceneError(who + ": outline needs at least 3 corners, got " + std::to_string(n));
+  if (n < 3) throw SceneError(who + ": outline needs at least 3 corners, got " + std::to_string(n));
   for (const auto& p : poly)
-    if (!std::isfinite(p[0]) || !std::isfinite(p[1]))
-      throw SceneError(who + ": outline has a non-finite corner");
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1])) throw SceneError(who + ": outline has a non-finite corner");
   for (std::size_t i = 0; i < n; ++i)
     if (poly[i] == poly[(i + 1) % n])
-      throw SceneError(who + ": outline corners " + std::to_string(i) + " and " +
-                       std::to_string((i + 1) % n) + " coincide");
+      throw SceneError(who + ": outline corners " + std::to_string(i) + " and " + std::to_string((i + 1) % n) +
+                       " coincide");
   // Every pair of non-adjacent edges must be disjoint (O(n^2); outlines are small).
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) {
       if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // adjacent edges share a corner
       if (segments_intersect(poly[i], poly[(i + 1) % n], poly[j], poly[(j + 1) % n]))
-        throw SceneError(who + ": outline is not simple: edge " + std::to_string(i) +
-                         " meets edge " + std::to_string(j));
+        throw SceneError(who + ": outline is not simple: edge " + std::to_string(i) + " meets edge " +
+                         std::to_string(j));
     }
   if (outline_signed_area(poly) == 0) throw SceneError(who + ": outline has zero area");
 }
@@ -131,11 +126,9 @@ struct GmshSession {
 }  // namespace
 
 GrainMesh mesh_outline(const Outline& poly, Real h, bool quads, const std::string& who) {
-  if (!(h > 0) || !std::isfinite(h))
-    throw SceneError(who + ": element size must be > 0 [m], got " + std::to_string(h));
+  if (!(h > 0) || !std::isfinite(h)) throw SceneError(who + ": element size must be > 0 [m], got " + std::to_string(h));
   check_simple_polygon(poly, who);
-  if (outline_signed_area(poly) <= 0)
-    throw SceneError(who + ": mesh_outline needs a counter-clockwise outline");
+  if (outline_signed_area(poly) <= 0) throw SceneError(who + ": mesh_outline needs a counter-clockwise outline");
 
   GrainMesh mesh;
   std::lock_guard<std::mutex> lock(gmsh_mutex());
@@ -147,8 +140,7 @@ GrainMesh mesh_outline(const Outline& poly, Real h, bool quads, const std::strin
     // from the geometry. Work in units of h and scale back.
     const Real scale = h;
     std::vector<int> points, lines;
-    for (const auto& p : poly)
-      points.push_back(gmsh::model::geo::addPoint(p[0] / scale, p[1] / scale, 0, 1.0));
+    for (const auto& p : poly) points.push_back(gmsh::model::geo::addPoint(p[0] / scale, p[1] / scale, 0, 1.0));
     for (std::size_t i = 0; i < points.size(); ++i)
       lines.push_back(gmsh::model::geo::addLine(points[i], points[(i + 1) % points.size()]));
     const int loop = gmsh::model::geo::addCurveLoop(lines);
@@ -184,8 +176,7 @@ GrainMesh mesh_outline(const Outline& poly, Real h, bool quads, const std::strin
       std::vector<std::size_t> tri_tags, tri_nodes;
       gmsh::model::mesh::getElementsByType(2, tri_tags, tri_nodes, surface);
       if (!tri_tags.empty())
-        throw SceneError(who + ": Gmsh left " + std::to_string(tri_tags.size()) +
-                         " triangles in an all-quad mesh");
+        throw SceneError(who + ": Gmsh left " + std::to_string(tri_tags.size()) + " triangles in an all-quad mesh");
     }
     // Keep only the nodes the elements use, in first-use order.
     std::unordered_map<std::size_t, Index> local;

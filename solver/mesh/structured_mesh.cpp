@@ -36,8 +36,7 @@ Index add_rectangle_body(Model& model, const RectangleMeshSpec& s) {
 
   Index block_id = -1;
   for (size_t b = 0; b < model.blocks.size(); ++b)
-    if (model.blocks[b].kind == s.kind && model.blocks[b].material == s.material)
-      block_id = static_cast<Index>(b);
+    if (model.blocks[b].kind == s.kind && model.blocks[b].material == s.material) block_id = static_cast<Index>(b);
   if (block_id < 0) {
     ElementBlock blk;
     blk.kind = s.kind;

@@ -11,14 +11,14 @@
 namespace granfem {
 
 struct RectangleMeshSpec {
-  Real x0 = 0, y0 = 0;          // lower-left corner [m]
-  Real lx = 1, ly = 1;          // side lengths [m]
-  Index nx = 1, ny = 1;         // cells along x and y
+  Real x0 = 0, y0 = 0;                        // lower-left corner [m]
+  Real lx = 1, ly = 1;                        // side lengths [m]
+  Index nx = 1, ny = 1;                       // cells along x and y
   ElementKind kind = ElementKind::quad4_1pt;  // tri3: each cell split into two
-  Index material = 0;           // index into Model::materials
-  Index group = 0;              // contact group
-  Real distortion = 0;          // interior nodes moved by up to this x cell size, per axis [-] (< 0.25 keeps quads convex)
-  std::uint64_t seed = 1;       // of the distortion
+  Index material = 0;                         // index into Model::materials
+  Index group = 0;                            // contact group
+  Real distortion = 0;     // interior nodes moved by up to this x cell size, per axis [-] (< 0.25 keeps quads convex)
+  std::uint64_t seed = 1;  // of the distortion
 };
 
 // Appends the rectangle as a new body (nodes; elements at the end of the

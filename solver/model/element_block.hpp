@@ -27,18 +27,16 @@ constexpr int points_per_element(ElementKind k) { return k == ElementKind::quad4
 
 struct ElementBlock {
   ElementKind kind = ElementKind::quad4_1pt;
-  Index material = 0;           // index into Model::materials
-  std::vector<Index> conn;      // nodes_per_element(kind) node ids per element, counter-clockwise
-  std::vector<Index> body;      // owning body id per element
+  Index material = 0;       // index into Model::materials
+  std::vector<Index> conn;  // nodes_per_element(kind) node ids per element, counter-clockwise
+  std::vector<Index> body;  // owning body id per element
 
   // Stress state, per integration point (points_per_element(kind) per element),
   // in the element's co-rotated frame [Pa]. Filled by the kernels; von Mises is
   // invariant under that rotation.
   std::vector<Real> sxx, syy, sxy, szz;
 
-  Index n_elements() const {
-    return static_cast<Index>(conn.size() / nodes_per_element(kind));
-  }
+  Index n_elements() const { return static_cast<Index>(conn.size() / nodes_per_element(kind)); }
 };
 
 }  // namespace granfem

@@ -27,14 +27,14 @@ struct Body {
 // normal points to. A rough wall carries half-disk asperities whose centres lie
 // on the wall line (at arc positions s along the tangent t = (-ny, nx)).
 struct RigidWall {
-  std::string name;                    // "bottom", "top", "left", "right"
-  Real px = 0, py = 0;                 // a point of the wall line at t = 0 [m]
-  Real nx = 0, ny = 1;                 // unit normal, into the domain [-]
-  Real vx = 0, vy = 0;                 // prescribed velocity [m/s]
-  Real ux = 0, uy = 0;                 // displacement since t = 0 [m] (advanced by the solver)
-  Real asperity_radius = 0;            // [m]; 0 = smooth
-  std::vector<Real> asperity_s;        // centre positions along the tangent at t = 0 [m]
-  Index group = 1;                     // contact group
+  std::string name;              // "bottom", "top", "left", "right"
+  Real px = 0, py = 0;           // a point of the wall line at t = 0 [m]
+  Real nx = 0, ny = 1;           // unit normal, into the domain [-]
+  Real vx = 0, vy = 0;           // prescribed velocity [m/s]
+  Real ux = 0, uy = 0;           // displacement since t = 0 [m] (advanced by the solver)
+  Real asperity_radius = 0;      // [m]; 0 = smooth
+  std::vector<Real> asperity_s;  // centre positions along the tangent at t = 0 [m]
+  Index group = 1;               // contact group
 };
 
 // A nodal velocity prescribed for the whole run (e.g. a clamped end).

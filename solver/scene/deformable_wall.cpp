@@ -5,14 +5,13 @@
 #include <cmath>
 
 #include "solver/core/errors.hpp"
-#include "solver/mesh/structured_mesh.hpp"
 #include "solver/mesh/mesh_quality.hpp"
 #include "solver/mesh/outline_mesh.hpp"
+#include "solver/mesh/structured_mesh.hpp"
 
 namespace granfem {
 
 namespace {
-
 
 // The rough strip's outline, counter-clockwise, in cell coordinates: the
 // rectangle [0, L] x [-t, 0] whose upper edge carries the half-disks
@@ -71,16 +70,17 @@ Real mean_boundary_segment(const GrainMesh& mesh) {
   return loop.empty() ? 0 : sum / static_cast<Real>(loop.size());
 }
 
-DeformableWallLayout layout_deformable_wall(const WallSpec& w, const std::string& name, Real wall_y,
-                                            Real length, bool periodic_x, Real grain_diameter,
-                                            Real default_element_size, Index default_material,
-                                            Index n_materials, const MeshQualityLimits& limits) {
+DeformableWallLayout layout_deformable_wall(const WallSpec& w, const std::string& name, Real wall_y, Real length,
+                                            bool periodic_x, Real grain_diameter, Real default_element_size,
+                                            Index default_material, Index n_materials,
+                                            const MeshQualityLimits& limits) {
   const std::string who = "scene: " + name + " wall (deformable)";
   if (w.kind != WallKind::deformable) throw SceneError(who + ": kind is not deformable");
   if (name != "bottom" && name != "top")
     throw SceneError(who + ": only the top and bottom walls may be deformable; side walls are rigid");
   if (!periodic_x && w.vx != 0)
-    throw SceneError(who + ": vx = " + format_number(w.vx) + " m/s in a closed cell (periodic_x false): the strip "
+    throw SceneError(who + ": vx = " + format_number(w.vx) +
+                     " m/s in a closed cell (periodic_x false): the strip "
                      "would run into a side wall; use a periodic cell or vx = 0");
   if (!(w.thickness >= 0) || !std::isfinite(w.thickness))
     throw SceneError(who + ": thickness must be >= 0 [m] (0 = automatic), got " + format_number(w.thickness));
@@ -91,8 +91,8 @@ DeformableWallLayout layout_deformable_wall(const WallSpec& w, const std::string
   DeformableWallLayout l;
   l.material = w.material >= 0 ? w.material : default_material;
   if (l.material < 0 || l.material >= n_materials)
-    throw SceneError(who + ": material " + std::to_string(l.material) + " not in the " +
-                     std::to_string(n_materials) + " materials");
+    throw SceneError(who + ": material " + std::to_string(l.material) + " not in the " + std::to_string(n_materials) +
+                     " materials");
   l.thickness = w.thickness > 0 ? w.thickness : 0.5 * grain_diameter;
   l.length = length;
   const Real h = w.element_size > 0 ? w.element_size : default_element_size;
@@ -105,8 +105,10 @@ DeformableWallLayout layout_deformable_wall(const WallSpec& w, const std::string
   const Real hx = length / l.nx, hy = l.thickness / l.ny;
   const Real aspect = std::max(hx, hy) / std::min(hx, hy);
   if (l.rough.asperity_radius == 0 && aspect > limits.max_aspect_ratio)  // a rough strip's mesh is checked whole
-    throw SceneError(who + ": elements of " + format_number(hx) + " m x " + format_number(hy) + " m (element_size x thickness / "
-                     "elements_through) have aspect ratio " + format_number(aspect) + " > " + format_number(limits.max_aspect_ratio) +
+    throw SceneError(who + ": elements of " + format_number(hx) + " m x " + format_number(hy) +
+                     " m (element_size x thickness / "
+                     "elements_through) have aspect ratio " +
+                     format_number(aspect) + " > " + format_number(limits.max_aspect_ratio) +
                      "; change element_size, thickness or elements_through");
   l.outer_is_lower = name == "bottom";
   l.y0 = l.outer_is_lower ? wall_y - l.thickness : wall_y;

@@ -40,8 +40,8 @@
 #include <string>
 
 #include "solver/core/types.hpp"
-#include "solver/model/model.hpp"
 #include "solver/mesh/grain_mesh.hpp"
+#include "solver/model/model.hpp"
 #include "solver/scene/rough_wall.hpp"
 #include "solver/scene/scene_spec.hpp"
 
@@ -68,10 +68,9 @@ struct DeformableWallLayout {
 // when w.element_size = 0); default material (used when w.material = -1);
 // n_materials; limits (the strip's aspect ratio must meet max_aspect_ratio).
 // Throws SceneError naming the wall and the setting.
-DeformableWallLayout layout_deformable_wall(const WallSpec& w, const std::string& name, Real wall_y,
-                                            Real length, bool periodic_x, Real grain_diameter,
-                                            Real default_element_size, Index default_material,
-                                            Index n_materials, const MeshQualityLimits& limits);
+DeformableWallLayout layout_deformable_wall(const WallSpec& w, const std::string& name, Real wall_y, Real length,
+                                            bool periodic_x, Real grain_diameter, Real default_element_size,
+                                            Index default_material, Index n_materials, const MeshQualityLimits& limits);
 
 // Appends the strip as a new body (group w.group, shape "deformable_wall"),
 // its elements in the block of (w.element, material) with zeroed stress
@@ -80,8 +79,7 @@ DeformableWallLayout layout_deformable_wall(const WallSpec& w, const std::string
 // A rough strip's Gmsh mesh is checked against `limits` (SceneError naming
 // the wall otherwise).
 SceneReport::DeformableWall add_deformable_wall(Model& model, const WallSpec& w, const std::string& name,
-                                                const DeformableWallLayout& layout,
-                                                const MeshQualityLimits& limits);
+                                                const DeformableWallLayout& layout, const MeshQualityLimits& limits);
 
 // Mean boundary segment length of a grain mesh [m]: the default element size
 // along a deformable wall (a strip element as long as a grain's boundary

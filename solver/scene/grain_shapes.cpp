@@ -42,8 +42,8 @@ class NodeMerger {
 };
 
 // Meshes the bilinear patch p0 p1 p2 p3 (counter-clockwise) with nu x nv quads.
-void add_bilinear_patch(GrainMesh& m, NodeMerger& merger, const Point& p0, const Point& p1,
-                        const Point& p2, const Point& p3, int nu, int nv) {
+void add_bilinear_patch(GrainMesh& m, NodeMerger& merger, const Point& p0, const Point& p1, const Point& p2,
+                        const Point& p3, int nu, int nv) {
   std::vector<Index> ids((nu + 1) * (nv + 1));
   for (int j = 0; j <= nv; ++j)
     for (int i = 0; i <= nu; ++i) {
@@ -54,18 +54,16 @@ void add_bilinear_patch(GrainMesh& m, NodeMerger& merger, const Point& p0, const
     }
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i)
-      m.conn.insert(m.conn.end(), {ids[j * (nu + 1) + i], ids[j * (nu + 1) + i + 1],
-                                   ids[(j + 1) * (nu + 1) + i + 1], ids[(j + 1) * (nu + 1) + i]});
+      m.conn.insert(m.conn.end(), {ids[j * (nu + 1) + i], ids[j * (nu + 1) + i + 1], ids[(j + 1) * (nu + 1) + i + 1],
+                                   ids[(j + 1) * (nu + 1) + i]});
 }
 
 // Uniform subdivision of triangle a b c (counter-clockwise) into n^2 triangles.
-void add_subdivided_triangle(GrainMesh& m, NodeMerger& merger, const Point& a, const Point& b,
-                             const Point& c, int n) {
+void add_subdivided_triangle(GrainMesh& m, NodeMerger& merger, const Point& a, const Point& b, const Point& c, int n) {
   // Node (i, j), i + j <= n, at a + (i/n)(b - a) + (j/n)(c - a).
   const auto id = [&](int i, int j) {
     const Real u = static_cast<Real>(i) / n, v = static_cast<Real>(j) / n;
-    return merger.node(m, a[0] + u * (b[0] - a[0]) + v * (c[0] - a[0]),
-                       a[1] + u * (b[1] - a[1]) + v * (c[1] - a[1]));
+    return merger.node(m, a[0] + u * (b[0] - a[0]) + v * (c[0] - a[0]), a[1] + u * (b[1] - a[1]) + v * (c[1] - a[1]));
   };
   for (int j = 0; j < n; ++j)
     for (int i = 0; i + j < n; ++i) {
@@ -94,21 +92,20 @@ GrainMesh quads_to_triangles(const GrainMesh& q) {
     // Split along the shorter diagonal: it keeps the larger minimum angle.
     const Real ac = std::hypot(q.x[c] - q.x[a], q.y[c] - q.y[a]);
     const Real bd = std::hypot(q.x[d] - q.x[b], q.y[d] - q.y[b]);
-    if (ac <= bd) t.conn.insert(t.conn.end(), {a, b, c, a, c, d});
-    else t.conn.insert(t.conn.end(), {a, b, d, b, c, d});
+    if (ac <= bd)
+      t.conn.insert(t.conn.end(), {a, b, c, a, c, d});
+    else
+      t.conn.insert(t.conn.end(), {a, b, d, b, c, d});
   }
   return t;
 }
 
-Real default_element_size(Real area, int refine) {
-  return std::sqrt(4 * area / pi) / (6.0 * std::max(1, refine));
-}
+Real default_element_size(Real area, int refine) { return std::sqrt(4 * area / pi) / (6.0 * std::max(1, refine)); }
 
 GrainMesh mesh_diamond(Real area, Real acute_angle, int refine, bool triangles) {
   check_area_refine(area, refine, "mesh_diamond");
   if (!(acute_angle > 0) || acute_angle > pi / 2 + 1e-12)
-    throw SceneError("mesh_diamond: acute angle must be in (0, pi/2] [rad], got " +
-                     std::to_string(acute_angle));
+    throw SceneError("mesh_diamond: acute angle must be in (0, pi/2] [rad], got " + std::to_string(acute_angle));
   // Rhombus of side s: area = s^2 sin(alpha); half-diagonals s cos(alpha/2)
   // (on x) and s sin(alpha/2) (on y).
   const Real s = std::sqrt(area / std::sin(acute_angle));
@@ -130,8 +127,7 @@ GrainMesh mesh_triangle(Real area, int refine, bool triangles) {
     const Real th = pi / 2 + 2 * pi * k / 3;  // counter-clockwise, vertex 0 on +y
     v[k] = {rc * std::cos(th), rc * std::sin(th)};
   }
-  for (int k = 0; k < 3; ++k)
-    mid[k] = {(v[k][0] + v[(k + 1) % 3][0]) / 2, (v[k][1] + v[(k + 1) % 3][1]) / 2};
+  for (int k = 0; k < 3; ++k) mid[k] = {(v[k][0] + v[(k + 1) % 3][0]) / 2, (v[k][1] + v[(k + 1) % 3][1]) / 2};
   const Point c{0, 0};
   GrainMesh m;
   NodeMerger merger(1e-9 * a);
@@ -166,8 +162,7 @@ GrainMesh mesh_rectangle(Real area, Real aspect, Real element_size, bool triangl
   const int nx = std::max(2, static_cast<int>(std::lround(lx / element_size)));
   GrainMesh m;
   NodeMerger merger(1e-9 * lx);
-  add_bilinear_patch(m, merger, {-lx / 2, -ly / 2}, {lx / 2, -ly / 2}, {lx / 2, ly / 2},
-                     {-lx / 2, ly / 2}, nx, ny);
+  add_bilinear_patch(m, merger, {-lx / 2, -ly / 2}, {lx / 2, -ly / 2}, {lx / 2, ly / 2}, {-lx / 2, ly / 2}, nx, ny);
   return triangles ? quads_to_triangles(m) : m;
 }
 
@@ -181,20 +176,24 @@ std::vector<std::array<Real, 2>> regular_polygon_outline(Real area, int sides) {
 
 const char* grain_shape_name(GrainShape shape) {
   switch (shape) {
-    case GrainShape::round: return "round";
-    case GrainShape::diamond: return "diamond";
-    case GrainShape::triangle: return "triangle";
-    case GrainShape::rectangle: return "rectangle";
-    case GrainShape::polygon: return "polygon";
-    case GrainShape::outline: return "outline";
+    case GrainShape::round:
+      return "round";
+    case GrainShape::diamond:
+      return "diamond";
+    case GrainShape::triangle:
+      return "triangle";
+    case GrainShape::rectangle:
+      return "rectangle";
+    case GrainShape::polygon:
+      return "polygon";
+    case GrainShape::outline:
+      return "outline";
   }
   return "unknown";
 }
 
-GrainMesh make_grain_mesh(const GrainKindSpec& kind, Real area, Index kind_index,
-                          const MeshQualityLimits& limits) {
-  const std::string who =
-      "grain kind " + std::to_string(kind_index) + " (" + grain_shape_name(kind.shape) + ")";
+GrainMesh make_grain_mesh(const GrainKindSpec& kind, Real area, Index kind_index, const MeshQualityLimits& limits) {
+  const std::string who = "grain kind " + std::to_string(kind_index) + " (" + grain_shape_name(kind.shape) + ")";
   const bool tri = kind.element == ElementKind::tri3;
   const Real h = kind.element_size > 0 ? kind.element_size : default_element_size(area, kind.refine);
   GrainMesh m;
@@ -204,9 +203,15 @@ GrainMesh make_grain_mesh(const GrainKindSpec& kind, Real area, Index kind_index
         m = mesh_round(area, kind.refine);
         if (tri) m = quads_to_triangles(m);
         break;
-      case GrainShape::diamond: m = mesh_diamond(area, kind.diamond_angle, kind.refine, tri); break;
-      case GrainShape::triangle: m = mesh_triangle(area, kind.refine, tri); break;
-      case GrainShape::rectangle: m = mesh_rectangle(area, kind.aspect_ratio, h, tri); break;
+      case GrainShape::diamond:
+        m = mesh_diamond(area, kind.diamond_angle, kind.refine, tri);
+        break;
+      case GrainShape::triangle:
+        m = mesh_triangle(area, kind.refine, tri);
+        break;
+      case GrainShape::rectangle:
+        m = mesh_rectangle(area, kind.aspect_ratio, h, tri);
+        break;
       case GrainShape::polygon:
         m = mesh_outline(regular_polygon_outline(area, kind.sides), h, !tri, who);
         break;

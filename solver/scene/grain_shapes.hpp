@@ -52,8 +52,7 @@ Real default_element_size(Real area, int refine);
 // The mesh of one grain kind at the scene's grain area [m^2], centroid at the
 // origin, elements of the kind's ElementKind; checked against `limits` with
 // the kind named ("grain kind <index> (<shape>)") in any SceneError.
-GrainMesh make_grain_mesh(const GrainKindSpec& kind, Real area, Index kind_index,
-                          const MeshQualityLimits& limits);
+GrainMesh make_grain_mesh(const GrainKindSpec& kind, Real area, Index kind_index, const MeshQualityLimits& limits);
 
 // "round", "diamond", ... (Body::shape and the config keyword).
 const char* grain_shape_name(GrainShape shape);

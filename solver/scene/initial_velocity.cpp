@@ -25,12 +25,13 @@ std::vector<Index> apply_initial_velocities(Model& model, const std::vector<Inde
   std::vector<Index> moving;
   using Mode = InitialVelocitySpec::Mode;
   switch (spec.mode) {
-    case Mode::rest: break;
+    case Mode::rest:
+      break;
     case Mode::k_grains: {
       const Index n = static_cast<Index>(grain_bodies.size());
       if (spec.count < 0 || spec.count > n)
-        throw SceneError("initial velocity: k_grains count " + std::to_string(spec.count) +
-                         " outside [0, " + std::to_string(n) + "] (the number of grains)");
+        throw SceneError("initial velocity: k_grains count " + std::to_string(spec.count) + " outside [0, " +
+                         std::to_string(n) + "] (the number of grains)");
       // The first `count` of a Fisher-Yates shuffle: every subset equally likely.
       std::vector<Index> pick = grain_bodies;
       for (Index i = 0; i < spec.count; ++i)
@@ -44,8 +45,7 @@ std::vector<Index> apply_initial_velocities(Model& model, const std::vector<Inde
       for (Index b : moving) set_body_velocity(model, b, spec.vx, spec.vy);
       break;
     case Mode::gaussian:
-      if (!(spec.sigma >= 0))
-        throw SceneError("initial velocity: gaussian sigma must be >= 0 [m/s]");
+      if (!(spec.sigma >= 0)) throw SceneError("initial velocity: gaussian sigma must be >= 0 [m/s]");
       moving = grain_bodies;
       for (Index b : moving) {
         const Real gx = rng.normal(), gy = rng.normal();

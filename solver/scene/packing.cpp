@@ -48,9 +48,7 @@ bool inside(const std::vector<Point>& poly, const Point& p) {
   for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
     const Point& a = poly[i];
     const Point& b = poly[j];
-    if ((a[1] > p[1]) != (b[1] > p[1]) &&
-        p[0] < (b[0] - a[0]) * (p[1] - a[1]) / (b[1] - a[1]) + a[0])
-      in = !in;
+    if ((a[1] > p[1]) != (b[1] > p[1]) && p[0] < (b[0] - a[0]) * (p[1] - a[1]) / (b[1] - a[1]) + a[0]) in = !in;
   }
   return in;
 }
@@ -61,8 +59,7 @@ void world_outline(const PackingShape& s, const PlacedGrain& g, Real dx, std::ve
   const Real c = std::cos(g.angle), sn = std::sin(g.angle);
   w.resize(s.outline.size());
   for (std::size_t i = 0; i < w.size(); ++i)
-    w[i] = {g.x + dx + c * s.outline[i][0] - sn * s.outline[i][1],
-            g.y + sn * s.outline[i][0] + c * s.outline[i][1]};
+    w[i] = {g.x + dx + c * s.outline[i][0] - sn * s.outline[i][1], g.y + sn * s.outline[i][0] + c * s.outline[i][1]};
 }
 
 // Clearance between two polygons: 0 when one contains a corner of the other,
@@ -100,8 +97,8 @@ struct OutlineScratch {
 
 // Clearance of two grains (exact for polygons; circles for two round
 // grains). Exact above `gap`; below it, any value < gap (early exit).
-Real pair_clearance(const PackingShape& sa, const PlacedGrain& a, const PackingShape& sb,
-                    const PlacedGrain& b, Real period, Real gap, OutlineScratch& scratch) {
+Real pair_clearance(const PackingShape& sa, const PlacedGrain& a, const PackingShape& sb, const PlacedGrain& b,
+                    Real period, Real gap, OutlineScratch& scratch) {
   const Real dx = wrap(b.x - a.x, period), dy = b.y - a.y;
   const Real centre = std::hypot(dx, dy);
   const Real circles = centre - sa.bound_radius - sb.bound_radius;
@@ -149,12 +146,17 @@ class CellGrid {
     const int ri = static_cast<int>(std::ceil(reach / hx_)), rj = static_cast<int>(std::ceil(reach / hy_));
     const int ci = static_cast<int>(std::floor(x / hx_)), cj = static_cast<int>(std::floor(y / hy_));
     int i_lo = ci - ri, i_hi = ci + ri;
-    if (region_.periodic_x && i_hi - i_lo + 1 >= nx_) { i_lo = 0; i_hi = nx_ - 1; }
+    if (region_.periodic_x && i_hi - i_lo + 1 >= nx_) {
+      i_lo = 0;
+      i_hi = nx_ - 1;
+    }
     for (int j = std::max(0, cj - rj); j <= std::min(ny_ - 1, cj + rj); ++j)
       for (int i = i_lo; i <= i_hi; ++i) {
         int ii = i;
-        if (region_.periodic_x) ii = ((i % nx_) + nx_) % nx_;
-        else if (i < 0 || i >= nx_) continue;
+        if (region_.periodic_x)
+          ii = ((i % nx_) + nx_) % nx_;
+        else if (i < 0 || i >= nx_)
+          continue;
         for (Index g : cells_[j * nx_ + ii]) f(g);
       }
   }
@@ -298,8 +300,10 @@ class Packer {
       // Adapt the step towards ~40 % acceptance (Frenkel & Smit,
       // Understanding Molecular Simulation, ch. 3), capped at a radius.
       const Real rate = n > 0 ? static_cast<Real>(acc_sweep) / n : 0;
-      if (rate < 0.3) step *= 0.7;
-      else if (rate > 0.5) step = std::min(step * 1.3, r_max_);
+      if (rate < 0.3)
+        step *= 0.7;
+      else if (rate > 0.5)
+        step = std::min(step * 1.3, r_max_);
     }
     return step;
   }
@@ -334,8 +338,10 @@ class Packer {
         for (int b = 0; b < 10; ++b) {
           const Real mid = (lo + hi) / 2;
           set_scale(mid);
-          if (all_fit()) lo = mid;
-          else hi = mid;
+          if (all_fit())
+            lo = mid;
+          else
+            hi = mid;
         }
       }
       set_scale(lo);
@@ -350,10 +356,10 @@ class Packer {
   std::vector<PackingShape> shapes_;  // base_ at the current scale
   const PackingRegion& region_;
   Real full_gap_;
-  Real gap_;                          // full_gap_ at the current scale
+  Real gap_;  // full_gap_ at the current scale
   Real scale_ = 1;
   Real r_max_ = 0;
-  mutable OutlineScratch scratch_;    // reused outline buffers of the overlap tests
+  mutable OutlineScratch scratch_;  // reused outline buffers of the overlap tests
   std::vector<PlacedGrain> placed_;
   std::unique_ptr<CellGrid> grid_;
 };
@@ -367,14 +373,13 @@ struct Lattice {
   Real spacing = 0;  // nearest-neighbour centre distance [m]
 };
 
-Lattice make_lattice(const PackingRegion& region, Real D, Real y_lo, Real y_hi, Real x_lo, Real x_hi,
-                     Index count) {
+Lattice make_lattice(const PackingRegion& region, Real D, Real y_lo, Real y_hi, Real x_lo, Real x_hi, Index count) {
   Lattice best;
   bool best_fits = false;
   if (y_hi < y_lo || x_hi < x_lo) return best;
   const Real width = region.periodic_x ? region.length : x_hi - x_lo;
-  const int nc_max = region.periodic_x ? static_cast<int>(std::floor(width / D))
-                                       : static_cast<int>(std::floor(width / D)) + 1;
+  const int nc_max =
+      region.periodic_x ? static_cast<int>(std::floor(width / D)) : static_cast<int>(std::floor(width / D)) + 1;
   for (int nc = std::max(1, nc_max); nc >= 1; --nc) {
     const Real a = region.periodic_x ? width / nc : (nc > 1 ? width / (nc - 1) : width);
     if (a < D && nc > 1) continue;
@@ -390,8 +395,10 @@ Lattice make_lattice(const PackingRegion& region, Real D, Real y_lo, Real y_hi, 
       const Real shift = (r % 2) ? a / 2 : 0;
       for (int c = 0; c < nc; ++c) {
         Real x = region.periodic_x ? (c + 0.5) * a + shift : x_lo + c * a + shift;
-        if (region.periodic_x) x -= region.length * std::floor(x / region.length);
-        else if (x > x_hi + 1e-12 * width) continue;
+        if (region.periodic_x)
+          x -= region.length * std::floor(x / region.length);
+        else if (x > x_hi + 1e-12 * width)
+          continue;
         l.sites.push_back({x, y});
       }
     }
@@ -411,20 +418,19 @@ Lattice make_lattice(const PackingRegion& region, Real D, Real y_lo, Real y_hi, 
 
 }  // namespace
 
-bool grains_clear(const PackingShape& sa, const PlacedGrain& a, const PackingShape& sb,
-                  const PlacedGrain& b, Real gap, Real period) {
+bool grains_clear(const PackingShape& sa, const PlacedGrain& a, const PackingShape& sb, const PlacedGrain& b, Real gap,
+                  Real period) {
   OutlineScratch scratch;
   return pair_clearance(sa, a, sb, b, period, gap, scratch) >= gap;
 }
 
-Real min_clearance(const std::vector<PackingShape>& shapes, const std::vector<PlacedGrain>& grains,
-                   Real period) {
+Real min_clearance(const std::vector<PackingShape>& shapes, const std::vector<PlacedGrain>& grains, Real period) {
   Real m = std::numeric_limits<Real>::max();
   OutlineScratch scratch;
   for (std::size_t i = 0; i < grains.size(); ++i)
     for (std::size_t j = i + 1; j < grains.size(); ++j)  // gap = +inf: always the exact clearance
-      m = std::min(m, pair_clearance(shapes[grains[i].kind], grains[i], shapes[grains[j].kind], grains[j],
-                                     period, std::numeric_limits<Real>::max(), scratch));
+      m = std::min(m, pair_clearance(shapes[grains[i].kind], grains[i], shapes[grains[j].kind], grains[j], period,
+                                     std::numeric_limits<Real>::max(), scratch));
   return m;
 }
 
@@ -438,8 +444,8 @@ PackingResult pack_grains(const std::vector<PackingShape>& shapes, const std::ve
   const Real D = 2 * packer.r_max() + min_gap;
   if (region.periodic_x && region.length < 2 * D) {
     std::ostringstream m;
-    m << "packing: periodic cell length " << region.length << " m is shorter than two grain diameters ("
-      << 2 * D << " m incl. clearance): the minimum-image overlap test needs more";
+    m << "packing: periodic cell length " << region.length << " m is shorter than two grain diameters (" << 2 * D
+      << " m incl. clearance): the minimum-image overlap test needs more";
     throw SceneError(m.str());
   }
   const Index count = static_cast<Index>(kinds.size());
@@ -457,8 +463,8 @@ PackingResult pack_grains(const std::vector<PackingShape>& shapes, const std::ve
     }
     if (spec.method == PackingMethod::random_sequential) {
       std::ostringstream m;
-      m << "packing: random sequential addition jammed: placed " << packer.placed().size() << " of "
-        << count << " grains in " << attempts << " attempts (max_attempts); use packing method "
+      m << "packing: random sequential addition jammed: placed " << packer.placed().size() << " of " << count
+        << " grains in " << attempts << " attempts (max_attempts); use packing method "
         << "lattice_shaken or fewer grains";
       throw SceneError(m.str());
     }
@@ -470,8 +476,10 @@ PackingResult pack_grains(const std::vector<PackingShape>& shapes, const std::ve
   Real y_lo = r + min_gap, y_hi = region.gap - r - min_gap;
   for (const auto& o : region.obstacles) {
     // Asperities on a wall line push the first row over their tops.
-    if (o.y < region.gap / 2) y_lo = std::max(y_lo, o.y + o.r + r + min_gap);
-    else y_hi = std::min(y_hi, o.y - o.r - r - min_gap);
+    if (o.y < region.gap / 2)
+      y_lo = std::max(y_lo, o.y + o.r + r + min_gap);
+    else
+      y_hi = std::min(y_hi, o.y - o.r - r - min_gap);
   }
   const Real x_lo = region.periodic_x ? 0 : r + min_gap;
   const Real x_hi = region.periodic_x ? region.length : region.length - r - min_gap;
@@ -487,15 +495,15 @@ PackingResult pack_grains(const std::vector<PackingShape>& shapes, const std::ve
     // Grow from a quarter of the target's area fraction (s0^2 = 1/4).
     long long proposed = 0, accepted = 0;
     Real reached = 0;
-    const bool ok = packer.grow_and_relax(kinds, 0.5, rng, spec.max_attempts, spec.random_orientation,
-                                          spec.grow_rounds, proposed, accepted, reached);
+    const bool ok = packer.grow_and_relax(kinds, 0.5, rng, spec.max_attempts, spec.random_orientation, spec.grow_rounds,
+                                          proposed, accepted, reached);
     if (!ok) {
       std::ostringstream m;
-      m << "packing: " << count << " grains do not fit: grow-and-relax jammed at "
-        << std::round(1000 * reached) / 10 << " % of the grain size";
+      m << "packing: " << count << " grains do not fit: grow-and-relax jammed at " << std::round(1000 * reached) / 10
+        << " % of the grain size";
       if (!lattice_fits)
-        m << ", and a hexagonal lattice of their bounding circles (diameter " << 2 * r << " m, clearance "
-          << min_gap << " m) holds at most " << lattice.sites.size() << " in this cell";
+        m << ", and a hexagonal lattice of their bounding circles (diameter " << 2 * r << " m, clearance " << min_gap
+          << " m) holds at most " << lattice.sites.size() << " in this cell";
       throw SceneError(m.str());
     }
     result.grains = packer.placed();
@@ -507,15 +515,14 @@ PackingResult pack_grains(const std::vector<PackingShape>& shapes, const std::ve
   if (!lattice_fits) {
     std::ostringstream m;
     m << "packing: " << count << " grains do not fit: a hexagonal lattice of their bounding circles "
-      << "(diameter " << 2 * r << " m, clearance " << min_gap << " m) holds at most "
-      << lattice.sites.size() << " in this cell";
+      << "(diameter " << 2 * r << " m, clearance " << min_gap << " m) holds at most " << lattice.sites.size()
+      << " in this cell";
     throw SceneError(m.str());
   }
   // Random vacancies: the first `count` sites of a Fisher-Yates shuffle.
   std::vector<Index> order(lattice.sites.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<Index>(i);
-  for (std::size_t i = 0; i + 1 < order.size(); ++i)
-    std::swap(order[i], order[i + rng.below(order.size() - i)]);
+  for (std::size_t i = 0; i + 1 < order.size(); ++i) std::swap(order[i], order[i + rng.below(order.size() - i)]);
   for (Index g = 0; g < count; ++g) {
     PlacedGrain p;
     p.kind = kinds[g];

@@ -56,23 +56,23 @@ struct PackingDisk {
 // The cell as the packer sees it: grains stay in x in [0, length) (periodic)
 // or [0, length] (closed) and y in [0, gap], clear of the obstacles.
 struct PackingRegion {
-  Real length = 0, gap = 0;                  // [m]
+  Real length = 0, gap = 0;  // [m]
   bool periodic_x = true;
   std::vector<PackingDisk> obstacles;
 };
 
 struct PlacedGrain {
-  Real x = 0, y = 0;   // centroid [m]
-  Real angle = 0;      // rotation [rad]
-  Index kind = 0;      // index into the shapes
+  Real x = 0, y = 0;  // centroid [m]
+  Real angle = 0;     // rotation [rad]
+  Index kind = 0;     // index into the shapes
 };
 
 struct PackingResult {
   std::vector<PlacedGrain> grains;
-  std::string method;        // "random_sequential", "lattice_shaken" or "grow_and_relax"
-  long long attempts = 0;    // RSA tries, or shaking moves proposed
-  Real shake_acceptance = 0; // accepted / proposed shaking moves [-]
-  Index lattice_sites = 0;   // lattice_shaken: sites of the chosen lattice
+  std::string method;         // "random_sequential", "lattice_shaken" or "grow_and_relax"
+  long long attempts = 0;     // RSA tries, or shaking moves proposed
+  Real shake_acceptance = 0;  // accepted / proposed shaking moves [-]
+  Index lattice_sites = 0;    // lattice_shaken: sites of the chosen lattice
 };
 
 // [in] shapes (one per kind); kinds: the kind of each grain to place, in
@@ -85,12 +85,11 @@ PackingResult pack_grains(const std::vector<PackingShape>& shapes, const std::ve
 
 // True when placed grains a and b (shapes sa, sb) keep a clearance of at
 // least `gap` [m]; period > 0 applies the minimum-image convention in x.
-bool grains_clear(const PackingShape& sa, const PlacedGrain& a, const PackingShape& sb,
-                  const PlacedGrain& b, Real gap, Real period);
+bool grains_clear(const PackingShape& sa, const PlacedGrain& a, const PackingShape& sb, const PlacedGrain& b, Real gap,
+                  Real period);
 
 // Smallest clearance [m] between any two of the placed grains (negative when
 // two overlap; exact for polygons, circumcircles for round). O(n^2): tests.
-Real min_clearance(const std::vector<PackingShape>& shapes, const std::vector<PlacedGrain>& grains,
-                   Real period);
+Real min_clearance(const std::vector<PackingShape>& shapes, const std::vector<PlacedGrain>& grains, Real period);
 
 }  // namespace granfem

@@ -30,7 +30,9 @@ class RandomStream {
   std::uint64_t below(std::uint64_t n) {
     const std::uint64_t limit = ~std::uint64_t{0} - (~std::uint64_t{0} % n);
     std::uint64_t x;
-    do { x = next(); } while (x >= limit);
+    do {
+      x = next();
+    } while (x >= limit);
     return x % n;
   }
   // Standard normal by Box-Muller (one of the pair; the other is discarded so

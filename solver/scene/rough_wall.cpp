@@ -9,8 +9,8 @@
 
 namespace granfem {
 
-RoughWallLayout layout_rough_wall(Real roughness, Real grain_diameter, Real asperity_radius,
-                                  Real length, bool periodic_x, const std::string& who) {
+RoughWallLayout layout_rough_wall(Real roughness, Real grain_diameter, Real asperity_radius, Real length,
+                                  bool periodic_x, const std::string& who) {
   if (!(roughness >= 0 && roughness <= 1)) {
     std::ostringstream m;
     m << who << ": roughness R = " << roughness << " outside [0, 1]";
@@ -24,8 +24,7 @@ RoughWallLayout layout_rough_wall(Real roughness, Real grain_diameter, Real aspe
   const Real pitch = 2 * ra + roughness * d;  // s = R d between asperity edges
   if (pitch > length) {
     std::ostringstream m;
-    m << who << ": asperity pitch " << pitch << " m (2 r_a + R d) exceeds the cell length "
-      << length << " m";
+    m << who << ": asperity pitch " << pitch << " m (2 r_a + R d) exceeds the cell length " << length << " m";
     throw SceneError(m.str());
   }
   layout.asperity_radius = ra;
@@ -48,8 +47,7 @@ void apply_rough_wall(const RoughWallLayout& layout, Real wall_y, RigidWall& wal
   wall.asperity_radius = layout.asperity_radius;
   wall.asperity_s.clear();
   const Real tx = -wall.ny, ty = wall.nx;  // tangent t = (-ny, nx) (model.hpp)
-  for (Real x : layout.centres_x)
-    wall.asperity_s.push_back((x - wall.px) * tx + (wall_y - wall.py) * ty);
+  for (Real x : layout.centres_x) wall.asperity_s.push_back((x - wall.px) * tx + (wall_y - wall.py) * ty);
 }
 
 }  // namespace granfem

@@ -31,17 +31,17 @@
 namespace granfem {
 
 struct RoughWallLayout {
-  Real asperity_radius = 0;    // [m]; 0 = smooth wall
-  Real pitch = 0;              // centre-to-centre spacing [m]
-  Real roughness = 0;          // achieved R [-]
-  std::vector<Real> centres_x; // asperity centres along x [m], ascending
+  Real asperity_radius = 0;     // [m]; 0 = smooth wall
+  Real pitch = 0;               // centre-to-centre spacing [m]
+  Real roughness = 0;           // achieved R [-]
+  std::vector<Real> centres_x;  // asperity centres along x [m], ascending
 };
 
 // [in] roughness R in [0, 1]; grain_diameter d > 0 [m]; asperity_radius r_a
 // [m] (0 = d/2); length L [m]; periodic_x. Throws SceneError (naming `who`)
 // for R outside [0, 1] or a pitch longer than the cell.
-RoughWallLayout layout_rough_wall(Real roughness, Real grain_diameter, Real asperity_radius,
-                                  Real length, bool periodic_x, const std::string& who);
+RoughWallLayout layout_rough_wall(Real roughness, Real grain_diameter, Real asperity_radius, Real length,
+                                  bool periodic_x, const std::string& who);
 
 // Writes the layout into a RigidWall: asperity_radius and the centres' arc
 // positions s = (X - P) . t along the wall's tangent t = (-ny, nx).

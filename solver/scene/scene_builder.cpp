@@ -6,11 +6,11 @@
 #include <string>
 
 #include "solver/core/errors.hpp"
-#include "solver/scene/deformable_wall.hpp"
 #include "solver/mesh/grain_mesh.hpp"
+#include "solver/mesh/mesh_quality.hpp"
+#include "solver/scene/deformable_wall.hpp"
 #include "solver/scene/grain_shapes.hpp"
 #include "solver/scene/initial_velocity.hpp"
-#include "solver/mesh/mesh_quality.hpp"
 #include "solver/scene/packing.hpp"
 #include "solver/scene/random_stream.hpp"
 #include "solver/scene/rough_wall.hpp"
@@ -23,7 +23,6 @@ namespace {
 // Densest packing of equal disks in the plane, pi / (2 sqrt 3) (Thue 1910;
 // Fejes Toth 1940): no cell holds disks above this solid fraction.
 constexpr Real densest_disk_packing = 0.90689968211710892;
-
 
 void validate(const SceneSpec& spec) {
   const CellSpec& c = spec.cell;
@@ -45,17 +44,18 @@ void validate(const SceneSpec& spec) {
       throw SceneError(who + ": material " + std::to_string(g.material) + " not in the " +
                        std::to_string(spec.materials.size()) + " materials");
     if (g.group < 0 || g.group >= n_groups)
-      throw SceneError(who + ": group " + std::to_string(g.group) + " not in the " +
-                       std::to_string(n_groups) + " contact groups");
+      throw SceneError(who + ": group " + std::to_string(g.group) + " not in the " + std::to_string(n_groups) +
+                       " contact groups");
   }
   for (const auto* w : {&c.bottom, &c.top, &c.left, &c.right})
     if (w->group < 0 || w->group >= n_groups)
-      throw SceneError("scene: wall group " + std::to_string(w->group) + " not in the " +
-                       std::to_string(n_groups) + " contact groups");
+      throw SceneError("scene: wall group " + std::to_string(w->group) + " not in the " + std::to_string(n_groups) +
+                       " contact groups");
   for (const auto* w : {&c.left, &c.right})
     if (w->kind != WallKind::rigid)
-      throw SceneError("scene: side walls (left, right) must be rigid; only the top and bottom walls may be "
-                       "deformable");
+      throw SceneError(
+          "scene: side walls (left, right) must be rigid; only the top and bottom walls may be "
+          "deformable");
   if (spec.packing.count < 0) throw SceneError("scene: packing count must be >= 0");
   if (spec.packing.min_gap < 0) throw SceneError("scene: packing min_gap must be >= 0 [m]");
   if (spec.packing.max_attempts < 1) throw SceneError("scene: packing max_attempts must be >= 1");
@@ -126,11 +126,9 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
   Index count = spec.packing.count;
   if (count == 0) {
     const Real sf = spec.packing.solid_fraction;
-    if (!(sf > 0))
-      throw SceneError("packing: neither a grain count nor a solid fraction > 0 was given");
+    if (!(sf > 0)) throw SceneError("packing: neither a grain count nor a solid fraction > 0 was given");
     count = static_cast<Index>(std::lround(sf * cell_area / A));
-    if (count < 1)
-      throw SceneError("packing: solid fraction " + format_number(sf) + " gives no grain in this cell");
+    if (count < 1) throw SceneError("packing: solid fraction " + format_number(sf) + " gives no grain in this cell");
   }
   const Real target_sf = count * A / cell_area;
   if (target_sf >= 1)
@@ -175,8 +173,8 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
       if (rough.asperity_radius > 0)
         report.notes.push_back(name + " wall (deformable) rough: " + std::to_string(rough.centres_x.size()) +
                                " meshed half-disk asperities of radius " + format_number(rough.asperity_radius) +
-                               " m, pitch " + format_number(rough.pitch) + " m, achieved R = " + format_number(rough.roughness) +
-                               " (requested " + format_number(w.roughness) + ")");
+                               " m, pitch " + format_number(rough.pitch) + " m, achieved R = " +
+                               format_number(rough.roughness) + " (requested " + format_number(w.roughness) + ")");
       return;
     }
     RigidWall wall = make_wall(name, 0, y, 0, ny, w);
@@ -187,9 +185,10 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
     for (Real x : layout.centres_x) region.obstacles.push_back({x, y, layout.asperity_radius});
     if (layout.asperity_radius > 0) {
       report.notes.push_back(name + " wall rough: " + std::to_string(layout.centres_x.size()) +
-                             " half-disk asperities of radius " + format_number(layout.asperity_radius) +
-                             " m, pitch " + format_number(layout.pitch) + " m, achieved R = " + format_number(layout.roughness) +
-                             " (requested " + format_number(w.roughness) + "); R = clear gap between asperities / "
+                             " half-disk asperities of radius " + format_number(layout.asperity_radius) + " m, pitch " +
+                             format_number(layout.pitch) + " m, achieved R = " + format_number(layout.roughness) +
+                             " (requested " + format_number(w.roughness) +
+                             "); R = clear gap between asperities / "
                              "grain diameter (solver/scene/rough_wall.hpp)");
     }
     model.walls.push_back(std::move(wall));
@@ -206,8 +205,7 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
   std::vector<Index> kinds;
   for (std::size_t k = 0; k < per_kind.size(); ++k) kinds.insert(kinds.end(), per_kind[k], static_cast<Index>(k));
   RandomStream kind_rng(spec.packing.seed, stream_kinds);
-  for (std::size_t i = 0; i + 1 < kinds.size(); ++i)
-    std::swap(kinds[i], kinds[i + kind_rng.below(kinds.size() - i)]);
+  for (std::size_t i = 0; i + 1 < kinds.size(); ++i) std::swap(kinds[i], kinds[i + kind_rng.below(kinds.size() - i)]);
 
   // Clearance at t = 0: 1 % of a diameter is far above any contact skin's
   // penetration tolerance and far below the room the packing has.
@@ -219,16 +217,17 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
     report.notes.push_back("packing: random sequential addition, " + std::to_string(packed.attempts) +
                            " attempts, clearance " + format_number(min_gap) + " m");
   } else if (packed.method == "grow_and_relax") {
-    report.notes.push_back("packing: grow and relax (random sequential addition at half size, then "
-                           "Monte Carlo shaking and growth to full size, acceptance " +
-                           format_number(packed.shake_acceptance, 3) + "), clearance " + format_number(min_gap) + " m");
+    report.notes.push_back(
+        "packing: grow and relax (random sequential addition at half size, then "
+        "Monte Carlo shaking and growth to full size, acceptance " +
+        format_number(packed.shake_acceptance, 3) + "), clearance " + format_number(min_gap) + " m");
   } else {
-    report.notes.push_back("packing: hexagonal lattice of " + std::to_string(packed.lattice_sites) +
-                           " bounding-circle sites, random vacancies, " +
-                           std::to_string(spec.packing.shake_sweeps) + " Monte Carlo shaking sweeps (acceptance " +
-                           format_number(packed.shake_acceptance, 3) + "), clearance " + format_number(min_gap) + " m" +
-                           (spec.packing.method == PackingMethod::automatic
-                                ? " (random sequential addition jammed first)" : ""));
+    report.notes.push_back(
+        "packing: hexagonal lattice of " + std::to_string(packed.lattice_sites) +
+        " bounding-circle sites, random vacancies, " + std::to_string(spec.packing.shake_sweeps) +
+        " Monte Carlo shaking sweeps (acceptance " + format_number(packed.shake_acceptance, 3) + "), clearance " +
+        format_number(min_gap) + " m" +
+        (spec.packing.method == PackingMethod::automatic ? " (random sequential addition jammed first)" : ""));
   }
 
   // The grains as bodies. Reserve the node arrays once: growing ten vectors
@@ -236,8 +235,7 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
   std::size_t n_nodes_total = 0;
   for (const PlacedGrain& g : packed.grains) n_nodes_total += meshes[g.kind].x.size();
   Nodes& nodes = model.nodes;
-  for (auto* v : {&nodes.x0, &nodes.y0, &nodes.x, &nodes.y, &nodes.vx, &nodes.vy, &nodes.fx, &nodes.fy,
-                  &nodes.mass})
+  for (auto* v : {&nodes.x0, &nodes.y0, &nodes.x, &nodes.y, &nodes.vx, &nodes.vy, &nodes.fx, &nodes.fy, &nodes.mass})
     v->reserve(n_nodes_total);
   nodes.body.reserve(n_nodes_total);
   model.bodies.reserve(packed.grains.size());
@@ -245,8 +243,8 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
   Real grain_area_total = 0;
   for (const PlacedGrain& g : packed.grains) {
     const GrainKindSpec& k = spec.grains[g.kind];
-    const Index b = add_grain(model, meshes[g.kind], g.x, g.y, g.angle, k.element, k.material, k.group,
-                              grain_shape_name(k.shape));
+    const Index b =
+        add_grain(model, meshes[g.kind], g.x, g.y, g.angle, k.element, k.material, k.group, grain_shape_name(k.shape));
     grain_bodies.push_back(b);
     grain_area_total += model.bodies[b].area0;
   }
@@ -259,8 +257,8 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
                            (s.layout.rough.asperity_radius > 0
                                 ? std::string("Gmsh, with the asperities")
                                 : std::to_string(s.layout.nx) + " x " + std::to_string(s.layout.ny)) +
-                           "), " + std::to_string(r.nodes) + " nodes, " +
-                           format_number(r.thickness) + " m thick, outer face at the wall velocity" +
+                           "), " + std::to_string(r.nodes) + " nodes, " + format_number(r.thickness) +
+                           " m thick, outer face at the wall velocity" +
                            (cell.periodic_x ? "; cut at the periodic seam (solver/scene/deformable_wall.hpp)" : ""));
   }
 

@@ -33,8 +33,8 @@ CornerSum corner_sum_of(const NodeCornerMap& map) {
 
 }  // namespace
 
-void gather_corner_forces(Index begin, Index end, const NodeCornerMap& map, const Real* cf,
-                          bool accumulate, Real* fx, Real* fy) {
+void gather_corner_forces(Index begin, Index end, const NodeCornerMap& map, const Real* cf, bool accumulate, Real* fx,
+                          Real* fy) {
   const CornerSum cs = corner_sum_of(map);
   for (Index i = begin; i < end; ++i) {
     Real sx = 0, sy = 0;
@@ -65,9 +65,7 @@ namespace {
 
 // |a| < inf: false for +-inf and NaN. The scalar form of simd::finite_lanes
 // (a comparison vectorises; std::isfinite may not).
-[[gnu::always_inline]] inline bool finite_lanes(Real a) {
-  return std::fabs(a) < std::numeric_limits<Real>::infinity();
-}
+[[gnu::always_inline]] inline bool finite_lanes(Real a) { return std::fabs(a) < std::numeric_limits<Real>::infinity(); }
 
 // One node's step on value type V (Real, or simd::Real8 for eight nodes):
 // v^{n+1/2} = c_old v^{n-1/2} + c_force f^n / m, x^{n+1} = x^n + dt v^{n+1/2}
@@ -75,8 +73,8 @@ namespace {
 // are finite (a bool for Real, a lane mask for Real8): the finiteness check of
 // every node pass.
 template <class V>
-[[gnu::always_inline]] inline auto update_node(CentralDifferenceCoefficients k, V f_x,
-                                               V f_y, V inv_m, V& vx, V& vy, V& x, V& y) {
+[[gnu::always_inline]] inline auto update_node(CentralDifferenceCoefficients k, V f_x, V f_y, V inv_m, V& vx, V& vy,
+                                               V& x, V& y) {
   vx = next_velocity(k, vx, f_x, inv_m);
   vy = next_velocity(k, vy, f_y, inv_m);
   x = x + k.dt * vx;
@@ -86,9 +84,8 @@ template <class V>
 
 // update_node on node i of the arrays (the scalar loops). Returns 1 when a new
 // value is not finite.
-[[gnu::always_inline]] inline int update_node_at(Index i, CentralDifferenceCoefficients k,
-                                                 Real f_x, Real f_y, const Real* inv_mass,
-                                                 Real* vx, Real* vy, Real* x, Real* y) {
+[[gnu::always_inline]] inline int update_node_at(Index i, CentralDifferenceCoefficients k, Real f_x, Real f_y,
+                                                 const Real* inv_mass, Real* vx, Real* vy, Real* x, Real* y) {
   Real u = vx[i], w = vy[i], p = x[i], q = y[i];
   const int ok = update_node(k, f_x, f_y, inv_mass[i], u, w, p, q);
   vx[i] = u;
@@ -101,8 +98,7 @@ template <class V>
 }  // namespace
 
 GRANFEM_KERNEL_CLONES
-int central_difference_update(Index begin, Index end, const CentralDifferenceCoefficients& coef,
-                              const NodeArrays a) {
+int central_difference_update(Index begin, Index end, const CentralDifferenceCoefficients& coef, const NodeArrays a) {
   const CentralDifferenceCoefficients k = coef;  // a local: hoisted out of the loop
   int bad = 0;
   for (Index i = begin; i < end; ++i) bad |= update_node_at(i, k, a.fx[i], a.fy[i], a.inv_mass, a.vx, a.vy, a.x, a.y);
@@ -122,12 +118,9 @@ namespace {
 // of its own or the NodeArrays, GCC 12 vectorises fewer of the clones' loops
 // (-fopt-info-vec).
 template <bool Accumulate>
-[[gnu::always_inline]] inline int gather_and_update_padded(Index begin, Index end,
-                                                           const Index* __restrict pad,
-                                                           std::size_t nn,
-                                                           const Real* __restrict cf,
-                                                           const CentralDifferenceCoefficients k,
-                                                           const NodeArrays a) {
+[[gnu::always_inline]] inline int gather_and_update_padded(Index begin, Index end, const Index* __restrict pad,
+                                                           std::size_t nn, const Real* __restrict cf,
+                                                           const CentralDifferenceCoefficients k, const NodeArrays a) {
   int bad = 0;
   for (Index i = begin; i < end; ++i) {
     Real sx = 0, sy = 0;
@@ -154,8 +147,8 @@ template <bool Accumulate>
 // Always inlined, with the update lambdas, so that each target clone compiles
 // the pass for its own ISA.
 template <class Update>
-[[gnu::always_inline]] inline int with_mirror(Index begin, Index end, const Real* x, const Real* y, Real* xy, bool check,
-                Update update) {
+[[gnu::always_inline]] inline int with_mirror(Index begin, Index end, const Real* x, const Real* y, Real* xy,
+                                              bool check, Update update) {
   int stale = 0;
   if (xy && check)
     for (Index i = begin; i < end && !stale; ++i)
@@ -181,12 +174,11 @@ template <class Update>
 // pairs found there first must have the bits of x, y (bit 2 of the result if
 // not). The tail (< 8 nodes) runs the portable loop.
 template <bool Accumulate, bool Mirror>
-GRANFEM_AVX512 int gather_and_update_padded_x8(Index begin, Index end, const Index* __restrict pad,
-                                               std::size_t nn, const Real* __restrict cf,
-                                               const CentralDifferenceCoefficients k,
+GRANFEM_AVX512 int gather_and_update_padded_x8(Index begin, Index end, const Index* __restrict pad, std::size_t nn,
+                                               const Real* __restrict cf, const CentralDifferenceCoefficients k,
                                                const NodeArrays a, bool check_xy) {
-  using simd::Real8;
   using simd::load8;
+  using simd::Real8;
   using simd::store8;
   __mmask8 finite = 0xFF;
   bool mirror_ok = true;
@@ -216,17 +208,17 @@ GRANFEM_AVX512 int gather_and_update_padded_x8(Index begin, Index end, const Ind
     }
   }
   const int bad = (finite != 0xFF) | (mirror_ok ? 0 : 2);
-  return bad | with_mirror(i, end, a.x, a.y, Mirror ? a.xy : nullptr, check_xy, [&]() __attribute__((always_inline)) {
-           return gather_and_update_padded<Accumulate>(i, end, pad, nn, cf, k, a);
-         });
+  return bad | with_mirror(
+                   i, end, a.x, a.y, Mirror ? a.xy : nullptr, check_xy, [&]() __attribute__((always_inline)) {
+                     return gather_and_update_padded<Accumulate>(i, end, pad, nn, cf, k, a);
+                   });
 }
 #endif
 
 // The fused pass with the CSR map (nodes of more than kPaddedWidth corners).
 GRANFEM_KERNEL_CLONES
-int gather_and_update_csr(Index begin, Index end, const NodeCornerMap& map, const Real* cf,
-                          bool accumulate, const CentralDifferenceCoefficients k,
-                          const NodeArrays a) {
+int gather_and_update_csr(Index begin, Index end, const NodeCornerMap& map, const Real* cf, bool accumulate,
+                          const CentralDifferenceCoefficients k, const NodeArrays a) {
   const Index* __restrict off = map.offset.data();
   const Index* __restrict cor = map.corner.data();
   int bad = 0;
@@ -247,10 +239,8 @@ int gather_and_update_csr(Index begin, Index end, const NodeCornerMap& map, cons
 
 }  // namespace
 
-int gather_and_update_padded_avx512(Index begin, Index end, const NodeCornerMap& map,
-                                    const Real* cf, bool accumulate,
-                                    const CentralDifferenceCoefficients& k, const NodeArrays a,
-                                    bool check_xy) {
+int gather_and_update_padded_avx512(Index begin, Index end, const NodeCornerMap& map, const Real* cf, bool accumulate,
+                                    const CentralDifferenceCoefficients& k, const NodeArrays a, bool check_xy) {
 #if GRANFEM_HAVE_AVX512_LOOPS
   if (cpu_has_avx512_loops() && !map.padded.empty()) {
     const std::size_t nn = static_cast<std::size_t>(map.n_nodes());
@@ -268,34 +258,31 @@ int gather_and_update_padded_avx512(Index begin, Index end, const NodeCornerMap&
 }
 
 GRANFEM_KERNEL_CLONES
-int gather_and_update_padded_portable(Index begin, Index end, const NodeCornerMap& map,
-                                      const Real* cf, bool accumulate,
-                                      const CentralDifferenceCoefficients& k, const NodeArrays a,
-                                      bool check_xy) {
+int gather_and_update_padded_portable(Index begin, Index end, const NodeCornerMap& map, const Real* cf, bool accumulate,
+                                      const CentralDifferenceCoefficients& k, const NodeArrays a, bool check_xy) {
   const std::size_t nn = static_cast<std::size_t>(map.n_nodes());
   const Index* pad = map.padded.data();
-  return with_mirror(begin, end, a.x, a.y, a.xy, check_xy, [&]() __attribute__((always_inline)) {
-    return accumulate ? gather_and_update_padded<true>(begin, end, pad, nn, cf, k, a)
-                      : gather_and_update_padded<false>(begin, end, pad, nn, cf, k, a);
-  });
+  return with_mirror(
+      begin, end, a.x, a.y, a.xy, check_xy, [&]() __attribute__((always_inline)) {
+        return accumulate ? gather_and_update_padded<true>(begin, end, pad, nn, cf, k, a)
+                          : gather_and_update_padded<false>(begin, end, pad, nn, cf, k, a);
+      });
 }
 
-int gather_and_update(Index begin, Index end, const NodeCornerMap& map, const Real* cf,
-                      bool accumulate, const CentralDifferenceCoefficients& k, const NodeArrays a,
-                      bool check_xy) {
+int gather_and_update(Index begin, Index end, const NodeCornerMap& map, const Real* cf, bool accumulate,
+                      const CentralDifferenceCoefficients& k, const NodeArrays a, bool check_xy) {
   if (!map.padded.empty()) {
-    if (cpu_has_avx512_loops())
-      return gather_and_update_padded_avx512(begin, end, map, cf, accumulate, k, a, check_xy);
+    if (cpu_has_avx512_loops()) return gather_and_update_padded_avx512(begin, end, map, cf, accumulate, k, a, check_xy);
     return gather_and_update_padded_portable(begin, end, map, cf, accumulate, k, a, check_xy);
   }
-  return with_mirror(begin, end, a.x, a.y, a.xy, check_xy, [&]() __attribute__((always_inline)) {
-    return gather_and_update_csr(begin, end, map, cf, accumulate, k, a);
-  });
+  return with_mirror(
+      begin, end, a.x, a.y, a.xy, check_xy, [&]() __attribute__((always_inline)) {
+        return gather_and_update_csr(begin, end, map, cf, accumulate, k, a);
+      });
 }
 
-int central_difference_update_damped(Index begin, Index end,
-                                     const CentralDifferenceCoefficients& coef, const NodeArrays a,
-                                     Real* mvv) {
+int central_difference_update_damped(Index begin, Index end, const CentralDifferenceCoefficients& coef,
+                                     const NodeArrays a, Real* mvv) {
   const CentralDifferenceCoefficients k = coef;
   int bad = 0;
   Real sum = 0;

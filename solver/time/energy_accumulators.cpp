@@ -38,8 +38,8 @@ void EnergyAccumulators::record(Real kinetic, Real kinetic_mean, Real d_tail, Re
   l.damping_dissipated = damping_sum + d_tail - damping_tail0 + contact_damping;
   l.external_work = wall_work + w_tail - wall_tail0 + reaction_sum + r_tail - reaction_tail0;
   if (!ledger_started) {
-    l.initial_total = l.kinetic + l.internal + l.hourglass + l.contact + l.friction_dissipated +
-                      l.damping_dissipated + l.deactivation - l.external_work;
+    l.initial_total = l.kinetic + l.internal + l.hourglass + l.contact + l.friction_dissipated + l.damping_dissipated +
+                      l.deactivation - l.external_work;
     ledger_started = true;
   }
   l.note_magnitudes();
@@ -61,9 +61,10 @@ EnergyAccumulators::Alarm EnergyAccumulators::alarm(const SolverSettings& settin
                       std::abs(l.damping_dissipated) + std::abs(l.deactivation);
   if (settings.energy_growth_alarm > 0 && budget > 0 && stored > growth_floor &&
       stored > settings.energy_growth_alarm * budget)
-    return {"energy balance: the stored energy " + format_printf("%.3e", stored) + " J is " + format_printf("%.3e", stored / budget) +
-                " x all the energy that entered (alarm at " + format_printf("%.3g", settings.energy_growth_alarm) +
-                "): unstable growth, the step " + format_printf("%.4e", dt) + " s is above the critical one",
+    return {"energy balance: the stored energy " + format_printf("%.3e", stored) + " J is " +
+                format_printf("%.3e", stored / budget) + " x all the energy that entered (alarm at " +
+                format_printf("%.3g", settings.energy_growth_alarm) + "): unstable growth, the step " +
+                format_printf("%.4e", dt) + " s is above the critical one",
             true};
   const Real scale = std::max(l.max_energy_seen, drive_energy);
   const Real imbalance = std::abs(l.imbalance());
@@ -72,10 +73,10 @@ EnergyAccumulators::Alarm EnergyAccumulators::alarm(const SolverSettings& settin
                 format_printf("%.3e", imbalance / scale) + " of the energy scale " + format_printf("%.3e", scale) +
                 " J (the larger of the largest energy seen and (1/2) M U^2; alarm at " +
                 format_printf("%.3g", settings.energy_alarm) + "; E_kin = " + format_printf("%.3e", l.kinetic) +
-                " J, E_int = " + format_printf("%.3e", l.internal) + " J, E_hg = " + format_printf("%.3e", l.hourglass) +
-                " J, E_contact = " + format_printf("%.3e", l.contact) + " J, friction = " +
-                format_printf("%.3e", l.friction_dissipated) + " J, damping = " +
-                format_printf("%.3e", l.damping_dissipated) + " J, deactivation = " +
+                " J, E_int = " + format_printf("%.3e", l.internal) + " J, E_hg = " +
+                format_printf("%.3e", l.hourglass) + " J, E_contact = " + format_printf("%.3e", l.contact) +
+                " J, friction = " + format_printf("%.3e", l.friction_dissipated) +
+                " J, damping = " + format_printf("%.3e", l.damping_dissipated) + " J, deactivation = " +
                 format_printf("%.3e", l.deactivation) + " J, W_ext = " + format_printf("%.3e", l.external_work) + " J)",
             true};
   return {};

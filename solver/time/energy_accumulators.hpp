@@ -17,8 +17,8 @@ namespace granfem {
 struct EnergyAccumulators {
   EnergyLedger ledger;
   bool ledger_started = false;
-  Real damping_sum = 0, damping_tail0 = 0;    // mass-proportional damping [J]
-  Real reaction_sum = 0, reaction_tail0 = 0;  // prescribed-velocity work [J]
+  Real damping_sum = 0, damping_tail0 = 0;                        // mass-proportional damping [J]
+  Real reaction_sum = 0, reaction_tail0 = 0;                      // prescribed-velocity work [J]
   Real contact_friction = 0, contact_damping = 0, wall_work = 0;  // from contact [J]
   // The walls' work of the step that starts at the current state, F^n . v dt
   // (booked in wall_work when the contact forces are computed); at state n

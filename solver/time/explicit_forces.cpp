@@ -73,11 +73,10 @@ void ExplicitSolver::Impl::element_pass(bool with_energy, bool from_mirror) {
         Index begin, end;
         chunk(r.end - r.begin, t, T, begin, end);
         if (from_mirror && refs[b].kind == ElementKind::quad4_1pt)
-          bad[t] |= quad4_1pt_forces_from_pairs(refs[b], mirror.pairs(), r.begin + begin, r.begin + end,
-                                                block_cf) != 0;
+          bad[t] |= quad4_1pt_forces_from_pairs(refs[b], mirror.pairs(), r.begin + begin, r.begin + end, block_cf) != 0;
         else
-          bad[t] |= element_forces(refs[b], x, y, r.begin + begin, r.begin + end, block_cf,
-                                   with_energy ? &en[t] : nullptr);
+          bad[t] |=
+              element_forces(refs[b], x, y, r.begin + begin, r.begin + end, block_cf, with_energy ? &en[t] : nullptr);
       }
     }
   });
@@ -102,9 +101,8 @@ void ExplicitSolver::Impl::report_inverted_element() const {
       const Real j = element_min_det_f(refs[b], x, y, e);
       if (!(j > 0)) {
         const Index body = model.blocks[b].body.empty() ? -1 : model.blocks[b].body[e];
-        fail("element " + std::to_string(e) + " of block " + std::to_string(b) + " (body " +
-             std::to_string(body) + ") inverted or degenerate: det F = " + format_printf("%.3e", j) +
-             " at an integration point");
+        fail("element " + std::to_string(e) + " of block " + std::to_string(b) + " (body " + std::to_string(body) +
+             ") inverted or degenerate: det F = " + format_printf("%.3e", j) + " at an integration point");
       }
     }
   fail("an element reported det F <= 0 but none was found on re-check");
@@ -120,8 +118,7 @@ void ExplicitSolver::Impl::compute_forces(bool with_energy) {
     for (const IndexRange& r : node_ranges) {
       Index begin, end;
       chunk(r.end - r.begin, t, T, begin, end);
-      gather_corner_forces(r.begin + begin, r.begin + end, map, cf.data(), with_contact, nd.fx.data(),
-                           nd.fy.data());
+      gather_corner_forces(r.begin + begin, r.begin + end, map, cf.data(), with_contact, nd.fx.data(), nd.fy.data());
     }
   });
   forces_valid = true;
@@ -149,7 +146,8 @@ void ExplicitSolver::Impl::add_contact_forces() {
 }
 
 void ExplicitSolver::Impl::ensure_forces(bool with_energy) {
-  if (!forces_valid) compute_forces(with_energy);
+  if (!forces_valid)
+    compute_forces(with_energy);
   else if (with_energy && !forces_have_energy) {
     element_pass(true);  // same corner forces, bit for bit; contact not called again
     forces_have_energy = true;
@@ -217,7 +215,10 @@ std::string ExplicitSolver::Impl::worst_body_text() const {
   Real worst_ke = -1;
   for (Index b = 0; b < model.n_bodies(); ++b) {
     const Real k = body_ke(b);
-    if (k > worst_ke) { worst_ke = k; worst = b; }
+    if (k > worst_ke) {
+      worst_ke = k;
+      worst = b;
+    }
   }
   return "; body " + std::to_string(worst) + " holds the most kinetic energy, " + format_printf("%.3e", worst_ke) +
          " J";

@@ -14,8 +14,8 @@
 #include "solver/core/errors.hpp"
 #include "solver/core/printf_format.hpp"
 #include "solver/elements/element_kernels.hpp"
-#include "solver/materials/von_mises.hpp"
 #include "solver/elements/lumped_mass.hpp"
+#include "solver/materials/von_mises.hpp"
 #include "solver/time/explicit_solver_impl.hpp"
 
 namespace granfem {
@@ -38,11 +38,10 @@ void ExplicitSolver::Impl::build_elements() {
   for (size_t b = 0; b < model.blocks.size(); ++b) {
     ElementBlock& blk = model.blocks[b];
     if (blk.material < 0 || blk.material >= static_cast<Index>(model.materials.size()))
-      throw SceneError("block " + std::to_string(b) + ": material " + std::to_string(blk.material) +
-                       " does not exist");
+      throw SceneError("block " + std::to_string(b) + ": material " + std::to_string(blk.material) + " does not exist");
     const auto& mat = std::get<LinearElastic>(model.materials[blk.material]);
-    refs.push_back(build_element_reference(blk, model.nodes, mat, model.plane, model.thickness,
-                                           settings.hourglass_coefficient));
+    refs.push_back(
+        build_element_reference(blk, model.nodes, mat, model.plane, model.thickness, settings.hourglass_coefficient));
     corner_base.push_back(base);
     base += refs.back().npe * refs.back().n;
     const size_t npts = static_cast<size_t>(points_per_element(blk.kind)) * blk.n_elements();
@@ -76,11 +75,11 @@ void ExplicitSolver::Impl::build_contact(const ContactSettings& contact_settings
 
 void ExplicitSolver::Impl::build_activity() {
   if (settings.damping_alpha != 0)
-    throw Error("solver settings: activity (quiescent grains) needs damping_alpha = 0: a free "
-                "rigid grain under mass-proportional damping is not advanced exactly");
+    throw Error(
+        "solver settings: activity (quiescent grains) needs damping_alpha = 0: a free "
+        "rigid grain under mass-proportional damping is not advanced exactly");
   bool ranges_ok = model.n_bodies() > 0;
-  for (const Body& b : model.bodies)
-    ranges_ok = ranges_ok && b.elem_end > b.elem_begin && b.node_end > b.node_begin;
+  for (const Body& b : model.bodies) ranges_ok = ranges_ok && b.elem_end > b.elem_begin && b.node_end > b.node_begin;
   if (!ranges_ok) throw SceneError("solver settings: activity needs every body's node and element ranges");
   activity = std::make_unique<ActivityManager>(model, settings.activity);
   activity->set_force_function(
@@ -132,15 +131,12 @@ void ExplicitSolver::run(Step max_steps) {
   // Steps until t >= t_end; time is step * dt exactly, so count steps.
   // t_end <= 0: no end time, max_steps alone bounds the run.
   const bool timed = s.settings.t_end > 0;
-  const Step target =
-      timed ? static_cast<Step>(std::ceil(s.settings.t_end / s.control.dt * (1 - 1e-12))) : 0;
+  const Step target = timed ? static_cast<Step>(std::ceil(s.settings.t_end / s.control.dt * (1 - 1e-12))) : 0;
   if (!timed && max_steps < 0) return;
   Step done = 0;
   // Jumps between contacts move by whole steps, so time is still step * dt;
   // the test on time also holds for a state restored with a moved time base.
-  auto before_end = [&] {
-    return s.activity ? s.time() < s.settings.t_end * (1 - 1e-12) : s.step < target;
-  };
+  auto before_end = [&] { return s.activity ? s.time() < s.settings.t_end * (1 - 1e-12) : s.step < target; };
   while ((!timed || before_end()) && (max_steps < 0 || done < max_steps)) {
     s.advance();
     ++done;
@@ -192,7 +188,10 @@ void ExplicitSolver::von_mises(std::vector<Real>& out) const {
       Real a = 0, b = 0, c = 0, d = 0;
       for (int p = 0; p < np; ++p) {
         const size_t k = static_cast<size_t>(e) * np + p;
-        a += blk.sxx[k]; b += blk.syy[k]; c += blk.sxy[k]; d += blk.szz[k];
+        a += blk.sxx[k];
+        b += blk.syy[k];
+        c += blk.sxy[k];
+        d += blk.szz[k];
       }
       out.push_back(granfem::von_mises(a / np, b / np, c / np, d / np));
     }
@@ -204,13 +203,15 @@ Real ExplicitSolver::von_mises_of(Index block, Index element) const {
   Impl& s = *impl_;
   s.sync_quiescent_nodes();
   ElementBlock& blk = s.model.blocks.at(block);
-  element_stresses(s.refs.at(block), s.model.nodes.x.data(), s.model.nodes.y.data(), element,
-                   element + 1, blk);
+  element_stresses(s.refs.at(block), s.model.nodes.x.data(), s.model.nodes.y.data(), element, element + 1, blk);
   const int np = points_per_element(blk.kind);
   Real a = 0, b = 0, c = 0, d = 0;
   for (int p = 0; p < np; ++p) {
     const size_t k = static_cast<size_t>(element) * np + p;
-    a += blk.sxx[k]; b += blk.syy[k]; c += blk.sxy[k]; d += blk.szz[k];
+    a += blk.sxx[k];
+    b += blk.syy[k];
+    c += blk.sxy[k];
+    d += blk.szz[k];
   }
   ++s.counters.von_mises_evaluations;
   return granfem::von_mises(a / np, b / np, c / np, d / np);
@@ -229,7 +230,9 @@ void body_mass_mean(const Model& model, Index body, const std::vector<Real>& a, 
   const Body& bd = model.bodies.at(body);
   Real m = 0, sa = 0, sb = 0;
   for (Index i = bd.node_begin; i < bd.node_end; ++i) {
-    m += nd.mass[i]; sa += nd.mass[i] * a[i]; sb += nd.mass[i] * b[i];
+    m += nd.mass[i];
+    sa += nd.mass[i] * a[i];
+    sb += nd.mass[i] * b[i];
   }
   mean_a = sa / m;
   mean_b = sb / m;

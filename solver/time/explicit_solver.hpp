@@ -6,8 +6,8 @@
 #pragma once
 #include <functional>
 #include <memory>
-#include <string>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "solver/contact/contact_settings.hpp"
@@ -64,8 +64,8 @@ class ExplicitSolver {
   // The step index n, time() = n dt: a jump between contacts advances it by
   // the whole steps it covers (counters().steps counts the steps taken).
   Step step_count() const;
-  Real dt() const;             // the step in use [s]
-  Real stable_dt() const;      // elements' (and contact's) stable step, before the safety factor [s]
+  Real dt() const;         // the step in use [s]
+  Real stable_dt() const;  // elements' (and contact's) stable step, before the safety factor [s]
   // The ledger as of its last pass: every energy_check_interval steps (at the
   // start of the step) and at each update_energy() call. `kinetic` is the
   // central-difference form (1/2) v^{n-1/2} M v^{n+1/2}, which makes the balance
@@ -109,17 +109,17 @@ class ExplicitSolver {
   void set_threads(int threads);
   int threads() const;
 
-  ContactSystem* contact();    // nullptr when contact is off
+  ContactSystem* contact();  // nullptr when contact is off
   const Model& model() const;
 
   // Counters: what the loop actually did (tests prove skipping by these).
   struct Counters {
     Step element_updates = 0;  // element kernel evaluations
     Step von_mises_evaluations = 0;
-    Step steps = 0;            // steps taken
-    Step ledger_passes = 0;    // energy ledger evaluations
-    Step jumps = 0;            // steps that jumped between contacts (no grain active),
-                               // each over a whole number of steps
+    Step steps = 0;          // steps taken
+    Step ledger_passes = 0;  // energy ledger evaluations
+    Step jumps = 0;          // steps that jumped between contacts (no grain active),
+                             // each over a whole number of steps
   };
   const Counters& counters() const;
   // Element passes whose quad4_1pt blocks read the coordinate mirror

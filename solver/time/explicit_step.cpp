@@ -139,8 +139,7 @@ void ExplicitSolver::Impl::added_mass_damping(Real& mvv) {
     sms_v0x[i] = 0.5 * (sms_v0x[i] + nd.vx[i]);
     sms_v0y[i] = 0.5 * (sms_v0y[i] + nd.vy[i]);
   }
-  mvv += 2 * control.sms->added_kinetic_energy(model, sms_v0x.data(), sms_v0y.data(), sms_v0x.data(),
-                                               sms_v0y.data());
+  mvv += 2 * control.sms->added_kinetic_energy(model, sms_v0x.data(), sms_v0y.data(), sms_v0x.data(), sms_v0y.data());
 }
 
 void ExplicitSolver::Impl::check_node_pass() const {
@@ -148,8 +147,9 @@ void ExplicitSolver::Impl::check_node_pass() const {
     if (bad & 1) report_non_finite();
   for (const int bad : step_bad)
     if (bad & 2)
-      fail("node positions were changed between steps without invalidate_forces(): the "
-           "element forces of this step used the old ones");
+      fail(
+          "node positions were changed between steps without invalidate_forces(): the "
+          "element forces of this step used the old ones");
 }
 
 // Quiescent grains: exact free flight, no element work.
@@ -193,8 +193,10 @@ void ExplicitSolver::Impl::wrap_periodic(bool patch_xy) {
     }
     const Real cx = mx / m;
     Real shift = 0;
-    if (cx >= model.x_max) shift = -len;
-    else if (cx < model.x_min) shift = len;
+    if (cx >= model.x_max)
+      shift = -len;
+    else if (cx < model.x_min)
+      shift = len;
     if (shift != 0)
       for (Index i = b.node_begin; i < b.node_end; ++i) {
         nd.x[i] += shift;
@@ -211,8 +213,8 @@ void ExplicitSolver::Impl::report_non_finite() const {
     for (int c = 0; c < 4; ++c)
       if (!std::isfinite(v[c]))
         fail("node " + std::to_string(i) + " (body " + std::to_string(nd.body.empty() ? -1 : nd.body[i]) +
-             "): " + q[c] + " is not finite (force fx = " + format_printf("%.3e", nd.fx[i]) + " N, fy = " +
-             format_printf("%.3e", nd.fy[i]) + " N)");
+             "): " + q[c] + " is not finite (force fx = " + format_printf("%.3e", nd.fx[i]) +
+             " N, fy = " + format_printf("%.3e", nd.fy[i]) + " N)");
   }
   fail("a node reported a non-finite value but none was found on re-check");
 }

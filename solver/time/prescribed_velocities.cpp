@@ -17,8 +17,14 @@ void PrescribedVelocities::merge(const Model& model) {
       fixes_.push_back({p.node, false, false, 0, 0});
       it = fixes_.end() - 1;
     }
-    if (p.fix_x) { it->fx = true; it->vx = p.vx; }
-    if (p.fix_y) { it->fy = true; it->vy = p.vy; }
+    if (p.fix_x) {
+      it->fx = true;
+      it->vx = p.vx;
+    }
+    if (p.fix_y) {
+      it->fy = true;
+      it->vy = p.vy;
+    }
   }
 }
 

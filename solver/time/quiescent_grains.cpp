@@ -26,10 +26,14 @@ void ExplicitSolver::Impl::rebuild_active_ranges() {
     if (!activity->active(b)) continue;
     const Body& body = model.bodies[b];
     auto& er = elem_ranges[body.block];
-    if (!er.empty() && er.back().end == body.elem_begin) er.back().end = body.elem_end;
-    else er.push_back({body.elem_begin, body.elem_end});
-    if (!node_ranges.empty() && node_ranges.back().end == body.node_begin) node_ranges.back().end = body.node_end;
-    else node_ranges.push_back({body.node_begin, body.node_end});
+    if (!er.empty() && er.back().end == body.elem_begin)
+      er.back().end = body.elem_end;
+    else
+      er.push_back({body.elem_begin, body.elem_end});
+    if (!node_ranges.empty() && node_ranges.back().end == body.node_begin)
+      node_ranges.back().end = body.node_end;
+    else
+      node_ranges.push_back({body.node_begin, body.node_end});
     n_active_elements += body.elem_end - body.elem_begin;
   }
   // Quiescent nodes carry no force (add_contact_forces clears only the
@@ -69,8 +73,8 @@ void ExplicitSolver::Impl::activity_pre_step() {
     for (const IndexRange& r : node_ranges)
       for (Index i = r.begin; i < r.end; ++i) ke += 0.5 * nd.mass[i] * (nd.vx[i] * nd.vx[i] + nd.vy[i] * nd.vy[i]);
     const Real cell = ke + elem_energy.internal + elem_energy.hourglass + contact_stored;
-    energy.deactivation_sum +=
-        activity->check(model, t, control.dt, [this](Index b) { return body_elastic_energy(b); }, cell);
+    energy.deactivation_sum += activity->check(
+        model, t, control.dt, [this](Index b) { return body_elastic_energy(b); }, cell);
   }
   if (activity->generation() != activity_generation) rebuild_active_ranges();
 }

@@ -35,8 +35,8 @@ BodyFrame body_frame(const Nodes& nd, const Body& b) {
 }
 
 // Rigid fit of a velocity field on a body: v_c = sum m v / m, w = sum m r x v / J.
-void rigid_velocity(const Nodes& nd, const Body& b, const BodyFrame& f, const Real* vx,
-                    const Real* vy, Real& vcx, Real& vcy, Real& w) {
+void rigid_velocity(const Nodes& nd, const Body& b, const BodyFrame& f, const Real* vx, const Real* vy, Real& vcx,
+                    Real& vcy, Real& w) {
   Real px = 0, py = 0, l = 0;
   for (Index i = b.node_begin; i < b.node_end; ++i) {
     const Real rx = nd.x[i] - f.xc, ry = nd.y[i] - f.yc;
@@ -52,8 +52,7 @@ void rigid_velocity(const Nodes& nd, const Body& b, const BodyFrame& f, const Re
 }  // namespace
 
 SelectiveMassScaling::SelectiveMassScaling(const Model& model, Real beta) : beta_(beta) {
-  if (!(beta >= 1) || !std::isfinite(beta))
-    throw Error("selective mass scaling: beta must be finite and >= 1 [-]");
+  if (!(beta >= 1) || !std::isfinite(beta)) throw Error("selective mass scaling: beta must be finite and >= 1 [-]");
   const Nodes& nd = model.nodes;
   if (model.n_bodies() == 0) throw Error("selective mass scaling: the model has no bodies");
   for (const PrescribedVelocity& p : model.prescribed)
@@ -77,9 +76,8 @@ SelectiveMassScaling::SelectiveMassScaling(const Model& model, Real beta) : beta
   added_fraction_ = (beta - 1) * (trace_m - trace_mp) / trace_m;
 }
 
-void SelectiveMassScaling::effective_forces(const Model& model, Real dt, const Real* fx,
-                                            const Real* fy, std::vector<Real>& ex,
-                                            std::vector<Real>& ey, int threads) const {
+void SelectiveMassScaling::effective_forces(const Model& model, Real dt, const Real* fx, const Real* fy,
+                                            std::vector<Real>& ex, std::vector<Real>& ey, int threads) const {
   const Nodes& nd = model.nodes;
   ex.resize(nd.mass.size());
   ey.resize(nd.mass.size());
@@ -117,8 +115,8 @@ void SelectiveMassScaling::effective_forces(const Model& model, Real dt, const R
   }
 }
 
-Real SelectiveMassScaling::added_kinetic_energy(const Model& model, const Real* vax, const Real* vay,
-                                                const Real* vbx, const Real* vby) const {
+Real SelectiveMassScaling::added_kinetic_energy(const Model& model, const Real* vax, const Real* vay, const Real* vbx,
+                                                const Real* vby) const {
   const Nodes& nd = model.nodes;
   Real sum = 0;
   for (Index id = 0; id < model.n_bodies(); ++id) {  // serial, body order: deterministic
@@ -128,8 +126,7 @@ Real SelectiveMassScaling::added_kinetic_energy(const Model& model, const Real* 
     rigid_velocity(nd, b, f, vax, vay, ax, ay, aw);
     rigid_velocity(nd, b, f, vbx, vby, bx, by, bw);
     Real vmv = 0;
-    for (Index i = b.node_begin; i < b.node_end; ++i)
-      vmv += nd.mass[i] * (vax[i] * vbx[i] + vay[i] * vby[i]);
+    for (Index i = b.node_begin; i < b.node_end; ++i) vmv += nd.mass[i] * (vax[i] * vbx[i] + vay[i] * vby[i]);
     // (P v_a)^T M (P v_b) = m v_ca . v_cb + J w_a w_b (translation and rotation
     // about the centroid are M-orthogonal).
     sum += vmv - f.m * (ax * bx + ay * by) - f.j * aw * bw;
@@ -146,8 +143,7 @@ void SelectiveMassScaling::effective_nodal_mass(const Model& model, std::vector<
       const Real rx = nd.x[i] - f.xc, ry = nd.y[i] - f.yc;
       // Diagonal of M_s^-1 = [P + (I - P)/beta] M^-1 at node i, with the larger
       // of the two directions' rigid mobility 1/m + r^2/J (a bound) [1/kg].
-      const Real mobility = 1 / (beta_ * nd.mass[i]) +
-                            (1 - 1 / beta_) * (1 / f.m + (rx * rx + ry * ry) / f.j);
+      const Real mobility = 1 / (beta_ * nd.mass[i]) + (1 - 1 / beta_) * (1 / f.m + (rx * rx + ry * ry) / f.j);
       mass[i] = 1 / mobility;
     }
   }

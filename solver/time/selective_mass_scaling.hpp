@@ -68,8 +68,8 @@ class SelectiveMassScaling {
   // The central-difference update with the lumped mass, fed e instead of f,
   // advances M_s a = f (+ the rigid-frame term). Bodies in parallel on
   // `threads` threads; each body's sums are serial: deterministic.
-  void effective_forces(const Model& model, Real dt, const Real* fx, const Real* fy,
-                        std::vector<Real>& ex, std::vector<Real>& ey, int threads) const;
+  void effective_forces(const Model& model, Real dt, const Real* fx, const Real* fy, std::vector<Real>& ex,
+                        std::vector<Real>& ey, int threads) const;
 
   // Kinetic energy of the added mass in the product form of the ledger,
   // 1/2 v_a^T dM v_b with dM at the current positions [J]:

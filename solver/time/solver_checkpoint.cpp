@@ -63,8 +63,10 @@ void ExplicitSolver::save_state(std::vector<char>& out) const {
   w.put(static_cast<std::uint8_t>(s.activity != nullptr));
   w.put(s.control.dt);
   for_each_saved(s, [&](const auto& v) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, bool>) w.put(static_cast<std::uint8_t>(v));
-    else w.put(v);
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, bool>)
+      w.put(static_cast<std::uint8_t>(v));
+    else
+      w.put(v);
   });
   // The components' own sections.
   std::vector<char> part;
@@ -89,8 +91,10 @@ void ExplicitSolver::restore_state(const std::vector<char>& in) {
   // Read everything into locals first: a refused blob leaves the solver as it was.
   Impl t(s.model, s.settings);
   for_each_saved(t, [&](auto& v) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, bool>) v = r.get<std::uint8_t>() != 0;
-    else r.get(v);
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, bool>)
+      v = r.get<std::uint8_t>() != 0;
+    else
+      r.get(v);
   });
   std::vector<char> activity_blob, contact_blob;
   r.get_bytes(activity_blob, "activity section");

@@ -18,14 +18,14 @@ struct MassScaling {
 };
 
 struct SolverSettings {
-  Real t_end = 0;                  // end time [s]
-  Real dt_safety = 0.9;            // step = safety x stable step [-], in (0, 1]
-  Real dt_fixed = 0;               // [s]; > 0 requests this step (refused if above stable)
-  Real damping_alpha = 0;          // mass-proportional damping C = alpha M [1/s] (paper eq. (1)-(4))
-  Real hourglass_coefficient = 0.1;// Flanagan-Belytschko stiffness coefficient [-]
-  int threads = 0;                 // OpenMP threads; 0 = OpenMP's default
-  Real energy_alarm = 0.05;        // stop when balance_error exceeds this [-]; 0 = off
-  Step energy_check_interval = 100;// steps between energy-balance checks (a ledger pass)
+  Real t_end = 0;                    // end time [s]
+  Real dt_safety = 0.9;              // step = safety x stable step [-], in (0, 1]
+  Real dt_fixed = 0;                 // [s]; > 0 requests this step (refused if above stable)
+  Real damping_alpha = 0;            // mass-proportional damping C = alpha M [1/s] (paper eq. (1)-(4))
+  Real hourglass_coefficient = 0.1;  // Flanagan-Belytschko stiffness coefficient [-]
+  int threads = 0;                   // OpenMP threads; 0 = OpenMP's default
+  Real energy_alarm = 0.05;          // stop when balance_error exceeds this [-]; 0 = off
+  Step energy_check_interval = 100;  // steps between energy-balance checks (a ledger pass)
   // Stop when the stored energy (step-mean kinetic + strain + hourglass + contact)
   // exceeds this multiple of all the energy that entered (start value, work in,
   // dissipated) [-]; 0 = off. A stable mode's strain energy is at most

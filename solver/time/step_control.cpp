@@ -54,8 +54,9 @@ void StepControl::scale_masses(Model& model, const SolverSettings& settings, std
   // modes, which set the grains' flow, keep their inertia.
   if (ms.kind == MassScalingKind::selective && ms.dt_target > settings.dt_safety * stable_dt) {
     if (settings.activity.enabled)
-      throw Error("solver settings: selective mass scaling and activity (quiescent grains) "
-                  "cannot be combined");
+      throw Error(
+          "solver settings: selective mass scaling and activity (quiescent grains) "
+          "cannot be combined");
     const Real beta = std::pow(ms.dt_target / (settings.dt_safety * stable_dt), 2);
     sms = std::make_unique<SelectiveMassScaling>(model, beta);
     stable_dt *= std::sqrt(beta);
@@ -99,12 +100,13 @@ std::string StepControl::limited_by(const Model& model) const {
 void StepControl::choose_step(const SolverSettings& settings) {
   if (settings.dt_fixed > 0) {
     if (settings.dt_fixed > stable_dt && !settings.allow_step_above_stable) {
-      std::string who = stable_dt < elements_dt ? std::string("contact penalty")
-                                                : "element " + std::to_string(ctrl_element) + " of block " +
-                                                      std::to_string(ctrl_block);
-      throw StabilityError(0, 0, "requested dt_fixed = " + format_printf("%.4e", settings.dt_fixed) +
-                                     " s exceeds the stable step " + format_printf("%.4e", stable_dt) + " s (set by " + who +
-                                     ")");
+      std::string who = stable_dt < elements_dt
+                            ? std::string("contact penalty")
+                            : "element " + std::to_string(ctrl_element) + " of block " + std::to_string(ctrl_block);
+      throw StabilityError(0, 0,
+                           "requested dt_fixed = " + format_printf("%.4e", settings.dt_fixed) +
+                               " s exceeds the stable step " + format_printf("%.4e", stable_dt) + " s (set by " + who +
+                               ")");
     }
     dt = settings.dt_fixed;
   } else {

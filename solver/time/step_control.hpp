@@ -21,11 +21,11 @@
 namespace granfem {
 
 struct StepControl {
-  std::vector<Real> block_dt;  // 2 / omega_max per block [s]
+  std::vector<Real> block_dt;                // 2 / omega_max per block [s]
   Index ctrl_block = -1, ctrl_element = -1;  // the element that sets the elements' step
-  Real stable_dt = 0;          // elements' (and contact's) stable step, before the safety factor [s]
-  Real elements_dt = 0;        // the elements' part of it [s]
-  Real dt = 0;                 // the step in use [s]
+  Real stable_dt = 0;                        // elements' (and contact's) stable step, before the safety factor [s]
+  Real elements_dt = 0;                      // the elements' part of it [s]
+  Real dt = 0;                               // the step in use [s]
   CentralDifferenceCoefficients cd;
   Real added_mass_fraction = 0;  // mass scaling: added mass / physical mass [-]
   std::unique_ptr<SelectiveMassScaling> sms;

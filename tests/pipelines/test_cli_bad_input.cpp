@@ -28,10 +28,11 @@ void expect_refused(const TempDir& d, const std::string& config_text, const std:
 
 TEST(CliBadInput, UnknownKey) {
   TempDir d;
-  expect_refused(d, tiny_with(R"({"solver": {"t_edn": 1}})"),
-                 "config error: /solver/t_edn = 1: unknown key (allowed: activity, damping_alpha, dt_fixed, dt_safety, "
-                 "energy_alarm, energy_check_interval, hourglass_coefficient, mass_scaling, mass_scaling_dt, t_end, threads)",
-                 true);
+  expect_refused(
+      d, tiny_with(R"({"solver": {"t_edn": 1}})"),
+      "config error: /solver/t_edn = 1: unknown key (allowed: activity, damping_alpha, dt_fixed, dt_safety, "
+      "energy_alarm, energy_check_interval, hourglass_coefficient, mass_scaling, mass_scaling_dt, t_end, threads)",
+      true);
 }
 
 TEST(CliBadInput, WrongType) {
@@ -104,9 +105,9 @@ TEST(CliBadInput, MissingOutlineFile) {
 TEST(CliBadInput, BadSetOverrideIsValidatedLikeTheFile) {
   TempDir d;
   const fs::path cfg = d.write("ok.json", tiny_with("{}"));
-  const Result r = granfem("run " + cfg.string() + " --out " + (d.path / "out").string() +
-                               " --set scene.cell.top.roughness=-1",
-                           d.path / "log.txt");
+  const Result r =
+      granfem("run " + cfg.string() + " --out " + (d.path / "out").string() + " --set scene.cell.top.roughness=-1",
+              d.path / "log.txt");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "config error: /scene/cell/top/roughness = -1: must be in [0, 1] [-]\n");
   EXPECT_FALSE(fs::exists(d.path / "out"));
@@ -128,11 +129,13 @@ TEST(CliBadInput, DeformableWallBadValues) {
   TempDir d;
   expect_refused(d, tiny_with(R"({"scene": {"cell": {"bottom": {"roughness": 0, "kind": "soft"}}}})"),
                  "config error: /scene/cell/bottom/kind = \"soft\": must be one of rigid, deformable", true);
-  expect_refused(d, tiny_with(R"({"scene": {"cell": {"bottom": {"roughness": 0, "kind": "deformable", "thickness": -1}}}})"),
-                 "config error: /scene/cell/bottom/thickness = -1: must be >= 0 [m]");
-  expect_refused(d, tiny_with(R"({"scene": {"cell": {"periodic_x": false, "bottom": {"kind": "deformable"}}}})"),
-                 "config error: /scene/cell/bottom/vx = \"0.7 in/s\": a deformable wall in a closed cell (periodic_x false) "
-                 "must have vx = 0 (the strip would run into a side wall)");
+  expect_refused(
+      d, tiny_with(R"({"scene": {"cell": {"bottom": {"roughness": 0, "kind": "deformable", "thickness": -1}}}})"),
+      "config error: /scene/cell/bottom/thickness = -1: must be >= 0 [m]");
+  expect_refused(
+      d, tiny_with(R"({"scene": {"cell": {"periodic_x": false, "bottom": {"kind": "deformable"}}}})"),
+      "config error: /scene/cell/bottom/vx = \"0.7 in/s\": a deformable wall in a closed cell (periodic_x false) "
+      "must have vx = 0 (the strip would run into a side wall)");
   expect_refused(d, tiny_with(R"({"scene": {"cell": {"top": {"kind": "deformable", "material": "rubber"}}}})"),
                  "config error: /scene/cell/top/material = \"rubber\": must be one of steel");
 }

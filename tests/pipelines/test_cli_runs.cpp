@@ -151,7 +151,8 @@ TEST(CliRuns, SweepGivesOneFolderPerValueAndOverlayFigures) {
 
 TEST(CliRuns, NightlyReSolvesNothingTheSecondTimeAndReRendersOnlyAfterARenderChange) {
   TempDir d;
-  const std::string outputs = R"({"outputs": {"fringes": {"times": []}, "histories": {"every": "0.002 ms"}, "plots": false}})";
+  const std::string outputs =
+      R"({"outputs": {"fringes": {"times": []}, "histories": {"every": "0.002 ms"}, "plots": false}})";
   d.write("cfg/_base.json", tiny_with(outputs));
   d.write("cfg/a.json", R"({"extends": "_base.json", "description": "a"})");
   d.write("cfg/sub/b.json", R"({"extends": "../_base.json", "description": "b", "scene": {"packing": {"seed": 3}}})");
@@ -190,7 +191,8 @@ TEST(CliRuns, NightlyReSolvesNothingTheSecondTimeAndReRendersOnlyAfterARenderCha
   EXPECT_NE(read_text(out / "a/fringes/fringe_000000040.png"), fringe_a);  // new colour map, new image
 
   // A solver setting changes: that config re-solves.
-  d.write("cfg/a.json", R"({"extends": "_base.json", "description": "a", "contact": {"friction": {"grain-grain": 0.5}}})");
+  d.write("cfg/a.json",
+          R"({"extends": "_base.json", "description": "a", "contact": {"friction": {"grain-grain": 0.5}}})");
   r = granfem(cmd, d.path / "log4");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(read_json(out / "nightly.json")["solved"], 1);
@@ -249,7 +251,8 @@ TEST(CliRuns, ResumeAfterAKilledRunMatchesTheUninterruptedRunBitForBit) {
   EXPECT_EQ(read_json(ref / "report.json")["solver"]["resume"]["steps_solved"], rep["solver"]["steps"]);
   for (const char* f : {"histories/energy.csv", "histories/von_mises.csv", "histories/grain_kinetic_energy.csv",
                         "profiles/profiles.csv", "vtu/series.pvd"})
-    EXPECT_TRUE(!read_text(ref / f).empty() && read_text(run / f) == read_text(ref / f)) << f;  // bitwise (17-digit CSVs)
+    EXPECT_TRUE(!read_text(ref / f).empty() && read_text(run / f) == read_text(ref / f))
+        << f;  // bitwise (17-digit CSVs)
   // The final state: the last VTU and the last checkpoint, byte for byte.
   const json rref = read_json(ref / "report.json");
   EXPECT_EQ(rep["energy"], rref["energy"]);
@@ -272,13 +275,17 @@ TEST(CliRuns, ResumeAfterAKilledRunMatchesTheUninterruptedRunBitForBit) {
 // collide with each other and the walls ~100 times in 20 ms, sleeping between.
 TEST(CliRuns, JumpsBetweenContactsGiveTheSameHistoriesBitForBitInFewerSteps) {
   TempDir d;
-  const std::string base = R"({"scene": {"initial_velocity": {"mode": "k_grains", "count": 2, "vx": "1 m/s", "vy": "0.3 m/s"}},
+  const std::string base =
+      R"({"scene": {"initial_velocity": {"mode": "k_grains", "count": 2, "vx": "1 m/s", "vy": "0.3 m/s"}},
       "outputs": {"plots": false, "histories": {"every": "0.05 ms", "grains": [0], "von_mises": [{"grain_max": 0}]}},
       "solver": {"t_end": "20 ms", "threads": 1, "activity": {"enabled": true, "jumps": )";
   const fs::path with = d.write("with.json", tiny_with(base + "true}}}"));
   const fs::path without = d.write("without.json", tiny_with(base + "false}}}"));
-  ASSERT_EQ(granfem("run " + with.string() + " --out " + (d.path / "with").string() + " --quiet", d.path / "l1").code, 0);
-  ASSERT_EQ(granfem("run " + without.string() + " --out " + (d.path / "without").string() + " --quiet", d.path / "l2").code, 0);
+  ASSERT_EQ(granfem("run " + with.string() + " --out " + (d.path / "with").string() + " --quiet", d.path / "l1").code,
+            0);
+  ASSERT_EQ(
+      granfem("run " + without.string() + " --out " + (d.path / "without").string() + " --quiet", d.path / "l2").code,
+      0);
   const json a = read_json(d.path / "with" / "report.json"), b = read_json(d.path / "without" / "report.json");
   // Preconditions: grains slept and woke (collisions happened), and jumps happened.
   ASSERT_GT(b["counters"]["wakes"].get<int>(), 10);
@@ -290,7 +297,8 @@ TEST(CliRuns, JumpsBetweenContactsGiveTheSameHistoriesBitForBitInFewerSteps) {
   EXPECT_EQ(a["counters"]["wakes"], b["counters"]["wakes"]);
   for (const char* f : {"histories/energy.csv", "histories/von_mises.csv", "histories/grain_kinetic_energy.csv"})
     EXPECT_TRUE(!read_text(d.path / "without" / f).empty() &&
-                read_text(d.path / "with" / f) == read_text(d.path / "without" / f)) << f;
+                read_text(d.path / "with" / f) == read_text(d.path / "without" / f))
+        << f;
   EXPECT_EQ(a["energy"], b["energy"]);
 }
 
@@ -302,8 +310,8 @@ TEST(CliRuns, MassScalingKindAndAddedMassAreInTheReport) {
   // modes' share, trace(M P) / trace(M) ~ 2 % (tests/unit/test_selective_mass_scaling.cpp).
   for (const std::string kind : {"selective", "uniform"}) {
     TempDir d;
-    const fs::path cfg = d.write("m.json", tiny_with(R"({"solver": {"mass_scaling": {"kind": ")" + kind +
-                                                      R"(", "dt_target": "2e-7 s"}}})"));
+    const fs::path cfg = d.write(
+        "m.json", tiny_with(R"({"solver": {"mass_scaling": {"kind": ")" + kind + R"(", "dt_target": "2e-7 s"}}})"));
     const fs::path out = d.path / "out";
     const Result r = granfem("run " + cfg.string() + " --out " + out.string() + " --steps 10 --quiet", d.path / "log");
     ASSERT_EQ(r.code, 0) << r.err;
@@ -322,9 +330,11 @@ TEST(CliRuns, MassScalingKindAndAddedMassAreInTheReport) {
 // finished run restores its last checkpoint and solves only the steps after it.
 TEST(CliRuns, ResumeRefusesACheckpointOfAnotherConfigOrTheOldFormat) {
   TempDir d;
-  const fs::path cfg = d.write("c.json", tiny_with(R"({"outputs": {"plots": false, "checkpoints": {"every": "0.002 ms"}}})"));
+  const fs::path cfg =
+      d.write("c.json", tiny_with(R"({"outputs": {"plots": false, "checkpoints": {"every": "0.002 ms"}}})"));
   const fs::path run = d.path / "run";
-  ASSERT_EQ(granfem("run " + cfg.string() + " --out " + run.string() + " --steps 120 --quiet", d.path / "log1").code, 0);
+  ASSERT_EQ(granfem("run " + cfg.string() + " --out " + run.string() + " --steps 120 --quiet", d.path / "log1").code,
+            0);
   const json first = read_json(run / "report.json");
   const std::int64_t steps = first["solver"]["steps"];
   ASSERT_EQ(steps, 120);
@@ -332,7 +342,8 @@ TEST(CliRuns, ResumeRefusesACheckpointOfAnotherConfigOrTheOldFormat) {
   // The run is complete: a resume restores its last checkpoint (before the
   // last step: checkpoints fall on their interval only), solves the steps
   // after it and ends with the same ledger, bit for bit.
-  Result r = granfem("run " + cfg.string() + " --out " + run.string() + " --steps 120 --resume --quiet", d.path / "log2");
+  Result r =
+      granfem("run " + cfg.string() + " --out " + run.string() + " --steps 120 --resume --quiet", d.path / "log2");
   ASSERT_EQ(r.code, 0) << r.err;
   json rep = read_json(run / "report.json");
   const std::int64_t from = rep["solver"]["resume"]["restored_from_step"];
@@ -342,7 +353,8 @@ TEST(CliRuns, ResumeRefusesACheckpointOfAnotherConfigOrTheOldFormat) {
   EXPECT_EQ(rep["energy"], first["energy"]);
 
   // Another config (a solver setting changed) in the same folder: refused.
-  const fs::path other = d.write("o.json", tiny_with(R"({"outputs": {"plots": false, "checkpoints": {"every": "0.002 ms"}},
+  const fs::path other =
+      d.write("o.json", tiny_with(R"({"outputs": {"plots": false, "checkpoints": {"every": "0.002 ms"}},
       "contact": {"friction": {"grain-grain": 0.5}}})"));
   r = granfem("run " + other.string() + " --out " + run.string() + " --steps 120 --resume --quiet", d.path / "log3");
   EXPECT_EQ(r.code, 1);

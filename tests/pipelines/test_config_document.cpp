@@ -44,12 +44,12 @@ TEST(Extends, ObjectsMergeArraysAndValuesReplace) {
       "solver": {"dt_safety": 0.8}, "scene": {"grains": [{"shape": "triangle"}], "packing": {"count": 12}}})");
   const json doc = load_config(child);
   EXPECT_FALSE(doc.contains("extends"));
-  EXPECT_EQ(doc["description"], "base");                 // inherited value
-  EXPECT_EQ(doc["solver"]["t_end"], "1 ms");             // object merged: sibling key kept
-  EXPECT_EQ(doc["solver"]["dt_safety"], 0.8);            // value replaced
-  EXPECT_EQ(doc["scene"]["grains"].size(), 1u);          // array replaced, not merged
+  EXPECT_EQ(doc["description"], "base");         // inherited value
+  EXPECT_EQ(doc["solver"]["t_end"], "1 ms");     // object merged: sibling key kept
+  EXPECT_EQ(doc["solver"]["dt_safety"], 0.8);    // value replaced
+  EXPECT_EQ(doc["scene"]["grains"].size(), 1u);  // array replaced, not merged
   EXPECT_EQ(doc["scene"]["grains"][0]["shape"], "triangle");
-  EXPECT_EQ(doc["scene"]["packing"]["seed"], 3);         // nested object merged
+  EXPECT_EQ(doc["scene"]["packing"]["seed"], 3);  // nested object merged
   EXPECT_EQ(doc["scene"]["packing"]["count"], 12);
 }
 
@@ -81,8 +81,8 @@ TEST(Extends, ChainsResolveRelativeToEachFileAndCyclesAreRefused) {
 
 TEST(Set, OverridesWithTheSameValidation) {
   json doc = json::object();
-  apply_set(doc, "solver.t_end=2 ms");                   // not JSON: a string
-  apply_set(doc, "contact.friction.grain-grain=0.5");   // JSON number
+  apply_set(doc, "solver.t_end=2 ms");                 // not JSON: a string
+  apply_set(doc, "contact.friction.grain-grain=0.5");  // JSON number
   apply_set(doc, "render.edges=true");
   EXPECT_EQ(doc["solver"]["t_end"], "2 ms");
   EXPECT_EQ(doc["contact"]["friction"]["grain-grain"], 0.5);
@@ -93,7 +93,7 @@ TEST(Set, OverridesWithTheSameValidation) {
   apply_set(doc, "solver.dt_safety=1.5");
   EXPECT_THROW(read_run_config(doc), ConfigError);
   apply_set(doc, "solver.dt_safety=0.5");
-  apply_set(doc, "solver.dt_saftey=0.5");                // a typo is caught as an unknown key
+  apply_set(doc, "solver.dt_saftey=0.5");  // a typo is caught as an unknown key
   try {
     read_run_config(doc);
     FAIL();
@@ -137,7 +137,8 @@ TEST(Sweep, BadEntriesNameTheirPointer) {
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "config error: /sweep/key = \"contact\": must be a JSON pointer such as \"/contact/friction/grain-grain\", or an array of them");
+              "config error: /sweep/key = \"contact\": must be a JSON pointer such as "
+              "\"/contact/friction/grain-grain\", or an array of them");
   }
   try {
     expand_sweep(json::parse(R"({"sweep": {"key": "/solver/t_end", "values": []}})"));

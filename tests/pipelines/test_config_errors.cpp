@@ -27,11 +27,11 @@ std::string error_of(const json& doc) {
 }  // namespace
 
 TEST(ConfigErrors, UnknownKeyNamesPathAndAllowedKeys) {
-  EXPECT_EQ(error_of(json::parse(R"({"solver": {"t_ned": 1}})")),
-            "config error: /solver/t_ned = 1: unknown key (allowed: activity, damping_alpha, dt_fixed, dt_safety, "
-            "energy_alarm, energy_check_interval, hourglass_coefficient, mass_scaling, mass_scaling_dt, t_end, threads)");
-  EXPECT_EQ(error_of(json::parse(R"({"scnee": {}})")).substr(0, 47),
-            "config error: /scnee = {}: unknown key (allowed");
+  EXPECT_EQ(
+      error_of(json::parse(R"({"solver": {"t_ned": 1}})")),
+      "config error: /solver/t_ned = 1: unknown key (allowed: activity, damping_alpha, dt_fixed, dt_safety, "
+      "energy_alarm, energy_check_interval, hourglass_coefficient, mass_scaling, mass_scaling_dt, t_end, threads)");
+  EXPECT_EQ(error_of(json::parse(R"({"scnee": {}})")).substr(0, 47), "config error: /scnee = {}: unknown key (allowed");
 }
 
 TEST(ConfigErrors, MassScalingNeedsATargetAndOneForm) {
@@ -54,8 +54,7 @@ TEST(ConfigErrors, WrongTypeNamesWhatIsAllowed) {
             "length unit (m, mm, um, cm, in)");
   EXPECT_EQ(error_of(json::parse(R"({"scene": {"packing": {"count": 2.5}}})")),
             "config error: /scene/packing/count = 2.5: must be an integer");
-  EXPECT_EQ(error_of(json::parse(R"({"scene": {"cell": []}})")),
-            "config error: /scene/cell = []: must be an object");
+  EXPECT_EQ(error_of(json::parse(R"({"scene": {"cell": []}})")), "config error: /scene/cell = []: must be an object");
 }
 
 TEST(ConfigErrors, NegativeModulusAndDensity) {
@@ -83,8 +82,7 @@ TEST(ConfigErrors, RoughnessOutsideZeroOne) {
 TEST(ConfigErrors, SafetyFactorAboveOneAndEndTime) {
   EXPECT_EQ(error_of(json::parse(R"({"solver": {"dt_safety": 1.2}})")),
             "config error: /solver/dt_safety = 1.2: must be in (0, 1] [-]");
-  EXPECT_EQ(error_of(json::parse(R"({"solver": {"t_end": 0}})")),
-            "config error: /solver/t_end = 0: must be > 0 [s]");
+  EXPECT_EQ(error_of(json::parse(R"({"solver": {"t_end": 0}})")), "config error: /solver/t_end = 0: must be > 0 [s]");
   EXPECT_EQ(error_of(json::parse(R"({"solver": {"t_end": "-1 ms"}})")),
             "config error: /solver/t_end = -0.001: must be > 0 [s]");
 }
@@ -109,9 +107,9 @@ TEST(ConfigErrors, UnknownKeywordListsTheValidOnes) {
 }
 
 TEST(ConfigErrors, MissingOutlineFile) {
-  EXPECT_EQ(error_of(json::parse(
-                R"({"scene": {"grains": [{"shape": "outline", "outline_file": "no/such/star.txt"}]}})")),
-            "config error: /scene/grains/0/outline_file = \"no/such/star.txt\": file not found or unreadable");
+  EXPECT_EQ(
+      error_of(json::parse(R"({"scene": {"grains": [{"shape": "outline", "outline_file": "no/such/star.txt"}]}})")),
+      "config error: /scene/grains/0/outline_file = \"no/such/star.txt\": file not found or unreadable");
 }
 
 TEST(ConfigErrors, MalformedJsonNamesFileLineAndColumn) {

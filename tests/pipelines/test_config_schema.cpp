@@ -52,7 +52,8 @@ class MiniValidator {
     if (t == "boolean") return v.is_boolean();
     if (t == "number") return v.is_number();
     // 2020-12: an integer is any number with a zero fractional part.
-    if (t == "integer") return v.is_number_integer() || (v.is_number_float() && v.get<double>() == std::floor(v.get<double>()));
+    if (t == "integer")
+      return v.is_number_integer() || (v.is_number_float() && v.get<double>() == std::floor(v.get<double>()));
     return false;
   }
 
@@ -68,10 +69,27 @@ class MiniValidator {
   void fail(const std::string& where, const std::string& what) { errors_.push_back(where + ": " + what); }
 
   void check(const json& v, const json& s, const std::string& where) {
-    static const std::set<std::string> known = {
-        "$schema", "$defs", "title", "description", "default", "type", "enum", "properties",
-        "additionalProperties", "patternProperties", "items", "oneOf", "$ref", "minimum", "maximum",
-        "exclusiveMinimum", "exclusiveMaximum", "pattern", "minItems", "maxItems", "required"};
+    static const std::set<std::string> known = {"$schema",
+                                                "$defs",
+                                                "title",
+                                                "description",
+                                                "default",
+                                                "type",
+                                                "enum",
+                                                "properties",
+                                                "additionalProperties",
+                                                "patternProperties",
+                                                "items",
+                                                "oneOf",
+                                                "$ref",
+                                                "minimum",
+                                                "maximum",
+                                                "exclusiveMinimum",
+                                                "exclusiveMaximum",
+                                                "pattern",
+                                                "minItems",
+                                                "maxItems",
+                                                "required"};
     for (const auto& [k, unused] : s.items())
       if (!known.count(k)) fail(where, "schema keyword " + k + " is not implemented by the test's validator");
     if (s.contains("$ref")) {
@@ -97,8 +115,10 @@ class MiniValidator {
       const double x = v.get<double>();
       if (s.contains("minimum") && !(x >= s["minimum"].get<double>())) fail(where, "below minimum");
       if (s.contains("maximum") && !(x <= s["maximum"].get<double>())) fail(where, "above maximum");
-      if (s.contains("exclusiveMinimum") && !(x > s["exclusiveMinimum"].get<double>())) fail(where, "<= exclusiveMinimum");
-      if (s.contains("exclusiveMaximum") && !(x < s["exclusiveMaximum"].get<double>())) fail(where, ">= exclusiveMaximum");
+      if (s.contains("exclusiveMinimum") && !(x > s["exclusiveMinimum"].get<double>()))
+        fail(where, "<= exclusiveMinimum");
+      if (s.contains("exclusiveMaximum") && !(x < s["exclusiveMaximum"].get<double>()))
+        fail(where, ">= exclusiveMaximum");
     }
     if (v.is_string() && s.contains("pattern") &&
         !std::regex_search(v.get<std::string>(), std::regex(s["pattern"].get<std::string>(), std::regex::ECMAScript)))
@@ -205,9 +225,11 @@ TEST(ConfigSchema, RefusesWhatTheParserRefusesAndAcceptsTheSpecialForms) {
       "grain_area": "0.07 in^2"}, "materials": {"steel": {"E": "210 GPa", "rho": "7850 kg/m^3"}},
       "solver": {"t_end": "1 ms"}, "contact": {"friction": {"grain-grain": 0.25, "grain-wall":
       {"static": 0.3, "dynamic": 0.2, "decay": 0.1}}},
-      "sweep": {"key": "/contact/friction/grain-grain", "values": [0, 0.25]}})").empty());
-  EXPECT_TRUE(errors(R"({"sweep": [{"key": ["/solver/t_end", "/outputs/vtu/every"], "values": ["1 ms"], "name": "t"}]})")
+      "sweep": {"key": "/contact/friction/grain-grain", "values": [0, 0.25]}})")
                   .empty());
+  EXPECT_TRUE(
+      errors(R"({"sweep": [{"key": ["/solver/t_end", "/outputs/vtu/every"], "values": ["1 ms"], "name": "t"}]})")
+          .empty());
   // Refused, each with the pointer named.
   auto refused_at = [&](const char* text, const std::string& where) {
     const auto e = errors(text);
@@ -215,12 +237,12 @@ TEST(ConfigSchema, RefusesWhatTheParserRefusesAndAcceptsTheSpecialForms) {
     for (const auto& m : e) found |= m.rfind(where + ":", 0) == 0;
     EXPECT_TRUE(found) << text << " -> " << joined(e);
   };
-  refused_at(R"({"solver": {"t_endd": 1}})", "/solver/t_endd");                          // unknown key
+  refused_at(R"({"solver": {"t_endd": 1}})", "/solver/t_endd");                             // unknown key
   refused_at(R"({"scene": {"grains": [{"shape": "hexagon"}]}})", "/scene/grains/0/shape");  // not in the enum
   refused_at(R"({"materials": {"steel": {"E": -1}}})", "/materials/steel/E");               // > 0
-  refused_at(R"({"solver": {"t_end": "12 in"}})", "/solver/t_end");                      // a length for a time
-  refused_at(R"({"contact": {"damping_ratio": "0.5"}})", "/contact/damping_ratio");      // dimensionless: number only
+  refused_at(R"({"solver": {"t_end": "12 in"}})", "/solver/t_end");                         // a length for a time
+  refused_at(R"({"contact": {"damping_ratio": "0.5"}})", "/contact/damping_ratio");  // dimensionless: number only
   refused_at(R"({"contact": {"friction": {"grain-grain": {"mu": 1}}}})", "/contact/friction/grain-grain");
-  refused_at(R"({"sweep": {"values": [1]}})", "/sweep");                                 // key required
-  refused_at(R"({"render": {"width": 8}})", "/render/width");                            // in [16, 8192]
+  refused_at(R"({"sweep": {"values": [1]}})", "/sweep");       // key required
+  refused_at(R"({"render": {"width": 8}})", "/render/width");  // in [16, 8192]
 }

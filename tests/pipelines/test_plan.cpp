@@ -17,7 +17,7 @@ bool skipped(const Plan& p, const std::string& what) {
 
 TEST(Plan, StepOfTimeLandsDecimalMultiplesOnTheirStep) {
   EXPECT_EQ(step_of_time(0.0, 1e-7), 0);
-  EXPECT_EQ(step_of_time(1e-3, 1e-7), 10000);   // 1e-3 / 1e-7 is 9999.999999999998 in doubles
+  EXPECT_EQ(step_of_time(1e-3, 1e-7), 10000);  // 1e-3 / 1e-7 is 9999.999999999998 in doubles
   EXPECT_EQ(step_of_time(1.00001e-3, 1e-7), 10001);
 }
 

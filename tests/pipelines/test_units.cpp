@@ -25,7 +25,7 @@ TEST(Units, PaperValuesConvertToSI) {
 
 TEST(Units, WrongQuantityOrGarbageIsRefused) {
   EXPECT_FALSE(parse_quantity("12 s", Quantity::length));
-  EXPECT_FALSE(parse_quantity("12", Quantity::length));      // a string needs a unit
+  EXPECT_FALSE(parse_quantity("12", Quantity::length));  // a string needs a unit
   EXPECT_FALSE(parse_quantity("in", Quantity::length));
   EXPECT_FALSE(parse_quantity("12 inches", Quantity::length));
   EXPECT_FALSE(parse_quantity("nan m", Quantity::length));

@@ -59,12 +59,22 @@ json simulate() {
   solver.update_energy();
   const granfem::EnergyLedger& l = solver.energy();
   const granfem::ContactStats& cs = solver.contact()->stats();
-  return {{"settings", {{"steps", solver.step_count()}, {"dt", solver.dt()}, {"elements", rep.elements},
-                        {"particles", rep.particles}, {"threads", solver.threads()}}},
-          {"ledger", {{"kinetic", l.kinetic}, {"internal", l.internal}, {"hourglass", l.hourglass},
-                      {"contact", l.contact}, {"friction_dissipated", l.friction_dissipated},
-                      {"damping_dissipated", l.damping_dissipated}, {"external_work", l.external_work},
-                      {"initial_total", l.initial_total}, {"balance_error", l.balance_error()}}},
+  return {{"settings",
+           {{"steps", solver.step_count()},
+            {"dt", solver.dt()},
+            {"elements", rep.elements},
+            {"particles", rep.particles},
+            {"threads", solver.threads()}}},
+          {"ledger",
+           {{"kinetic", l.kinetic},
+            {"internal", l.internal},
+            {"hourglass", l.hourglass},
+            {"contact", l.contact},
+            {"friction_dissipated", l.friction_dissipated},
+            {"damping_dissipated", l.damping_dissipated},
+            {"external_work", l.external_work},
+            {"initial_total", l.initial_total},
+            {"balance_error", l.balance_error()}}},
           {"contact", {{"max_active_pairs", cs.max_active_pairs}, {"max_penetration", cs.max_penetration}}}};
 }
 

@@ -37,7 +37,8 @@ inline void expect_matches_reference(const RgbImage& img, const std::string& nam
     std::printf("regenerated %s\n", ref.c_str());
     return;
   }
-  ASSERT_TRUE(std::filesystem::exists(ref)) << ref << " missing: regenerate with GRANFEM_REGENERATE_RENDER_REFERENCES=1";
+  ASSERT_TRUE(std::filesystem::exists(ref))
+      << ref << " missing: regenerate with GRANFEM_REGENERATE_RENDER_REFERENCES=1";
   const RgbImage want = read_png(ref);
   const CompareResult r = compare_images(img, want);
   if (!r.match) {

@@ -57,7 +57,8 @@ TEST(ForceChains, ThresholdKeepsOnlyForcesAboveIt) {
   EXPECT_DOUBLE_EQ(set.threshold_fn, 187.5);
   ASSERT_EQ(set.segments.size(), 2u);
   for (const auto& seg : set.segments) EXPECT_GE(seg.fn, 187.5);
-  EXPECT_DOUBLE_EQ(set.segments.front().width_px, s.min_width_px + (s.max_width_px - s.min_width_px) * (200 - 187.5) / (400 - 187.5));
+  EXPECT_DOUBLE_EQ(set.segments.front().width_px,
+                   s.min_width_px + (s.max_width_px - s.min_width_px) * (200 - 187.5) / (400 - 187.5));
 }
 
 TEST(ForceChains, WallContactEndsAtTheContactPoint) {

@@ -55,7 +55,8 @@ TEST(FringeRenderer, KnownStressLandsInItsBandAtItsPixel) {
   // 10 cells in a row over [0, 1] m, cell i carries (10 i + 5) MPa. With a
   // fixed range [0, 100] MPa in 10 bands, cell i lies in the middle of band i,
   // so its pixels must show band i's colour exactly (lighting is off).
-  Frame f = synthetic::grid_frame(10, 1, 0, 1, 0, 0.1, [](double x, double) { return (std::floor(x * 10) * 10 + 5) * 1e6; });
+  Frame f =
+      synthetic::grid_frame(10, 1, 0, 1, 0, 0.1, [](double x, double) { return (std::floor(x * 10) * 10 + 5) * 1e6; });
   FringeSettings s = small();
   s.bands = 10;
   s.range = RangeMode::fixed;
@@ -146,7 +147,8 @@ TEST(FringeRenderer, MatchesReferenceImages) {
   synthetic::expect_matches_reference(r.render(f), "fringe_two_grains_viridis_nodal_chains");
 
   // The wide shear-cell shape puts the scalar bar below the mesh.
-  Frame cell = synthetic::grid_frame(60, 8, 0, 0.3048, 0, 0.04318, [](double x, double y) { return 1e6 * (1 + 50 * x + 30 * y); }, 6);
+  Frame cell = synthetic::grid_frame(
+      60, 8, 0, 0.3048, 0, 0.04318, [](double x, double y) { return 1e6 * (1 + 50 * x + 30 * y); }, 6);
   FringeSettings w = small();
   w.bands = 8;
   r.set_settings(w);

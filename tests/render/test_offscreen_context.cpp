@@ -148,6 +148,4 @@ TEST(OffscreenContext, UnknownBackendNameListsValidOnes) {
   EXPECT_STREQ(backend_name(Backend::osmesa), "osmesa");
 }
 
-TEST(OffscreenContext, RejectsEmptySize) {
-  EXPECT_THROW(OffscreenContext(Backend::osmesa, 0, 10), RenderError);
-}
+TEST(OffscreenContext, RejectsEmptySize) { EXPECT_THROW(OffscreenContext(Backend::osmesa, 0, 10), RenderError); }

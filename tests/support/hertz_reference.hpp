@@ -19,7 +19,7 @@ namespace granfem::hertz {
 constexpr Real kPi = 3.14159265358979323846;
 
 struct Cylinders {
-  Real R, E, nu;  // radius [m], Young's modulus [Pa], Poisson's ratio [-]
+  Real R, E, nu;                                          // radius [m], Young's modulus [Pa], Poisson's ratio [-]
   Real estar() const { return E / (2 * (1 - nu * nu)); }  // combined plane-strain modulus [Pa]
   Real half_width(Real P) const { return std::sqrt(4 * P * (R / 2) / (kPi * estar())); }
   Real approach(Real P) const {  // Johnson eq. (5.36), two equal cylinders [m]
@@ -74,7 +74,10 @@ inline Real axis_von_mises_max(Real nu, Real ds, int n, Real& depth) {
   for (int i = 1; i <= n; ++i) {
     const Real s = i * ds;
     const Real v = axis_von_mises(s, nu);
-    if (v > best) { best = v; depth = s; }
+    if (v > best) {
+      best = v;
+      depth = s;
+    }
   }
   return best;
 }
@@ -87,7 +90,10 @@ inline std::vector<Real> graded(Real h, Real fine, Real end, Real g) {
   Real step = h;
   while (c.back() < end) {
     step *= g;
-    if (c.back() + 1.5 * step >= end) { c.push_back(end); break; }
+    if (c.back() + 1.5 * step >= end) {
+      c.push_back(end);
+      break;
+    }
     c.push_back(c.back() + step);
   }
   return c;

@@ -6,8 +6,8 @@
 
 #include "solver/contact/boundary_extraction.hpp"
 #include "solver/core/errors.hpp"
-#include "solver/mesh/structured_mesh.hpp"
 #include "solver/mesh/grain_mesh.hpp"
+#include "solver/mesh/structured_mesh.hpp"
 
 namespace granfem {
 namespace {
@@ -31,7 +31,10 @@ Real chain_area(const Model& m, const BoundarySurface& s, Index c) {
 TEST(BoundaryExtraction, RectangleIsOneClosedCounterClockwiseChain) {
   Model m = steel();
   RectangleMeshSpec r;
-  r.lx = 3e-3; r.ly = 2e-3; r.nx = 3; r.ny = 2;
+  r.lx = 3e-3;
+  r.ly = 2e-3;
+  r.nx = 3;
+  r.ny = 2;
   add_rectangle_body(m, r);
   const BoundarySurface s = extract_boundary(m, 0.1);
   ASSERT_EQ(s.n_segments(), 10);  // 2 (3 + 2) edges on the perimeter
@@ -58,7 +61,10 @@ TEST(BoundaryExtraction, RectangleIsOneClosedCounterClockwiseChain) {
 TEST(BoundaryExtraction, PenaltyStiffnessIsScaleTimesBulkTimesLSquaredOverArea) {
   Model m = steel();
   RectangleMeshSpec r;
-  r.lx = 2e-3; r.ly = 1e-3; r.nx = 1; r.ny = 1;  // one 2 mm x 1 mm element
+  r.lx = 2e-3;
+  r.ly = 1e-3;
+  r.nx = 1;
+  r.ny = 1;  // one 2 mm x 1 mm element
   add_rectangle_body(m, r);
   const BoundarySurface s = extract_boundary(m, 0.1);
   const PlaneLame l = plane_lame(std::get<LinearElastic>(m.materials[0]), m.plane);

@@ -27,9 +27,13 @@ Model scattered_blocks(bool periodic, std::uint64_t seed) {
   auto u = [&](Real lo, Real hi) { return lo + (hi - lo) * static_cast<Real>(rng() >> 11) * 0x1.0p-53; };
   for (int b = 0; b < 40; ++b) {
     RectangleMeshSpec r;
-    r.lx = 1e-3; r.ly = 1e-3; r.nx = 2; r.ny = 2;
+    r.lx = 1e-3;
+    r.ly = 1e-3;
+    r.nx = 2;
+    r.ny = 2;
     // Some blocks straddle x_max in the periodic case (unwrapped coordinates).
-    r.x0 = u(0, 0.0205); r.y0 = u(0, 0.006);
+    r.x0 = u(0, 0.0205);
+    r.y0 = u(0, 0.006);
     add_rectangle_body(m, r);
   }
   return m;
@@ -64,7 +68,8 @@ void expect_grid_equals_brute_force(bool periodic) {
     PairSet got;
     for (Index i = 0; i < c.n_slots(); ++i) {
       if (i > 0) {  // sorted by (node, body), each slot's segments ascending
-        EXPECT_TRUE(std::make_pair(c.slot_node[i - 1], c.slot_body[i - 1]) < std::make_pair(c.slot_node[i], c.slot_body[i]));
+        EXPECT_TRUE(std::make_pair(c.slot_node[i - 1], c.slot_body[i - 1]) <
+                    std::make_pair(c.slot_node[i], c.slot_body[i]));
       }
       for (Index k = c.slot_begin[i]; k < c.slot_begin[i + 1]; ++k) {
         EXPECT_EQ(s.seg_body[c.item[k]], c.slot_body[i]);
@@ -88,7 +93,10 @@ TEST(BroadPhaseGrid, DistantBodiesProduceNoCandidates) {
   m.materials = {LinearElastic{}};
   for (int b = 0; b < 5; ++b) {
     RectangleMeshSpec r;
-    r.lx = 1e-3; r.ly = 1e-3; r.nx = 2; r.ny = 2;
+    r.lx = 1e-3;
+    r.ly = 1e-3;
+    r.nx = 2;
+    r.ny = 2;
     r.x0 = b * 5e-3;  // 4 mm apart, skin 0.2 mm
     add_rectangle_body(m, r);
   }
@@ -105,7 +113,10 @@ TEST(ContactSystemBroadPhase, RebuildsOnlyAfterHalfTheSkin) {
   m.materials = {LinearElastic{}};
   for (int b = 0; b < 2; ++b) {
     RectangleMeshSpec r;
-    r.lx = 1e-3; r.ly = 1e-3; r.nx = 2; r.ny = 2;
+    r.lx = 1e-3;
+    r.ly = 1e-3;
+    r.nx = 2;
+    r.ny = 2;
     r.x0 = b * 1.1e-3;
     add_rectangle_body(m, r);
   }
@@ -121,7 +132,7 @@ TEST(ContactSystemBroadPhase, RebuildsOnlyAfterHalfTheSkin) {
   move_body1(-0.45e-4);  // 0.45 skin: the list is still complete
   contact.add_forces(m, 1e-8, e, f, d, w);
   EXPECT_EQ(contact.stats().broad_phase_rebuilds, 1);
-  move_body1(-0.1e-4);   // 0.55 skin since the build: rebuild
+  move_body1(-0.1e-4);  // 0.55 skin since the build: rebuild
   contact.add_forces(m, 1e-8, e, f, d, w);
   EXPECT_EQ(contact.stats().broad_phase_rebuilds, 2);
   contact.add_forces(m, 1e-8, e, f, d, w);

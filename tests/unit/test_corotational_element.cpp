@@ -25,20 +25,21 @@ KernelCase make(ElementKind kind) {
   KernelCase s;
   s.m.materials = {LinearElastic{}};
   RectangleMeshSpec spec;
-  spec.lx = 2e-3; spec.ly = 1.5e-3; spec.nx = 4; spec.ny = 3;
+  spec.lx = 2e-3;
+  spec.ly = 1.5e-3;
+  spec.nx = 4;
+  spec.ny = 3;
   spec.kind = kind;
   spec.distortion = 0.2;
   add_rectangle_body(s.m, spec);
-  s.r = build_element_reference(s.m.blocks[0], s.m.nodes, LinearElastic{}, s.m.plane,
-                                s.m.thickness, 0.1);
+  s.r = build_element_reference(s.m.blocks[0], s.m.nodes, LinearElastic{}, s.m.plane, s.m.thickness, 0.1);
   s.cf.assign(2 * static_cast<size_t>(s.r.npe) * s.r.n, 0);
   return s;
 }
 
 corotational::Energies eval(KernelCase& s) {
   corotational::Energies en;
-  const int bad = element_forces(s.r, s.m.nodes.x.data(), s.m.nodes.y.data(), 0, s.r.n,
-                                 s.cf.data(), &en);
+  const int bad = element_forces(s.r, s.m.nodes.x.data(), s.m.nodes.y.data(), 0, s.r.n, s.cf.data(), &en);
   EXPECT_EQ(bad, 0);
   return en;
 }
@@ -107,8 +108,7 @@ TEST_P(CorotationalTest, ForcesAreMinusTheEnergyGradient) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllKinds, CorotationalTest,
-                         ::testing::Values(ElementKind::quad4_1pt, ElementKind::quad4_full,
-                                           ElementKind::tri3));
+                         ::testing::Values(ElementKind::quad4_1pt, ElementKind::quad4_full, ElementKind::tri3));
 
 TEST(HourglassControl, HourglassModeCarriesItsEnergyOnly) {
   // One square quad; the pattern u = q (1, -1, 1, -1) in x is invisible to the
@@ -118,8 +118,7 @@ TEST(HourglassControl, HourglassModeCarriesItsEnergyOnly) {
   RectangleMeshSpec spec;
   spec.lx = spec.ly = 1e-3;
   add_rectangle_body(m, spec);
-  ElementReference r = build_element_reference(m.blocks[0], m.nodes, LinearElastic{}, m.plane,
-                                               m.thickness, 0.1);
+  ElementReference r = build_element_reference(m.blocks[0], m.nodes, LinearElastic{}, m.plane, m.thickness, 0.1);
   const Real q = 1e-7, h[4] = {1, -1, 1, -1};
   for (int a = 0; a < 4; ++a) m.nodes.x[r.conn[a]] += q * h[a];
   std::vector<Real> cf(8);  // (fx, fy) per corner

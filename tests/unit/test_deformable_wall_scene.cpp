@@ -9,8 +9,8 @@
 #include <string>
 
 #include "solver/core/errors.hpp"
-#include "solver/scene/deformable_wall.hpp"
 #include "solver/mesh/grain_mesh.hpp"
+#include "solver/scene/deformable_wall.hpp"
 #include "solver/scene/rough_wall.hpp"
 #include "solver/scene/scene_spec.hpp"
 
@@ -219,7 +219,6 @@ TEST(DeformableWallScene, UnsupportedCombinationsAreRefusedClearly) {
   s.cell.bottom.elements_through = 0;
   EXPECT_NE(message_of(s).find("elements_through must be >= 1"), std::string::npos) << message_of(s);
 }
-
 
 // A rough deformable wall: the rigid wall's asperity layout (rough_wall.hpp)
 // meshed into the strip by Gmsh. Checked: the achieved R and the packing

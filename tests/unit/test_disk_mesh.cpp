@@ -37,7 +37,10 @@ std::set<Index> boundary_nodes(const GrainMesh& m) {
   std::set<Index> b;
   for (const auto& [edge, count] : edges) {
     EXPECT_LE(count, 2) << "edge shared by more than two elements";
-    if (count == 1) { b.insert(edge.first); b.insert(edge.second); }
+    if (count == 1) {
+      b.insert(edge.first);
+      b.insert(edge.second);
+    }
   }
   return b;
 }

@@ -20,7 +20,10 @@ Model distorted(ElementKind kind) {
   m.materials = {LinearElastic{}};
   m.thickness = 0.02;
   RectangleMeshSpec s;
-  s.lx = 3e-3; s.ly = 2e-3; s.nx = 6; s.ny = 4;
+  s.lx = 3e-3;
+  s.ly = 2e-3;
+  s.nx = 6;
+  s.ny = 4;
   s.kind = kind;
   s.distortion = 0.2;
   add_rectangle_body(m, s);
@@ -31,8 +34,7 @@ class ElementReferenceTest : public ::testing::TestWithParam<ElementKind> {};
 
 TEST_P(ElementReferenceTest, GradientsReproduceConstantAndLinearFields) {
   Model m = distorted(GetParam());
-  const ElementReference r = build_element_reference(m.blocks[0], m.nodes, LinearElastic{},
-                                                     m.plane, m.thickness, 0.1);
+  const ElementReference r = build_element_reference(m.blocks[0], m.nodes, LinearElastic{}, m.plane, m.thickness, 0.1);
   // sum_a grad N_a = 0 (constants) and sum_a X_a (x) grad N_a = I (linear fields),
   // to round-off: 1e-12 relative to |grad N| ~ 1/h ~ 2e3 1/m.
   for (int p = 0; p < r.npt; ++p)
@@ -41,9 +43,12 @@ TEST_P(ElementReferenceTest, GradientsReproduceConstantAndLinearFields) {
       for (int a = 0; a < r.npe; ++a) {
         const Real gx = r.gx[(p * r.npe + a) * r.n + e], gy = r.gy[(p * r.npe + a) * r.n + e];
         const Index node = r.conn[a * r.n + e];
-        sx += gx; sy += gy;
-        xx += m.nodes.x0[node] * gx; xy += m.nodes.x0[node] * gy;
-        yx += m.nodes.y0[node] * gx; yy += m.nodes.y0[node] * gy;
+        sx += gx;
+        sy += gy;
+        xx += m.nodes.x0[node] * gx;
+        xy += m.nodes.x0[node] * gy;
+        yx += m.nodes.y0[node] * gx;
+        yy += m.nodes.y0[node] * gy;
         scale = std::max(scale, std::abs(gx) + std::abs(gy));
       }
       EXPECT_NEAR(sx, 0, 1e-12 * scale);
@@ -57,8 +62,7 @@ TEST_P(ElementReferenceTest, GradientsReproduceConstantAndLinearFields) {
 
 TEST_P(ElementReferenceTest, WeightsIntegrateTheAreaAndMassesAddUp) {
   Model m = distorted(GetParam());
-  const ElementReference r = build_element_reference(m.blocks[0], m.nodes, LinearElastic{},
-                                                     m.plane, m.thickness, 0.1);
+  const ElementReference r = build_element_reference(m.blocks[0], m.nodes, LinearElastic{}, m.plane, m.thickness, 0.1);
   Real area = 0;
   for (Real w : r.wt) area += w;
   // Interior nodes moved inside the rectangle: the total area is unchanged.
@@ -94,13 +98,11 @@ TEST_P(ElementReferenceTest, DegenerateElementRefusedById) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllKinds, ElementReferenceTest,
-                         ::testing::Values(ElementKind::quad4_1pt, ElementKind::quad4_full,
-                                           ElementKind::tri3));
+                         ::testing::Values(ElementKind::quad4_1pt, ElementKind::quad4_full, ElementKind::tri3));
 
 TEST(HourglassBaseVectors, OrthogonalToRigidAndLinearFields) {
   Model m = distorted(ElementKind::quad4_1pt);
-  const ElementReference r = build_element_reference(m.blocks[0], m.nodes, LinearElastic{},
-                                                     m.plane, m.thickness, 0.1);
+  const ElementReference r = build_element_reference(m.blocks[0], m.nodes, LinearElastic{}, m.plane, m.thickness, 0.1);
   for (Index e = 0; e < r.n; ++e) {
     Real g1 = 0, gx = 0, gy = 0, gh = 0;
     const Real h[4] = {1, -1, 1, -1};
@@ -130,8 +132,7 @@ TEST(StableStep, SquareQuadOnePointMatchesClosedForm) {
   RectangleMeshSpec s;
   s.lx = s.ly = 1e-3;
   add_rectangle_body(m, s);
-  const ElementReference r = build_element_reference(m.blocks[0], m.nodes, LinearElastic{},
-                                                     m.plane, m.thickness, 0.1);
+  const ElementReference r = build_element_reference(m.blocks[0], m.nodes, LinearElastic{}, m.plane, m.thickness, 0.1);
   const PlaneLame l = plane_lame(LinearElastic{}, m.plane);
   const Real h = 1e-3, rho = 7850;
   const Real w2 = (8 * (l.lambda + l.mu) + 0.2 * (l.lambda + 2 * l.mu)) / (rho * h * h);

@@ -86,7 +86,10 @@ TEST(ExplicitSolver, FreeFlightOfAnUnstressedBodyIsExact) {
   s.nx = s.ny = 3;
   s.lx = s.ly = 3e-3;
   add_rectangle_body(m, s);
-  for (Index i = 0; i < m.nodes.n_nodes(); ++i) { m.nodes.vx[i] = 0.25; m.nodes.vy[i] = -0.5; }
+  for (Index i = 0; i < m.nodes.n_nodes(); ++i) {
+    m.nodes.vx[i] = 0.25;
+    m.nodes.vy[i] = -0.5;
+  }
   SolverSettings st;
   st.threads = 1;
   ExplicitSolver solver(m, st);
@@ -110,8 +113,10 @@ TEST(ExplicitSolver, PrescribedVelocityHoldsAndItsWorkIsBooked) {
   Model m;
   m.materials = {LinearElastic{}};
   RectangleMeshSpec s;
-  s.nx = 20; s.ny = 2;
-  s.lx = 0.01; s.ly = 1e-3;
+  s.nx = 20;
+  s.ny = 2;
+  s.lx = 0.01;
+  s.ly = 1e-3;
   add_rectangle_body(m, s);
   for (Index j = 0; j <= s.ny; ++j) {
     PrescribedVelocity left, right;
@@ -177,7 +182,10 @@ TEST(ExplicitSolver, WallsAdvanceAndPeriodicWrapKeepsStress) {
     }
   }
   ASSERT_TRUE(wrapped);
-  for (int k = 0; k < 20; ++k) { solver.step(); reference.step(); }  // and it keeps going
+  for (int k = 0; k < 20; ++k) {
+    solver.step();
+    reference.step();
+  }  // and it keeps going
   solver.von_mises(vm);
   reference.von_mises(vm_ref);
   // The shifted body deforms exactly as the unshifted one: F = sum x_a grad N_a

@@ -50,7 +50,7 @@ TEST(CoulombElasticSlip, WorkEqualsStoredPlusDissipatedOverACycle) {
     if (!r.slipping) {
       work += -0.5 * (ft + r.ft) * v * dt;
     } else {
-      const Real elastic = (r.ft - ft) / (-kt);           // slip taken elastically
+      const Real elastic = (r.ft - ft) / (-kt);  // slip taken elastically
       work += -0.5 * (ft + r.ft) * elastic + std::abs(r.ft) * std::abs(v * dt - elastic);
     }
     dissipated += r.dissipated;
@@ -68,7 +68,11 @@ TEST(FrictionPairs, CoefficientsApplyPerPairOfGroups) {
     Model m;
     m.materials = {LinearElastic{}};
     RectangleMeshSpec r;
-    r.lx = 2e-3; r.ly = 1e-3; r.nx = 2; r.ny = 1; r.y0 = -1e-6;  // pressed 1 um into the wall
+    r.lx = 2e-3;
+    r.ly = 1e-3;
+    r.nx = 2;
+    r.ny = 1;
+    r.y0 = -1e-6;  // pressed 1 um into the wall
     add_rectangle_body(m, r);
     m.nodes.mass.assign(m.nodes.n_nodes(), 1e-3);
     m.nodes.vx.assign(m.nodes.n_nodes(), 0.1);

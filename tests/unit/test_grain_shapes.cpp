@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "solver/core/errors.hpp"
-#include "solver/scene/grain_shapes.hpp"
 #include "solver/mesh/mesh_quality.hpp"
+#include "solver/scene/grain_shapes.hpp"
 
 namespace granfem {
 namespace {

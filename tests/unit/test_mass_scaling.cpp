@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "solver/mesh/structured_mesh.hpp"
 #include "solver/mesh/grain_mesh.hpp"
+#include "solver/mesh/structured_mesh.hpp"
 #include "solver/time/explicit_solver.hpp"
 
 namespace granfem {

@@ -30,9 +30,9 @@ TEST(LinearElastic, PlaneStrainWaveSpeedOfSteel) {
 }
 
 TEST(VonMises, UniaxialShearAndHydrostatic) {
-  EXPECT_DOUBLE_EQ(von_mises(2e8, 0, 0, 0), 2e8);                  // uniaxial: |s|
+  EXPECT_DOUBLE_EQ(von_mises(2e8, 0, 0, 0), 2e8);                    // uniaxial: |s|
   EXPECT_NEAR(von_mises(0, 0, 1e8, 0), std::sqrt(3.0) * 1e8, 1e-6);  // shear: sqrt(3) tau
-  EXPECT_EQ(von_mises(-5e7, -5e7, 0, -5e7), 0.0);                   // hydrostatic: 0
+  EXPECT_EQ(von_mises(-5e7, -5e7, 0, -5e7), 0.0);                    // hydrostatic: 0
   // Invariant under in-plane rotation (szz fixed): rotate (sxx, syy, sxy) by 0.7 rad.
   const Real a = 0.7, c = std::cos(a), s = std::sin(a);
   const Real sxx = 3e7, syy = -1e7, sxy = 2e7, szz = 5e6;

@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "solver/core/errors.hpp"
-#include "solver/scene/grain_shapes.hpp"
 #include "solver/mesh/mesh_quality.hpp"
+#include "solver/scene/grain_shapes.hpp"
 
 namespace granfem {
 namespace {
@@ -76,8 +76,7 @@ TEST(MeshQuality, LongStripIsRefusedByAspectRatio) {
     check_mesh_quality(one_quad({0, 0, 10, 0, 10, 1, 0, 1}), MeshQualityLimits{}, "grain kind 1 (rectangle)");
     FAIL() << "aspect 10 accepted";
   } catch (const SceneError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "mesh quality: grain kind 1 (rectangle): element 0 has aspect ratio 10 > limit 8");
+    EXPECT_EQ(std::string(e.what()), "mesh quality: grain kind 1 (rectangle): element 0 has aspect ratio 10 > limit 8");
   }
 }
 

@@ -9,8 +9,8 @@
 
 #include "solver/contact/contact_system.hpp"
 #include "solver/contact/node_to_segment.hpp"
-#include "solver/mesh/structured_mesh.hpp"
 #include "solver/mesh/grain_mesh.hpp"
+#include "solver/mesh/structured_mesh.hpp"
 #include "solver/time/explicit_solver.hpp"
 
 namespace granfem {
@@ -25,7 +25,7 @@ TEST(NodeToSegment, ProjectionGapAndNormal) {
   EXPECT_DOUBLE_EQ(p.ny, -1.0);
   const SegmentProjection q = project_on_segment(1.5, 0.1, 0, 0, 2, 0);
   EXPECT_DOUBLE_EQ(q.xi, 0.75);
-  EXPECT_DOUBLE_EQ(q.gap, -0.1);  // inside the body
+  EXPECT_DOUBLE_EQ(q.gap, -0.1);                                 // inside the body
   EXPECT_DOUBLE_EQ(distance_to_segment(3, 0, 0, 0, 2, 0), 1.0);  // clamped to b
 }
 
@@ -35,11 +35,16 @@ Model two_blocks(Real overlap, Real shift_x) {
   Model m;
   m.materials = {LinearElastic{}};
   RectangleMeshSpec lower;
-  lower.lx = 4e-3; lower.ly = 1e-3; lower.nx = 4; lower.ny = 1;
+  lower.lx = 4e-3;
+  lower.ly = 1e-3;
+  lower.nx = 4;
+  lower.ny = 1;
   add_rectangle_body(m, lower);
   RectangleMeshSpec upper = lower;
-  upper.lx = 2e-3; upper.nx = 2;
-  upper.x0 = 1e-3 + shift_x; upper.y0 = 1e-3 - overlap;
+  upper.lx = 2e-3;
+  upper.nx = 2;
+  upper.x0 = 1e-3 + shift_x;
+  upper.y0 = 1e-3 - overlap;
   add_rectangle_body(m, upper);
   for (Real& mass : m.nodes.mass) mass = 1e-3;
   return m;
@@ -65,7 +70,8 @@ TEST(NodeToSegment, ForceIsMinusGradientOfPenaltyEnergy) {
   // penetration) gives ~1e-7 relative truncation error.
   const Real h = 1e-9;
   Real fmax = 0;
-  for (Index i = 0; i < m.nodes.n_nodes(); ++i) fmax = std::max({fmax, std::abs(m.nodes.fx[i]), std::abs(m.nodes.fy[i])});
+  for (Index i = 0; i < m.nodes.n_nodes(); ++i)
+    fmax = std::max({fmax, std::abs(m.nodes.fx[i]), std::abs(m.nodes.fy[i])});
   for (Index i = 0; i < m.nodes.n_nodes(); ++i)
     for (int comp = 0; comp < 2; ++comp) {
       Model p = m, q = m;
@@ -109,8 +115,12 @@ TEST(NodeToSegment, SinglePairEqualsSamePairAmongManyBodies) {
   Model crowd = alone;
   for (int b = 0; b < 30; ++b) {  // distant bodies, some touching each other
     RectangleMeshSpec r;
-    r.lx = 1e-3; r.ly = 1e-3; r.nx = 2; r.ny = 2;
-    r.x0 = 0.02 + (b % 10) * 0.99e-3; r.y0 = 0.01 + (b / 10) * 2e-3;
+    r.lx = 1e-3;
+    r.ly = 1e-3;
+    r.nx = 2;
+    r.ny = 2;
+    r.x0 = 0.02 + (b % 10) * 0.99e-3;
+    r.y0 = 0.01 + (b / 10) * 2e-3;
     add_rectangle_body(crowd, r);
   }
   crowd.nodes.mass.assign(crowd.nodes.n_nodes(), 1e-3);
@@ -135,11 +145,18 @@ TEST(NodeToSegment, PassThroughIsReportedNotHidden) {
   Model m;
   m.materials = {LinearElastic{}};
   RectangleMeshSpec lower;
-  lower.lx = 4e-3; lower.ly = 4e-3; lower.nx = 4; lower.ny = 4;
+  lower.lx = 4e-3;
+  lower.ly = 4e-3;
+  lower.nx = 4;
+  lower.ny = 4;
   add_rectangle_body(m, lower);
   RectangleMeshSpec upper;
-  upper.lx = 2e-3; upper.ly = 1e-3; upper.nx = 2; upper.ny = 1;
-  upper.x0 = 1.25e-3; upper.y0 = 4e-3 - 0.7e-3;
+  upper.lx = 2e-3;
+  upper.ly = 1e-3;
+  upper.nx = 2;
+  upper.ny = 1;
+  upper.x0 = 1.25e-3;
+  upper.y0 = 4e-3 - 0.7e-3;
   add_rectangle_body(m, upper);
   m.nodes.mass.assign(m.nodes.n_nodes(), 1e-3);
   ContactSettings wide;

@@ -6,9 +6,9 @@
 #include <cmath>
 
 #include "solver/core/errors.hpp"
-#include "solver/scene/grain_shapes.hpp"
 #include "solver/mesh/mesh_quality.hpp"
 #include "solver/mesh/outline_mesh.hpp"
+#include "solver/scene/grain_shapes.hpp"
 
 namespace granfem {
 namespace {

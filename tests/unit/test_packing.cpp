@@ -22,9 +22,7 @@ PackingShape round_shape() {
   return {mesh_boundary_corners(m), mesh_bounding_radius(m), true};
 }
 
-PackingShape polygon_shape(const GrainMesh& m) {
-  return {mesh_boundary_corners(m), mesh_bounding_radius(m), false};
-}
+PackingShape polygon_shape(const GrainMesh& m) { return {mesh_boundary_corners(m), mesh_bounding_radius(m), false}; }
 
 PackingRegion paper_cell() {
   PackingRegion r;
@@ -145,7 +143,7 @@ TEST(Packing, ExactPolygonTestAllowsCloserThanBoundingCircles) {
   PlacedGrain a{0, 0, 0, 0}, b{0, 2 * half_short + 1e-4, 0, 0};
   EXPECT_TRUE(grains_clear(s, a, s, b, 0.9e-4, 0));
   EXPECT_FALSE(grains_clear(s, a, s, b, 1.1e-4, 0));
-  b.angle = pi / 2;  // crossed: they overlap
+  b.angle = pi / 2;                                 // crossed: they overlap
   EXPECT_FALSE(grains_clear(s, a, s, b, 1e-9, 0));  // (clearance exactly 0 counts as touching, not overlap)
 }
 
@@ -155,7 +153,7 @@ TEST(Packing, PeriodicImagesAreSeen) {
   PlacedGrain a{0.001, 0.02, 0, 0}, b{0.3048 - 0.001, 0.02, 0, 0};  // 2 mm apart through x = 0
   EXPECT_FALSE(grains_clear(s, a, s, b, 0, 0.3048));
   EXPECT_TRUE(grains_clear(s, a, s, b, 0, 0));  // without periodicity far apart
-  b.x = 0.3048 - (2 * r + 1e-4) + 0.001;  // centres 2 r + 0.1 mm apart through x = 0
+  b.x = 0.3048 - (2 * r + 1e-4) + 0.001;        // centres 2 r + 0.1 mm apart through x = 0
   EXPECT_TRUE(grains_clear(s, a, s, b, 0.9e-4, 0.3048));
 }
 
@@ -212,7 +210,9 @@ TEST(Packing, RandomSequentialOnlyJamsWithAClearError) {
     const std::string what = e.what();
     EXPECT_NE(what.find("packing: random sequential addition jammed: placed "), std::string::npos) << what;
     EXPECT_NE(what.find(" of 160 grains in 20000 attempts (max_attempts); use packing method "
-                        "lattice_shaken or fewer grains"), std::string::npos) << what;
+                        "lattice_shaken or fewer grains"),
+              std::string::npos)
+        << what;
   }
 }
 
@@ -224,7 +224,10 @@ TEST(Packing, TooManyForTheLatticeIsRefused) {
     FAIL() << "250 grains accepted";
   } catch (const SceneError& e) {
     EXPECT_EQ(std::string(e.what()).rfind("packing: 250 grains do not fit: a hexagonal lattice of their "
-                                          "bounding circles (diameter ", 0), 0u) << e.what();
+                                          "bounding circles (diameter ",
+                                          0),
+              0u)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find(" holds at most 234 in this cell"), std::string::npos) << e.what();
   }
 }

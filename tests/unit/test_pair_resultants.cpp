@@ -16,10 +16,17 @@ Model stack() {
   Model m;
   m.materials = {LinearElastic{}};
   RectangleMeshSpec lower;
-  lower.lx = 4e-3; lower.ly = 1e-3; lower.nx = 4; lower.ny = 1; lower.y0 = -1e-6;  // 1 um into the floor
+  lower.lx = 4e-3;
+  lower.ly = 1e-3;
+  lower.nx = 4;
+  lower.ny = 1;
+  lower.y0 = -1e-6;  // 1 um into the floor
   add_rectangle_body(m, lower);
   RectangleMeshSpec upper = lower;
-  upper.lx = 2e-3; upper.nx = 2; upper.x0 = 1.25e-3; upper.y0 = 1e-3 - 3e-6;  // 2 um into the lower block
+  upper.lx = 2e-3;
+  upper.nx = 2;
+  upper.x0 = 1.25e-3;
+  upper.y0 = 1e-3 - 3e-6;  // 2 um into the lower block
   add_rectangle_body(m, upper);
   m.nodes.mass.assign(m.nodes.n_nodes(), 1e-3);
   RigidWall floor;

@@ -28,9 +28,12 @@ TEST(RigidMotion, FitRecoversExactRigidMotion) {
   Model m = seven_node_body();
   RigidState truth = fit_rigid_motion(m, 0);  // at rest, reference placement
   EXPECT_NEAR(truth.theta, 0.0, 1e-15);
-  truth.cx += 0.25; truth.cy -= 0.1;
-  truth.theta = 2.0;        // beyond pi/2: the atan2 branch must hold
-  truth.vx = 0.3; truth.vy = -0.2; truth.omega = 17.0;
+  truth.cx += 0.25;
+  truth.cy -= 0.1;
+  truth.theta = 2.0;  // beyond pi/2: the atan2 branch must hold
+  truth.vx = 0.3;
+  truth.vy = -0.2;
+  truth.omega = 17.0;
   place_rigid_body(m, 0, truth, 0.0);
   const RigidState fit = fit_rigid_motion(m, 0);
   // Round-off only: coordinates ~0.25 m, so ~1e-16 relative; 1e-12 leaves margin.
@@ -46,7 +49,8 @@ TEST(RigidMotion, FitRecoversExactRigidMotion) {
 TEST(RigidMotion, FitConservesLinearAndAngularMomentum) {
   Model m = seven_node_body();
   RigidState s = fit_rigid_motion(m, 0);
-  s.vx = 0.1; s.omega = 5.0;
+  s.vx = 0.1;
+  s.omega = 5.0;
   place_rigid_body(m, 0, s, 0.0);
   // Superpose a non-rigid velocity (vibration) and a small deformation.
   for (Index i = 0; i < 7; ++i) {
@@ -74,7 +78,8 @@ TEST(RigidMotion, FitConservesLinearAndAngularMomentum) {
 TEST(RigidMotion, FreeFlightIsExactAfterManyTurns) {
   Model m = seven_node_body();
   RigidState s = fit_rigid_motion(m, 0);
-  s.vx = 0.01778; s.omega = 2 * pi * 3;
+  s.vx = 0.01778;
+  s.omega = 2 * pi * 3;
   RigidState moved = s;
   for (int k = 0; k < 1000; ++k) advance_free_flight(moved, 1e-2);  // 30 turns in 10 s
   place_rigid_body(m, 0, moved, 0.0);

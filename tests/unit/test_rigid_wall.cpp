@@ -15,7 +15,8 @@ namespace {
 RigidWall rough_bottom() {
   RigidWall w;
   w.name = "bottom";
-  w.nx = 0; w.ny = 1;
+  w.nx = 0;
+  w.ny = 1;
   w.asperity_radius = 1e-3;
   // Tangent t = (-ny, nx) = (-1, 0): s = -x. Asperities at x = 0, 5, 10 mm... of a 20 mm period.
   for (int k = 0; k < 4; ++k) w.asperity_s.push_back(-5e-3 * k);
@@ -58,14 +59,12 @@ TEST(RigidWall, CircleClearanceIsExactAgainstLineAndAsperities) {
   EXPECT_NEAR(circle_wall_clearance(w, false, 0, 2.5e-3, 1.5e-3, rc, 1.0), 0.5e-3, 1e-15);
   // Higher up (centre 3 mm above the line, 2 mm of line clearance): the
   // asperities decide, hypot(2.5, 3) - 2 = 1.905 mm.
-  EXPECT_NEAR(circle_wall_clearance(w, false, 0, 2.5e-3, 3e-3, rc, 1.0),
-              std::hypot(2.5e-3, 3e-3) - 2e-3, 1e-15);
+  EXPECT_NEAR(circle_wall_clearance(w, false, 0, 2.5e-3, 3e-3, rc, 1.0), std::hypot(2.5e-3, 3e-3) - 2e-3, 1e-15);
   // Overlapping asperity 1: negative.
   EXPECT_LT(circle_wall_clearance(w, false, 0, 5e-3, 1.5e-3, rc, 1.0), 0);
   // Period 20 mm: at x = 19 mm the nearest asperity is the image of x = 0 at
   // 20 mm (1 mm away), not x = 15 mm (4 mm away).
-  EXPECT_NEAR(circle_wall_clearance(w, true, 20e-3, 19e-3, 2.5e-3, rc, 1.0),
-              std::hypot(1e-3, 2.5e-3) - 2e-3, 1e-15);
+  EXPECT_NEAR(circle_wall_clearance(w, true, 20e-3, 19e-3, 2.5e-3, rc, 1.0), std::hypot(1e-3, 2.5e-3) - 2e-3, 1e-15);
   // Capped: a circle far above returns the cap.
   EXPECT_EQ(circle_wall_clearance(w, false, 0, 2.5e-3, 50e-3, rc, 1e-3), 1e-3);
 }
@@ -78,7 +77,12 @@ TEST(RigidWall, AsperityImageAcrossPeriodicBoundary) {
   m.x_min = -2.5e-3;
   m.x_max = 17.5e-3;
   RectangleMeshSpec r;
-  r.x0 = 19.6e-3; r.y0 = 0.95e-3; r.lx = 1e-3; r.ly = 1e-3; r.nx = 1; r.ny = 1;  // its corner sits on the image's top
+  r.x0 = 19.6e-3;
+  r.y0 = 0.95e-3;
+  r.lx = 1e-3;
+  r.ly = 1e-3;
+  r.nx = 1;
+  r.ny = 1;  // its corner sits on the image's top
   add_rectangle_body(m, r);
   m.walls.push_back(rough_bottom());
   const BoundarySurface s = extract_boundary(m, 0.1);
@@ -100,7 +104,11 @@ TEST(RigidWall, WallWorkIsForceTimesWallVelocity) {
   Model m;
   m.materials = {LinearElastic{}};
   RectangleMeshSpec r;
-  r.lx = 2e-3; r.ly = 1e-3; r.nx = 2; r.ny = 1; r.y0 = -1e-6;
+  r.lx = 2e-3;
+  r.ly = 1e-3;
+  r.nx = 2;
+  r.ny = 1;
+  r.y0 = -1e-6;
   add_rectangle_body(m, r);
   m.nodes.mass.assign(m.nodes.n_nodes(), 1e-3);
   RigidWall w;
@@ -115,7 +123,10 @@ TEST(RigidWall, WallWorkIsForceTimesWallVelocity) {
   const Real dt = 1e-6;
   c.add_forces(m, dt, e, f, d, work);
   Real fx = 0, fy = 0;
-  for (Index i = 0; i < m.nodes.n_nodes(); ++i) { fx += m.nodes.fx[i]; fy += m.nodes.fy[i]; }
+  for (Index i = 0; i < m.nodes.n_nodes(); ++i) {
+    fx += m.nodes.fx[i];
+    fy += m.nodes.fy[i];
+  }
   ASSERT_GT(fx, 0);  // dragged along +x by the moving wall
   EXPECT_NEAR(work, (fx * w.vx + fy * w.vy) * dt, 1e-12 * std::abs(work));
 }

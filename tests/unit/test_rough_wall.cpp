@@ -65,10 +65,16 @@ TEST(RoughWall, RoughnessOutsideZeroOneIsRefused) {
 TEST(RoughWall, RigidWallArcPositionsMapBackToX) {
   const RoughWallLayout l = layout_rough_wall(1, d, 0, 0.3048, true, "w");
   RigidWall bottom;  // at y = 0, normal +y: tangent (-1, 0)
-  bottom.px = 0; bottom.py = 0; bottom.nx = 0; bottom.ny = 1;
+  bottom.px = 0;
+  bottom.py = 0;
+  bottom.nx = 0;
+  bottom.ny = 1;
   apply_rough_wall(l, 0, bottom);
-  RigidWall top;     // at y = gap, normal -y: tangent (1, 0)
-  top.px = 0; top.py = 0.04318; top.nx = 0; top.ny = -1;
+  RigidWall top;  // at y = gap, normal -y: tangent (1, 0)
+  top.px = 0;
+  top.py = 0.04318;
+  top.nx = 0;
+  top.ny = -1;
   apply_rough_wall(l, 0.04318, top);
   ASSERT_EQ(bottom.asperity_s.size(), l.centres_x.size());
   for (std::size_t k = 0; k < l.centres_x.size(); ++k) {

@@ -15,9 +15,9 @@
 namespace granfem {
 namespace {
 
-constexpr Real inch = 0.0254;                 // [m]
+constexpr Real inch = 0.0254;                    // [m]
 constexpr Real paper_area = 0.07 * inch * inch;  // 0.07 in^2 = 4.516e-5 m^2
-constexpr Real U = 0.7 * inch;                 // wall speed 0.7 in/s [m/s]
+constexpr Real U = 0.7 * inch;                   // wall speed 0.7 in/s [m/s]
 
 SceneSpec paper_fig3a() {
   SceneSpec s;
@@ -80,7 +80,7 @@ TEST(SceneBuilder, PapersWallsAndInitialVelocities) {
   const RigidWall& bottom = m.walls[0];
   const RigidWall& top = m.walls[1];
   EXPECT_EQ(bottom.name, "bottom");
-  EXPECT_EQ(bottom.ny, 1);   // normals into the domain
+  EXPECT_EQ(bottom.ny, 1);  // normals into the domain
   EXPECT_EQ(top.ny, -1);
   EXPECT_DOUBLE_EQ(top.py, 1.7 * inch);
   EXPECT_DOUBLE_EQ(bottom.vx, U);  // rough bottom moving at U
@@ -180,9 +180,9 @@ TEST(SceneBuilder, KindsOfOneElementAndMaterialShareABlock) {
   SceneSpec s = paper_fig3a();
   s.materials.push_back(LinearElastic{70e9, 0.33, 2700});
   s.grains.resize(3);
-  s.grains[1].shape = GrainShape::diamond;               // quad4_1pt, material 0: block 0
+  s.grains[1].shape = GrainShape::diamond;  // quad4_1pt, material 0: block 0
   s.grains[2].shape = GrainShape::triangle;
-  s.grains[2].element = ElementKind::tri3;               // tri3, material 1: own block
+  s.grains[2].element = ElementKind::tri3;  // tri3, material 1: own block
   s.grains[2].material = 1;
   const Model m = build_scene(s);
   ASSERT_EQ(m.blocks.size(), 2u);
@@ -289,7 +289,8 @@ TEST(SceneBuilder, BadGrainMeshIsRefusedWithTheKindNamed) {
     FAIL() << "aspect-16 elements accepted";
   } catch (const SceneError& e) {
     EXPECT_EQ(std::string(e.what()).rfind("mesh quality: grain kind 1 (rectangle): element 0 has aspect ratio 16", 0),
-              0u) << e.what();
+              0u)
+        << e.what();
   }
   // The same kind passes when the limit allows it: the limits are the spec's.
   s.mesh_quality.max_aspect_ratio = 20;
@@ -333,8 +334,7 @@ TEST(AddGrain, AppendsBodyBlockAndRotatedNodes) {
   }
   for (Index e = 0; e < m.blocks[0].n_elements(); ++e) EXPECT_GT(signed_area(m, m.blocks[0], e), 0);
   // A tri3 mesh needs a tri3 kind: a quad kind refuses it.
-  EXPECT_THROW(add_grain(m, quads_to_triangles(g), 0, 0, 0, ElementKind::quad4_1pt, 0, 0, "x"),
-               SceneError);
+  EXPECT_THROW(add_grain(m, quads_to_triangles(g), 0, 0, 0, ElementKind::quad4_1pt, 0, 0, "x"), SceneError);
 }
 
 }  // namespace

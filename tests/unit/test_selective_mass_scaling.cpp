@@ -65,7 +65,7 @@ RigidState rigid_state(const Model& md) {
 TEST(SelectiveMassScaling, StepReachesTargetAndAddedMassIsReported) {
   Model a = disk(), b = disk();
   ExplicitSolver ref(a, SolverSettings{});
-  ExplicitSolver s(b, selective(2 * ref.dt()));  // beta = 4
+  ExplicitSolver s(b, selective(2 * ref.dt()));      // beta = 4
   EXPECT_NEAR(s.dt() / (2 * ref.dt()), 1.0, 1e-12);  // a square and a square root
   // The physical lumped masses are not changed (the added mass lives in the
   // deformation modes only); bitwise equal, the same assembly.
@@ -115,7 +115,10 @@ TEST(SelectiveMassScaling, EffectiveForcesKeepForceAndTorqueAndScaleTheRest) {
   sms.effective_forces(m, 1e-7, fx.data(), fy.data(), ex, ey, 1);  // at rest: no centripetal part
   Real fsx = 0, fsy = 0, esx = 0, esy = 0, tf = 0, te = 0, scale = 0;
   for (Index i = 0; i < n; ++i) {
-    fsx += fx[i]; fsy += fy[i]; esx += ex[i]; esy += ey[i];
+    fsx += fx[i];
+    fsy += fy[i];
+    esx += ex[i];
+    esy += ey[i];
     tf += m.nodes.x[i] * fy[i] - m.nodes.y[i] * fx[i];
     te += m.nodes.x[i] * ey[i] - m.nodes.y[i] * ex[i];
     scale += std::abs(fx[i]) + std::abs(fy[i]);
@@ -183,7 +186,7 @@ TEST(SelectiveMassScaling, FreeSpinningTranslatingGrainMovesAsWithoutScaling) {
   const Real vx = 0.3, vy = -0.2, w = 3000;  // [m/s], [rad/s]: rim speed 12 m/s
   ExplicitSolver ra(a, SolverSettings{});
   SolverSettings ss = selective(2 * ra.stable_dt() * 0.9);  // beta = 4 at safety 0.9
-  ss.dt_fixed = ra.dt();  // the same step as the unscaled run
+  ss.dt_fixed = ra.dt();                                    // the same step as the unscaled run
   ExplicitSolver rb(b, ss);
   set_rigid_velocity(a, vx, vy, w);
   set_rigid_velocity(b, vx, vy, w);
@@ -239,8 +242,8 @@ TEST(SelectiveMassScaling, LowestDeformationFrequencyDropsBySqrtBeta) {
     const RigidState s = rigid_state(m);
     Real q = 0;
     for (Index i = 0; i < m.nodes.n_nodes(); ++i)
-      q += m.nodes.mass[i] * ((m.nodes.x[i] - s.xc) * (m.nodes.x[i] - s.xc) -
-                              (m.nodes.y[i] - s.yc) * (m.nodes.y[i] - s.yc));
+      q += m.nodes.mass[i] *
+           ((m.nodes.x[i] - s.xc) * (m.nodes.x[i] - s.xc) - (m.nodes.y[i] - s.yc) * (m.nodes.y[i] - s.yc));
     return q;
   };
   std::vector<Real> cross_a, cross_b;  // zero-crossing times [s]
@@ -387,8 +390,7 @@ TEST(SelectiveMassScaling, TwoRunsAtTwoThreadsAgreeBitwise) {
     for (int k = 0; k < 4; ++k) {
       const Index b = add_grain(m, mesh_round(grain_area, 1), k * (2 * R + 1e-7), 0.3 * R * (k % 2), 0,
                                 ElementKind::quad4_1pt, 0, 0, "round");
-      for (Index i = m.bodies[b].node_begin; i < m.bodies[b].node_end; ++i)
-        m.nodes.vx[i] = k == 0 ? 0.5 : -0.1 * k;
+      for (Index i = m.bodies[b].node_begin; i < m.bodies[b].node_end; ++i) m.nodes.vx[i] = k == 0 ? 0.5 : -0.1 * k;
     }
     SolverSettings ss = selective(1.5e-7);
     ss.threads = 2;

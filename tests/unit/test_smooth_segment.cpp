@@ -58,12 +58,19 @@ Contact smooth_law(const Polygon& P, Real xs, Real ys, Real k) {
   for (int s = 0; s < P.n(); ++s) {
     const int id[4] = {P.wrap(s - 1), s, P.wrap(s + 1), P.wrap(s + 2)};
     Real x[4], y[4];
-    for (int j = 0; j < 4; ++j) { x[j] = P.x[id[j]]; y[j] = P.y[id[j]]; }
+    for (int j = 0; j < 4; ++j) {
+      x[j] = P.x[id[j]];
+      y[j] = P.y[id[j]];
+    }
     const SegmentProjection q = project_on_segment(xs, ys, x[1], y[1], x[2], y[2]);
     if (q.xi < -0.5 || q.xi > 1.5) continue;
     const CurveProjection p = project_on_curve(xs, ys, x, y, false, false, std::clamp(q.xi, Real(0), Real(1)));
     if (!p.ok || p.t < -1e-9 || p.t > 1 + 1e-9) continue;
-    if (std::abs(p.gap) < best_abs) { best_abs = std::abs(p.gap); best = p; best_s = s; }
+    if (std::abs(p.gap) < best_abs) {
+      best_abs = std::abs(p.gap);
+      best = p;
+      best_s = s;
+    }
   }
   if (best_s < 0 || best.gap >= 0) return c;
   const Real pen = -best.gap;
@@ -71,7 +78,10 @@ Contact smooth_law(const Polygon& P, Real xs, Real ys, Real k) {
   c.fy = k * pen * best.ny;
   c.energy = 0.5 * k * pen * pen;
   const int id[4] = {P.wrap(best_s - 1), best_s, P.wrap(best_s + 1), P.wrap(best_s + 2)};
-  for (int j = 0; j < 4; ++j) { c.mfx[id[j]] -= best.w[j] * c.fx; c.mfy[id[j]] -= best.w[j] * c.fy; }
+  for (int j = 0; j < 4; ++j) {
+    c.mfx[id[j]] -= best.w[j] * c.fx;
+    c.mfy[id[j]] -= best.w[j] * c.fy;
+  }
   return c;
 }
 
@@ -86,7 +96,11 @@ Contact averaged_normal_law(const Polygon& P, Real xs, Real ys, Real k) {
   for (int s = 0; s < P.n(); ++s) {
     const SegmentProjection p = project_on_segment(xs, ys, P.x[s], P.y[s], P.x[P.wrap(s + 1)], P.y[P.wrap(s + 1)]);
     if (p.xi < -1e-9 || p.xi > 1 + 1e-9) continue;
-    if (std::abs(p.gap) < best_abs) { best_abs = std::abs(p.gap); best = p; best_s = s; }
+    if (std::abs(p.gap) < best_abs) {
+      best_abs = std::abs(p.gap);
+      best = p;
+      best_s = s;
+    }
   }
   if (best_s < 0 || best.gap >= 0) return c;
   const int a = best_s, b = P.wrap(best_s + 1), pa = P.wrap(best_s - 1), nb = P.wrap(best_s + 2);
@@ -99,8 +113,10 @@ Contact averaged_normal_law(const Polygon& P, Real xs, Real ys, Real k) {
   c.fx = k * pen * nx;
   c.fy = k * pen * ny;
   c.energy = 0.5 * k * pen * pen;
-  c.mfx[a] -= (1 - xi) * c.fx; c.mfy[a] -= (1 - xi) * c.fy;
-  c.mfx[b] -= xi * c.fx; c.mfy[b] -= xi * c.fy;
+  c.mfx[a] -= (1 - xi) * c.fx;
+  c.mfy[a] -= (1 - xi) * c.fy;
+  c.mfx[b] -= xi * c.fx;
+  c.mfy[b] -= xi * c.fy;
   return c;
 }
 
@@ -187,8 +203,13 @@ TEST(SmoothSegment, C1AcrossVerticesAndKeepsTheMeshArea) {
     for (int i = 0; i < 400; ++i) {
       Real x, y, dx, dy;
       curve_point(P, s, i / 400.0, x, y, dx, dy);
-      if (s == 0 && i == 0) { x0 = x; y0 = y; } else area += 0.5 * (px * y - x * py);
-      px = x; py = y;
+      if (s == 0 && i == 0) {
+        x0 = x;
+        y0 = y;
+      } else
+        area += 0.5 * (px * y - x * py);
+      px = x;
+      py = y;
     }
   area += 0.5 * (px * y0 - x0 * py);
   const Real polygon = 0.5 * 16 * std::sin(2 * kPi / 16);
@@ -231,8 +252,12 @@ TEST(SmoothSegment, GapGradientIsExactAndMomentFree) {
   // master nodes against (n, -N_j n).
   const Polygon P = regular_polygon(16, 1.0);
   Real x[4], y[4];
-  for (int j = 0; j < 4; ++j) { x[j] = P.x[j]; y[j] = P.y[j]; }
-  x[2] += 0.01; y[3] -= 0.02;  // a distorted piece
+  for (int j = 0; j < 4; ++j) {
+    x[j] = P.x[j];
+    y[j] = P.y[j];
+  }
+  x[2] += 0.01;
+  y[3] -= 0.02;                                                                 // a distorted piece
   const Real xs = 0.5 * (x[1] + x[2]) - 0.03, ys = 0.5 * (y[1] + y[2]) - 0.01;  // inside
   auto gap = [&](const Real* xx, const Real* yy, Real sx, Real sy) {
     return project_on_curve(sx, sy, xx, yy, false, false, 0.5).gap;
@@ -248,8 +273,14 @@ TEST(SmoothSegment, GapGradientIsExactAndMomentFree) {
   Real mx = 0;
   for (int j = 0; j < 4; ++j) {
     Real xp[4], xm[4], yp[4], ym[4];
-    for (int q = 0; q < 4; ++q) { xp[q] = xm[q] = x[q]; yp[q] = ym[q] = y[q]; }
-    xp[j] += h; xm[j] -= h; yp[j] += h; ym[j] -= h;
+    for (int q = 0; q < 4; ++q) {
+      xp[q] = xm[q] = x[q];
+      yp[q] = ym[q] = y[q];
+    }
+    xp[j] += h;
+    xm[j] -= h;
+    yp[j] += h;
+    ym[j] -= h;
     EXPECT_NEAR((gap(xp, y, xs, ys) - gap(xm, y, xs, ys)) / (2 * h), -p.w[j] * p.nx, 1e-8) << j;
     EXPECT_NEAR((gap(x, yp, xs, ys) - gap(x, ym, xs, ys)) / (2 * h), -p.w[j] * p.ny, 1e-8) << j;
     // Moment of the reaction -w_j f about the origin, f = n.

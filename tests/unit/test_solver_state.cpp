@@ -36,14 +36,14 @@ Model scene(int n_grains = 4) {
   add_disk(m, d / 2 * std::cos(th), 3 * R + d / 2 * std::sin(th), -1.0, 0.0);
   add_disk(m, 4 * R, R + gap / (2 * std::cos(th)), 0.0, -1.0);
   if (n_grains > 3) add_disk(m, 12 * R, 6 * R, 0.3, 0.1);  // free flight: goes to sleep
-  RigidWall floor = floor_wall(0.5);  // [m/s]: the floor drags the grain (wall work, friction)
+  RigidWall floor = floor_wall(0.5);                       // [m/s]: the floor drags the grain (wall work, friction)
   floor.group = 1;
   m.walls.push_back(floor);
   return m;
 }
 
 struct Case {
-  bool activity;      // quiescent grains on (damping must be off then)
+  bool activity;        // quiescent grains on (damping must be off then)
   bool ledger_at_save;  // a ledger pass just before the save (forces of step N valid)
 };
 

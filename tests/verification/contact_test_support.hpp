@@ -4,8 +4,8 @@
 #pragma once
 #include <cmath>
 
-#include "solver/model/model.hpp"
 #include "solver/mesh/grain_mesh.hpp"
+#include "solver/model/model.hpp"
 #include "solver/time/explicit_solver.hpp"
 
 namespace granfem::contact_test {

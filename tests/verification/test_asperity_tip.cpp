@@ -70,7 +70,8 @@ TipRun press_on_asperity(Real angle, Real r) {
   TipRun run;
   for (std::size_t k = 0; k < loop.size(); ++k) {
     const Index p = m.bodies[b].node_begin + loop[k], q = m.bodies[b].node_begin + loop[(k + 1) % loop.size()];
-    run.segment_length = std::max(run.segment_length, std::hypot(m.nodes.x[q] - m.nodes.x[p], m.nodes.y[q] - m.nodes.y[p]));
+    run.segment_length =
+        std::max(run.segment_length, std::hypot(m.nodes.x[q] - m.nodes.x[p], m.nodes.y[q] - m.nodes.y[p]));
   }
   // Until 2000 steps after the circle first reaches the polygon (~15 um of
   // squeeze beyond it at 0.1 m/s).
@@ -85,8 +86,10 @@ TipRun press_on_asperity(Real angle, Real r) {
     }
     run.worst_tip_depth = std::max(run.worst_tip_depth, r - dmin);
     run.worst_node_depth = std::max(run.worst_node_depth, node_depth);
-    if (since_contact >= 0) ++since_contact;
-    else if (r - dmin > 0) since_contact = 0;
+    if (since_contact >= 0)
+      ++since_contact;
+    else if (r - dmin > 0)
+      since_contact = 0;
   }
   Real vmax = 0;
   for (Index i = 0; i < m.nodes.n_nodes(); ++i) vmax = std::max(vmax, std::hypot(m.nodes.vx[i], m.nodes.vy[i]));
@@ -105,9 +108,10 @@ TEST(AsperityTip, TipDepthBetweenNodesIsTheReportedPenetration) {
     const TipRun run = press_on_asperity(angle, r);
     const Real L = run.segment_length;
     const Real sag = r - std::sqrt(r * r - 0.25 * L * L);
-    std::printf("tip at %.2f of a half segment: worst tip depth %.3e m, deepest node %.3e m, reported penetration "
-                "%.3e m, sag %.3e m (L^2/8r %.3e m)\n",
-                j / 4.0, run.worst_tip_depth, run.worst_node_depth, run.max_penetration, sag, L * L / (8 * r));
+    std::printf(
+        "tip at %.2f of a half segment: worst tip depth %.3e m, deepest node %.3e m, reported penetration "
+        "%.3e m, sag %.3e m (L^2/8r %.3e m)\n",
+        j / 4.0, run.worst_tip_depth, run.worst_node_depth, run.max_penetration, sag, L * L / (8 * r));
     // Validity: the circle was pressed into the grain (depth far above
     // round-off, ~1e-16 m at these coordinates).
     ASSERT_GT(run.worst_tip_depth, 1e-8) << "no contact at angle " << angle;

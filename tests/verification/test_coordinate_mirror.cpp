@@ -184,8 +184,8 @@ TEST(Quad4OnePoint, Avx512KernelHasThePortableBits) {
   s.ny = 5;
   s.distortion = 0.2;
   add_rectangle_body(m, s);
-  const ElementReference r = build_element_reference(m.blocks[0], m.nodes, std::get<LinearElastic>(m.materials[0]), m.plane,
-                                                     m.thickness, 0.1);
+  const ElementReference r =
+      build_element_reference(m.blocks[0], m.nodes, std::get<LinearElastic>(m.materials[0]), m.plane, m.thickness, 0.1);
   const Index nn = m.nodes.n_nodes();
   std::vector<Real> x = m.nodes.x, y = m.nodes.y, xy(2 * nn);
   for (Index i = 0; i < nn; ++i) {

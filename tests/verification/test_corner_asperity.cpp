@@ -33,9 +33,9 @@ using namespace contact_test;
 constexpr Real kPi = 3.14159265358979323846;
 
 struct PassResult {
-  Index steps_touching = 0;  // steps with any active contact
-  Real max_ke = 0;           // largest kinetic energy of the grain [J/m]
-  Real min_clearance = 1e300;// smallest true clearance corner node - asperity circle [m]
+  Index steps_touching = 0;    // steps with any active contact
+  Real max_ke = 0;             // largest kinetic energy of the grain [J/m]
+  Real min_clearance = 1e300;  // smallest true clearance corner node - asperity circle [m]
 };
 
 // A grain of mesh `mesh`, rotated by `angle`, whose lowest node is
@@ -47,7 +47,10 @@ PassResult asperity_passes_under(const GrainMesh& mesh, Real angle, Real clearan
   const Index b = add_grain(m, mesh, 0.0, 0.0, angle, ElementKind::quad4_1pt, 0, 0, "corner");
   Real ymin = 1e300, xmin = 0;
   for (Index i = m.bodies[b].node_begin; i < m.bodies[b].node_end; ++i)
-    if (m.nodes.y[i] < ymin) { ymin = m.nodes.y[i]; xmin = m.nodes.x[i]; }
+    if (m.nodes.y[i] < ymin) {
+      ymin = m.nodes.y[i];
+      xmin = m.nodes.x[i];
+    }
   // Lift the grain so its lowest node is `clearance` above the asperity top.
   const Real lift = r + clearance - ymin;
   for (Index i = m.bodies[b].node_begin; i < m.bodies[b].node_end; ++i) {
@@ -73,8 +76,7 @@ PassResult asperity_passes_under(const GrainMesh& mesh, Real angle, Real clearan
       if (solver.contact()->stats().active_contacts > 0) ++out.steps_touching;
       out.max_ke = std::max(out.max_ke, solver.body_kinetic_energy(b));
       const Real cx = -bottom.asperity_s[0] + m.walls[0].ux;  // asperity centre x (s = -x)
-      out.min_clearance =
-          std::min(out.min_clearance, std::hypot(m.nodes.x[corner] - cx, m.nodes.y[corner]) - r);
+      out.min_clearance = std::min(out.min_clearance, std::hypot(m.nodes.x[corner] - cx, m.nodes.y[corner]) - r);
     }
   } catch (const Error& e) {
     std::printf("stopped: %s\n", e.what());
@@ -90,7 +92,11 @@ PassResult asperity_passes_under(const GrainMesh& mesh, Real angle, Real clearan
 // (~1e-20 J/m measured); 1e-12 J/m is far below any contact (a 1 um
 // penetration stores ~1e-2 J/m) and far above round-off.
 TEST(CornerAsperity, AcuteCornerAboveAPassingAsperityIsNotTouched) {
-  struct Case { const char* name; GrainMesh mesh; Real angle; };
+  struct Case {
+    const char* name;
+    GrainMesh mesh;
+    Real angle;
+  };
   const Case cases[] = {
       {"triangle, vertex down", mesh_triangle(grain_area, 1, false), kPi},
       {"triangle, vertex down, tilted 10 deg", mesh_triangle(grain_area, 1, false), kPi + 10 * kPi / 180},

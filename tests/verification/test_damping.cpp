@@ -78,14 +78,15 @@ TEST(MassProportionalDamping, SingleModeDecaysAtHalfAlpha) {
   const Real n = static_cast<Real>(t_peak.size());
   Real st = 0, sl = 0, stt = 0, stl = 0;
   for (size_t k = 0; k < t_peak.size(); ++k) {
-    st += t_peak[k]; sl += ln_peak[k];
-    stt += t_peak[k] * t_peak[k]; stl += t_peak[k] * ln_peak[k];
+    st += t_peak[k];
+    sl += ln_peak[k];
+    stt += t_peak[k] * t_peak[k];
+    stl += t_peak[k] * ln_peak[k];
   }
   const Real slope = (n * stl - st * sl) / (n * stt - st * st);
   const Real expected = -0.5 * settings.damping_alpha;
   EXPECT_NEAR(slope / expected, 1.0, 0.01) << "slope " << slope << " 1/s, expected " << expected;
-  std::printf("damping: fitted decay %.6e 1/s, alpha/2 %.6e 1/s, ratio %.6f\n", -slope,
-              -expected, slope / expected);
+  std::printf("damping: fitted decay %.6e 1/s, alpha/2 %.6e 1/s, ratio %.6f\n", -slope, -expected, slope / expected);
   // The ledger accounts for the dissipated energy: the balance still closes.
   solver.update_energy();
   EXPECT_GT(solver.energy().damping_dissipated, 0.5 * solver.energy().max_energy_seen);

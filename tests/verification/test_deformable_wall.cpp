@@ -25,17 +25,17 @@ namespace {
 using namespace contact_test;
 
 struct Bounce {
-  Real restitution = 0;     // -v_after / v_before of the grain's mean vy [-]
-  Real duration = 0;        // contact duration [s]
-  Real grain_impulse = 0;   // grain momentum change, y [kg m/s per m]
-  Real strip_momentum = 0;  // strip momentum left at the end, y [kg m/s per m]
-  Real total_change = 0;    // whole-model momentum change = reaction impulse at the fixed face, y
-  Real max_penetration = 0; // [m]
+  Real restitution = 0;      // -v_after / v_before of the grain's mean vy [-]
+  Real duration = 0;         // contact duration [s]
+  Real grain_impulse = 0;    // grain momentum change, y [kg m/s per m]
+  Real strip_momentum = 0;   // strip momentum left at the end, y [kg m/s per m]
+  Real total_change = 0;     // whole-model momentum change = reaction impulse at the fixed face, y
+  Real max_penetration = 0;  // [m]
   Index pass_through = 0;
-  Real balance = 0;         // energy balance error at the end [-]
-  Real tangential = 0;      // grain x momentum after / before (1 when frictionless; 0 when it had none)
+  Real balance = 0;             // energy balance error at the end [-]
+  Real tangential = 0;          // grain x momentum after / before (1 when frictionless; 0 when it had none)
   Real tangential_impulse = 0;  // grain momentum change, x [kg m/s per m]
-  Real first_contact = 0;   // time of the first contact [s]
+  Real first_contact = 0;       // time of the first contact [s]
 };
 
 // Advances m until grain g has touched something and separated (apart for
@@ -96,10 +96,14 @@ Bounce drop(Real stiffness_factor, Real v) {
   if (stiffness_factor > 0) {
     m.materials.push_back(LinearElastic{210e9 * stiffness_factor, 0.294, 7850.0});
     RectangleMeshSpec rs;
-    rs.x0 = -10e-3; rs.y0 = -2e-3; rs.lx = 20e-3; rs.ly = 2e-3;
-    rs.nx = 24; rs.ny = 3;  // 0.83 x 0.67 mm elements, the grain's element size
+    rs.x0 = -10e-3;
+    rs.y0 = -2e-3;
+    rs.lx = 20e-3;
+    rs.ly = 2e-3;
+    rs.nx = 24;
+    rs.ny = 3;  // 0.83 x 0.67 mm elements, the grain's element size
     rs.material = 1;
-    rs.group = 1;           // the wall group
+    rs.group = 1;  // the wall group
     strip = add_rectangle_body(m, rs);
     for (Index i = 0; i <= rs.nx; ++i) {  // bottom row: prescribed (fixed) outer face
       PrescribedVelocity p;
@@ -159,13 +163,14 @@ TEST(DeformableWall, StiffStripLimitMatchesRigidWallAndMomentumReachesTheFixedFa
   const Bounce rigid = drop(0, v);
   const Bounce steel = drop(1, v);
   const Bounce stiff = drop(100, v);
-  for (const auto& [name, b] : {std::pair{"rigid", rigid}, std::pair{"steel strip", steel}, std::pair{"100x strip", stiff}})
-    std::printf("%-11s: restitution %.4f, duration %.3e s, grain impulse %.4e, strip momentum %.3e, max penetration "
-                "%.3e m, balance error %.2e\n",
-                name, b.restitution, b.duration, b.grain_impulse, b.strip_momentum, b.max_penetration, b.balance);
+  for (const auto& [name, b] :
+       {std::pair{"rigid", rigid}, std::pair{"steel strip", steel}, std::pair{"100x strip", stiff}})
+    std::printf(
+        "%-11s: restitution %.4f, duration %.3e s, grain impulse %.4e, strip momentum %.3e, max penetration "
+        "%.3e m, balance error %.2e\n",
+        name, b.restitution, b.duration, b.grain_impulse, b.strip_momentum, b.max_penetration, b.balance);
   expect_strip_bounces_like_the_rigid_wall(rigid, steel, stiff, 0.67e-3);
 }
-
 
 // ---- strips built by the scene builder --------------------------------------
 
@@ -223,10 +228,11 @@ SceneDrop scene_drop(Real factor, Real x_impact, Real vx, Real vy, Real strip_vx
 }
 
 void print(const char* name, const Bounce& b) {
-  std::printf("%-22s: restitution %.4f, x/normal impulse %.2e, duration %.3e s, strip momentum left %.2e of the "
-              "impulse, max penetration %.3e m, balance error %.2e, first contact %.2e s\n",
-              name, b.restitution, b.tangential_impulse / b.grain_impulse, b.duration,
-              b.strip_momentum / b.grain_impulse, b.max_penetration, b.balance, b.first_contact);
+  std::printf(
+      "%-22s: restitution %.4f, x/normal impulse %.2e, duration %.3e s, strip momentum left %.2e of the "
+      "impulse, max penetration %.3e m, balance error %.2e, first contact %.2e s\n",
+      name, b.restitution, b.tangential_impulse / b.grain_impulse, b.duration, b.strip_momentum / b.grain_impulse,
+      b.max_penetration, b.balance, b.first_contact);
 }
 
 TEST(DeformableWallSceneBounce, SceneBuiltStripBouncesLikeTheSolverLevelStrip) {
@@ -244,7 +250,6 @@ TEST(DeformableWallSceneBounce, SceneBuiltStripBouncesLikeTheSolverLevelStrip) {
   // with the strip's element size here (1.26 mm through the thickness, 1.5 mm along).
   expect_strip_bounces_like_the_rigid_wall(rigid, steel, stiff, 1.26e-3);
 }
-
 
 // The periodic seam: the strip is one period long and cut at x = 0 = L
 // (deformable_wall.hpp). A grain sliding along the wall at 0.5 m/s while it
@@ -329,7 +334,6 @@ TEST(DeformableWallSeam, StripWrappedAcrossThePeriodStillCarriesGrains) {
   }
 }
 
-
 // A rough deformable wall (the rigid rough wall's half-disks meshed into the
 // strip by Gmsh): a grain dropped on an asperity's top bounces as from the
 // rigid rough wall's asperity in the stiff-strip limit.
@@ -366,15 +370,18 @@ TEST(DeformableWallSceneBounce, RoughStripsAsperityBouncesLikeTheRigidAsperity) 
   for (Index i = sb.node_begin; i < sb.node_end; ++i) {
     const Real dx = X0[i] - 3 * d, dy = Y0[i];
     if (std::hypot(dx, dy) < r * std::cos(pi / (2 * n_arc)) * (1 - 1e-9) || dy <= 0) continue;  // not on the outline
-    if (std::abs(dx) < 1e-12) top = i;
-    else if (dx < 0 && (left < 0 || dx > X0[left] - 3 * d)) left = i;
-    else if (dx > 0 && (right < 0 || dx < X0[right] - 3 * d)) right = i;
+    if (std::abs(dx) < 1e-12)
+      top = i;
+    else if (dx < 0 && (left < 0 || dx > X0[left] - 3 * d))
+      left = i;
+    else if (dx > 0 && (right < 0 || dx < X0[right] - 3 * d))
+      right = i;
   }
   ASSERT_TRUE(top >= 0 && left >= 0 && right >= 0);
   const Real D = std::hypot(X0[left] - 2 * X0[top] + X0[right], Y0[left] - 2 * Y0[top] + Y0[right]);
   const Real t_meshed = (1e-7 + D / 12) / v, t_rigid = 1e-7 / v;
-  std::printf("meshed asperity: smooth surface %.3e m below its top corner; first contact expected at %.4e s\n",
-              D / 12, t_meshed);
+  std::printf("meshed asperity: smooth surface %.3e m below its top corner; first contact expected at %.4e s\n", D / 12,
+              t_meshed);
   for (const Bounce* b : {&rigid, &steel, &stiff}) {
     // Validity: each touched and separated, and touched the asperity top
     // where expected, not after a fall of r onto the flat part: to 1 % plus
@@ -394,8 +401,7 @@ TEST(DeformableWallSceneBounce, RoughStripsAsperityBouncesLikeTheRigidAsperity) 
   // Momentum left in the strip after release: the steel asperity rings as a
   // half-disk standing on the strip (measured 1.7 % of the impulse, 0.5 % for
   // the smooth strip): 3 % bound; the 100x strip 0.04 %.
-  for (const Bounce* b : {&steel, &stiff})
-    EXPECT_LT(std::abs(b->strip_momentum), 0.03 * std::abs(b->grain_impulse));
+  for (const Bounce* b : {&steel, &stiff}) EXPECT_LT(std::abs(b->strip_momentum), 0.03 * std::abs(b->grain_impulse));
 }
 
 }  // namespace

@@ -53,8 +53,10 @@ Real polygon_clearance(Real dx, Real dy) {
   const std::vector<Index> loop = mesh_boundary_loop(g);
   std::vector<Real> ax, ay, bx, by;
   for (Index l : loop) {
-    ax.push_back(g.x[l]); ay.push_back(g.y[l]);
-    bx.push_back(g.x[l] + dx); by.push_back(g.y[l] + dy);
+    ax.push_back(g.x[l]);
+    ay.push_back(g.y[l]);
+    bx.push_back(g.x[l] + dx);
+    by.push_back(g.y[l] + dy);
   }
   Real c = 1e300;
   for (std::size_t i = 0; i < ax.size(); ++i) {
@@ -92,14 +94,19 @@ PileRun squeeze_pile(int threads, Real travel) {
   }
   const Real row_dy = hi;
   for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < per_row; ++c)
-      add_disk(m, (c + 0.5 + 0.5 * (r % 2)) * pitch, R + gap + r * row_dy, 0, 0);
+    for (int c = 0; c < per_row; ++c) add_disk(m, (c + 0.5 + 0.5 * (r % 2)) * pitch, R + gap + r * row_dy, 0, 0);
   RigidWall bottom;
   bottom.name = "bottom";
-  bottom.px = 0; bottom.py = 0; bottom.nx = 0; bottom.ny = 1;
+  bottom.px = 0;
+  bottom.py = 0;
+  bottom.nx = 0;
+  bottom.ny = 1;
   RigidWall top;
   top.name = "top";
-  top.px = 0; top.py = 2 * R + 2 * gap + (rows - 1) * row_dy; top.nx = 0; top.ny = -1;
+  top.px = 0;
+  top.py = 2 * R + 2 * gap + (rows - 1) * row_dy;
+  top.nx = 0;
+  top.ny = -1;
   top.vy = -1.0;  // [m/s]
   m.walls = {bottom, top};
 
@@ -159,7 +166,8 @@ TEST(DensePile, NoNodeInsideAnotherBodyBeyondReportedPenetration) {
   Real deepest_wall = 0;
   for (Index i = 0; i < m.nodes.n_nodes(); ++i)
     for (const RigidWall& w : m.walls)
-      deepest_wall = std::max(deepest_wall, -((m.nodes.x[i] - w.px - w.ux) * w.nx + (m.nodes.y[i] - w.py - w.uy) * w.ny));
+      deepest_wall =
+          std::max(deepest_wall, -((m.nodes.x[i] - w.px - w.ux) * w.nx + (m.nodes.y[i] - w.py - w.uy) * w.ny));
   // The positions are one step past the last contact evaluation: allow the
   // fastest node's travel in that step.
   Real vmax = 0;
@@ -167,11 +175,12 @@ TEST(DensePile, NoNodeInsideAnotherBodyBeyondReportedPenetration) {
   const Real one_step = (vmax + 1.0) * run.dt;  // + the top wall's 1 m/s
   EXPECT_LE(deepest_wall, run.stats.max_penetration + one_step);
   const Real h = std::sqrt(grain_area / 64);  // element size [m]
-  std::printf("dense pile: %lld contact calls, dt %.3e s (stable %.3e), %d nodes inside another body, deepest %.3e m, "
-              "behind a wall %.3e m, reported max %.3e m (%.4f of an element), active pairs %d (max %d), rebuilds %d\n",
-              static_cast<long long>(run.stats.calls), run.dt, run.stable_dt, inside_count, deepest, deepest_wall,
-              run.stats.max_penetration, run.stats.max_penetration_rel, run.stats.active_pairs,
-              run.stats.max_active_pairs, run.stats.broad_phase_rebuilds);
+  std::printf(
+      "dense pile: %lld contact calls, dt %.3e s (stable %.3e), %d nodes inside another body, deepest %.3e m, "
+      "behind a wall %.3e m, reported max %.3e m (%.4f of an element), active pairs %d (max %d), rebuilds %d\n",
+      static_cast<long long>(run.stats.calls), run.dt, run.stable_dt, inside_count, deepest, deepest_wall,
+      run.stats.max_penetration, run.stats.max_penetration_rel, run.stats.active_pairs, run.stats.max_active_pairs,
+      run.stats.broad_phase_rebuilds);
   // Penetration is what a penalty method allows, so some nodes are inside;
   // none deeper than reported (1e-9 relative slack for the two distance
   // computations' round-off).

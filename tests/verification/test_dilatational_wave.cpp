@@ -36,7 +36,10 @@ void run_wave(ElementKind kind) {
       PrescribedVelocity p;
       p.node = node;
       p.fix_y = true;
-      if (i == 0) { p.fix_x = true; p.vx = v0; }
+      if (i == 0) {
+        p.fix_x = true;
+        p.vx = v0;
+      }
       model.prescribed.push_back(p);
     }
   SolverSettings settings;
@@ -69,11 +72,10 @@ void run_wave(ElementKind kind) {
   ASSERT_DOUBLE_EQ(model.nodes.vx[0], v0);
   // 1 %: the required tolerance; dispersion of 400 elements shifts the half-level
   // crossing by well under one element (0.25 % of the length).
-  EXPECT_NEAR(t_arrival / t_expected, 1.0, 0.01)
-      << "arrival " << t_arrival << " s, expected " << t_expected << " s";
+  EXPECT_NEAR(t_arrival / t_expected, 1.0, 0.01) << "arrival " << t_arrival << " s, expected " << t_expected << " s";
   ::testing::Test::RecordProperty("arrival_ratio", std::to_string(t_arrival / t_expected));
-  std::printf("wave (%d): arrival %.6e s, L/c %.6e s, ratio %.5f\n", static_cast<int>(kind),
-              t_arrival, t_expected, t_arrival / t_expected);
+  std::printf("wave (%d): arrival %.6e s, L/c %.6e s, ratio %.5f\n", static_cast<int>(kind), t_arrival, t_expected,
+              t_arrival / t_expected);
 }
 
 TEST(DilatationalWave, ArrivalMatchesPlaneStrainSpeedQuad4OnePoint) { run_wave(ElementKind::quad4_1pt); }

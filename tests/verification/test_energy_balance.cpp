@@ -57,7 +57,8 @@ void run_balance(ElementKind kind, Step steps) {
     solver.update_energy();
     const EnergyLedger& l = solver.energy();
     worst = std::max(worst, l.balance_error());
-    worst_mean_form = std::max(worst_mean_form, std::abs(l.imbalance() - l.kinetic + l.kinetic_step_mean) / l.max_energy_seen);
+    worst_mean_form =
+        std::max(worst_mean_form, std::abs(l.imbalance() - l.kinetic + l.kinetic_step_mean) / l.max_energy_seen);
     e_int_max = std::max(e_int_max, l.internal);
     e_hg_max = std::max(e_hg_max, l.hourglass);
   }
@@ -73,10 +74,11 @@ void run_balance(ElementKind kind, Step steps) {
   if (kind == ElementKind::quad4_1pt) {
     EXPECT_LT(e_hg_max, 0.05 * e_int_max);
   }
-  std::printf("balance (kind %d, %lld steps): worst error %.3e (step-mean kinetic form %.3e), "
-              "max E_int %.3e J, max E_hg %.3e J (%.2e of E_int), E_kin %.3e J\n",
-              static_cast<int>(kind), static_cast<long long>(steps), worst, worst_mean_form,
-              e_int_max, e_hg_max, e_hg_max / e_int_max, l.kinetic);
+  std::printf(
+      "balance (kind %d, %lld steps): worst error %.3e (step-mean kinetic form %.3e), "
+      "max E_int %.3e J, max E_hg %.3e J (%.2e of E_int), E_kin %.3e J\n",
+      static_cast<int>(kind), static_cast<long long>(steps), worst, worst_mean_form, e_int_max, e_hg_max,
+      e_hg_max / e_int_max, l.kinetic);
 }
 
 TEST(EnergyBalance, UndampedDiskClosesOverHundredThousandStepsQuad4OnePoint) {

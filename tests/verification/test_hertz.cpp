@@ -34,9 +34,9 @@
 namespace granfem {
 namespace {
 
-constexpr Real R = 0.01;       // cylinder radius [m]
-constexpr Real E = 210e9;      // [Pa]
-constexpr Real nu = 0.3;       // Johnson's tabulated case
+constexpr Real R = 0.01;             // cylinder radius [m]
+constexpr Real E = 210e9;            // [Pa]
+constexpr Real nu = 0.3;             // Johnson's tabulated case
 constexpr Real a_design = 0.02 * R;  // half-width the load is designed for [m]
 
 using hertz::graded;
@@ -46,12 +46,12 @@ using hertz::graded;
 Real axis_von_mises_max(Real& depth) { return hertz::axis_von_mises_max(nu, 1e-5, 300000, depth); }
 
 struct HertzResult {
-  Real h;              // fine spacing [m]
-  Real force;          // contact force [N/m]
-  Real a_fe, a_hertz;  // [m]
-  Real p0_fe, p0_hertz;// [Pa]
+  Real h;                   // fine spacing [m]
+  Real force;               // contact force [N/m]
+  Real a_fe, a_hertz;       // [m]
+  Real p0_fe, p0_hertz;     // [Pa]
   Real vm_fe, vm_depth_fe;  // largest element von Mises [Pa] and its depth [m]
-  Real ke_over_ie;     // kinetic / internal energy at the end [-]
+  Real ke_over_ie;          // kinetic / internal energy at the end [-]
   Real steps;
 };
 
@@ -93,7 +93,10 @@ HertzResult run_hertz(Real h) {
   for (Index i = 0; i < nx; ++i) m.prescribed.push_back({(ny - 1) * nx + i, true, true, 0, 0});  // clamped top
   RigidWall flat;
   flat.name = "bottom";
-  flat.px = 0; flat.py = 0; flat.nx = 0; flat.ny = 1;
+  flat.px = 0;
+  flat.py = 0;
+  flat.nx = 0;
+  flat.ny = 1;
   m.walls.push_back(flat);
 
   // Wall travel that gives a ~ a_design (calibrated once; the checks use the
@@ -163,11 +166,11 @@ HertzResult run_hertz(Real h) {
   r.vm_fe = vm[best];
   r.vm_depth_fe = cy - y_contact;
   EXPECT_LT(std::abs(cx), r.a_hertz) << "the largest von Mises is not under the contact";
-  std::printf("hertz h = %.3e m: %zu elements, %.0f steps, F = %.4e N/m, a_FE/a = %.4f, p0_FE/p0 = %.4f, "
-              "a/h = %.1f, vm_max = %.4f p0 at %.4f a (x = %.2f a), KE/IE = %.1e, max penetration %.2e m\n",
-              h, vm.size(), r.steps, f_sum, r.a_fe / r.a_hertz, r.p0_fe / r.p0_hertz, r.a_hertz / h,
-              r.vm_fe / r.p0_hertz, r.vm_depth_fe / r.a_hertz, cx / r.a_hertz, r.ke_over_ie,
-              solver.contact()->stats().max_penetration);
+  std::printf(
+      "hertz h = %.3e m: %zu elements, %.0f steps, F = %.4e N/m, a_FE/a = %.4f, p0_FE/p0 = %.4f, "
+      "a/h = %.1f, vm_max = %.4f p0 at %.4f a (x = %.2f a), KE/IE = %.1e, max penetration %.2e m\n",
+      h, vm.size(), r.steps, f_sum, r.a_fe / r.a_hertz, r.p0_fe / r.p0_hertz, r.a_hertz / h, r.vm_fe / r.p0_hertz,
+      r.vm_depth_fe / r.a_hertz, cx / r.a_hertz, r.ke_over_ie, solver.contact()->stats().max_penetration);
   return r;
 }
 

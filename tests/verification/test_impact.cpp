@@ -26,7 +26,6 @@ namespace {
 
 using namespace contact_test;
 
-
 TEST(HeadOnImpact, MomentumRestitutionAndHertzContactDuration) {
   Model m = steel_model();
   const Real R = round_outer_radius(grain_area, 16);
@@ -97,10 +96,11 @@ TEST(HeadOnImpact, MomentumRestitutionAndHertzContactDuration) {
   // spring against its stored energy (measured 2.7e-4).
   solver.update_energy();
   EXPECT_LT(solver.energy().balance_error(), 1e-3);
-  std::printf("impact: dt %.3e s, contact steps %lld, t_FE %.4e s, t_Hertz %.4e s, e %.5f, momentum %.2e, "
-              "max penetration %.3e m, balance %.2e\n",
-              dt, static_cast<long long>(last - first + 1), t_fe, t_hertz, e, worst_momentum,
-              solver.contact()->stats().max_penetration, solver.energy().balance_error());
+  std::printf(
+      "impact: dt %.3e s, contact steps %lld, t_FE %.4e s, t_Hertz %.4e s, e %.5f, momentum %.2e, "
+      "max penetration %.3e m, balance %.2e\n",
+      dt, static_cast<long long>(last - first + 1), t_fe, t_hertz, e, worst_momentum,
+      solver.contact()->stats().max_penetration, solver.energy().balance_error());
 }
 
 }  // namespace

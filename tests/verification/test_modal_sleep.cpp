@@ -114,10 +114,11 @@ TEST(ModalSleep, RingingFreeGrainMatchesTheElementUpdate) {
     worst = std::max(worst, std::hypot(ha.x[i] - hb.x[i], ha.y[i] - hb.y[i]));
   // Vibration displacement ~ v / omega ~ 1e-3 m/s / 1e6 rad/s = 1e-9 m: 1 % of it.
   EXPECT_LT(worst, 1e-11);
-  std::printf("ringing grain, 20000 steps: von Mises rms %.3e Pa, history error %.3e; worst node %.3e m; "
-              "element updates %lld vs %lld\n",
-              vm_rms, vm_err, worst, static_cast<long long>(b.counters().element_updates),
-              static_cast<long long>(a.counters().element_updates));
+  std::printf(
+      "ringing grain, 20000 steps: von Mises rms %.3e Pa, history error %.3e; worst node %.3e m; "
+      "element updates %lld vs %lld\n",
+      vm_rms, vm_err, worst, static_cast<long long>(b.counters().element_updates),
+      static_cast<long long>(a.counters().element_updates));
 }
 
 TEST(ModalSleep, FastSpinningGrainKeepsItsVibrationPatternOverALongRun) {
@@ -157,7 +158,7 @@ TEST(ModalSleep, DroppingTheVibrationLosesTheStressSignal) {
   ASSERT_EQ(s.activity()->n_active(), 0);
   EXPECT_EQ(s.activity()->n_vibrating(), 0);
   EXPECT_LT(h.vm_max.back(), 1.0);  // stress-free rigid sleeper (round-off ~1e-4 Pa)
-  s.update_energy();  // the ledger now (jumps pass the periodic ledger steps)
+  s.update_energy();                // the ledger now (jumps pass the periodic ledger steps)
   EXPECT_GT(s.energy().deactivation, 0);
 }
 
@@ -200,10 +201,11 @@ TEST(ModalSleep, LedgerClosesAndWakingGivesTheVibrationBack) {
   // impact test) plus the modal linearisation mismatch at each wake (order the
   // strain, 1e-7, of the held energy): 1e-3 bounds both.
   EXPECT_LT(balance_max, 1e-3);
-  std::printf("two ringing disks: %d sleeps, %d wakes, held vibration up to %.3e J/m, deactivation now "
-              "%.3e J/m, balance error max %.3e\n",
-              static_cast<int>(s.activity()->n_deactivations()), static_cast<int>(s.activity()->n_wakes()),
-              held_max, e.deactivation, balance_max);
+  std::printf(
+      "two ringing disks: %d sleeps, %d wakes, held vibration up to %.3e J/m, deactivation now "
+      "%.3e J/m, balance error max %.3e\n",
+      static_cast<int>(s.activity()->n_deactivations()), static_cast<int>(s.activity()->n_wakes()), held_max,
+      e.deactivation, balance_max);
 }
 
 }  // namespace

@@ -69,10 +69,11 @@ TEST(ObliqueImpact, SpinningFrictionlessConservesEnergyAndAngularMomentum) {
   const ContactStats& st = solver.contact()->stats();
   const Real duration = (last - first) * solver.dt();
   const Real balance = solver.energy().balance_error();
-  std::printf("oblique spinning frictionless impact: %lld contact steps (%.3e s), sliding ~%.3e m vs max penetration "
-              "%.3e m, balance error %.3e, |dL|/|L0| %.3e\n",
-              static_cast<long long>(last - first), duration, v_t * duration, st.max_penetration, balance,
-              worst_L / std::abs(L0));
+  std::printf(
+      "oblique spinning frictionless impact: %lld contact steps (%.3e s), sliding ~%.3e m vs max penetration "
+      "%.3e m, balance error %.3e, |dL|/|L0| %.3e\n",
+      static_cast<long long>(last - first), duration, v_t * duration, st.max_penetration, balance,
+      worst_L / std::abs(L0));
   // Validity: the grains met, over enough steps to resolve the contact, slid
   // across each other by more than the penetration (the averaged-normal
   // defect's work scales with sliding / penetration), and separated again.

@@ -16,10 +16,11 @@
 namespace granfem {
 namespace {
 
-struct Expected { Real sxx, syy, sxy, szz; };
+struct Expected {
+  Real sxx, syy, sxy, szz;
+};
 
-Expected exact_stress(Real a11, Real a12, Real a21, Real a22, const LinearElastic& m,
-                      PlaneMode mode) {
+Expected exact_stress(Real a11, Real a12, Real a21, Real a22, const LinearElastic& m, PlaneMode mode) {
   const Real f11 = 1 + a11, f12 = a12, f21 = a21, f22 = 1 + a22;
   const Real th = std::atan2(f21 - f12, f11 + f22);
   const Real c = std::cos(th), s = std::sin(th);
@@ -97,10 +98,14 @@ void run_patch(ElementKind kind, PlaneMode mode, Real rotation) {
   EXPECT_GT(std::abs(nd.fx[0]) + std::abs(nd.fy[0]), 1e-3 * f_scale);
 }
 
-TEST(PatchTest, Quad4OnePointUniformStressPlaneStrain) { run_patch(ElementKind::quad4_1pt, PlaneMode::plane_strain, 0.0); }
+TEST(PatchTest, Quad4OnePointUniformStressPlaneStrain) {
+  run_patch(ElementKind::quad4_1pt, PlaneMode::plane_strain, 0.0);
+}
 TEST(PatchTest, Quad4FullUniformStressPlaneStrain) { run_patch(ElementKind::quad4_full, PlaneMode::plane_strain, 0.0); }
 TEST(PatchTest, Tri3UniformStressPlaneStrain) { run_patch(ElementKind::tri3, PlaneMode::plane_strain, 0.0); }
-TEST(PatchTest, Quad4OnePointUniformStressPlaneStress) { run_patch(ElementKind::quad4_1pt, PlaneMode::plane_stress, 0.0); }
+TEST(PatchTest, Quad4OnePointUniformStressPlaneStress) {
+  run_patch(ElementKind::quad4_1pt, PlaneMode::plane_stress, 0.0);
+}
 TEST(PatchTest, Quad4FullUniformStressPlaneStress) { run_patch(ElementKind::quad4_full, PlaneMode::plane_stress, 0.0); }
 TEST(PatchTest, Tri3UniformStressPlaneStress) { run_patch(ElementKind::tri3, PlaneMode::plane_stress, 0.0); }
 // The same patch turned by 2 rad: the co-rotated stress is unchanged (objectivity).

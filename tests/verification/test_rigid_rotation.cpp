@@ -45,23 +45,25 @@ Real max_small_strain_von_mises(const Model& m) {
     Real X[4], Y[4], x[4], y[4];
     for (int a = 0; a < 4; ++a) {
       const Index n = blk.conn[4 * e + a];
-      X[a] = m.nodes.x0[n]; Y[a] = m.nodes.y0[n];
-      x[a] = m.nodes.x[n]; y[a] = m.nodes.y[n];
+      X[a] = m.nodes.x0[n];
+      Y[a] = m.nodes.y0[n];
+      x[a] = m.nodes.x[n];
+      y[a] = m.nodes.y[n];
     }
     // Centre gradients of a bilinear quad: b = (y24, y31, y42, y13) / 2A etc.
     const Real two_a = (X[2] - X[0]) * (Y[3] - Y[1]) - (X[3] - X[1]) * (Y[2] - Y[0]);
-    const Real gx[4] = {(Y[1] - Y[3]) / two_a, (Y[2] - Y[0]) / two_a, (Y[3] - Y[1]) / two_a,
-                        (Y[0] - Y[2]) / two_a};
-    const Real gy[4] = {(X[3] - X[1]) / two_a, (X[0] - X[2]) / two_a, (X[1] - X[3]) / two_a,
-                        (X[2] - X[0]) / two_a};
+    const Real gx[4] = {(Y[1] - Y[3]) / two_a, (Y[2] - Y[0]) / two_a, (Y[3] - Y[1]) / two_a, (Y[0] - Y[2]) / two_a};
+    const Real gy[4] = {(X[3] - X[1]) / two_a, (X[0] - X[2]) / two_a, (X[1] - X[3]) / two_a, (X[2] - X[0]) / two_a};
     Real f11 = 0, f12 = 0, f21 = 0, f22 = 0;
     for (int a = 0; a < 4; ++a) {
-      f11 += x[a] * gx[a]; f12 += x[a] * gy[a];
-      f21 += y[a] * gx[a]; f22 += y[a] * gy[a];
+      f11 += x[a] * gx[a];
+      f12 += x[a] * gy[a];
+      f21 += y[a] * gx[a];
+      f22 += y[a] * gy[a];
     }
     const Real e11 = f11 - 1, e22 = f22 - 1, e12 = 0.5 * (f12 + f21), tr = e11 + e22;
-    vm_max = std::max(vm_max, von_mises(l.lambda * tr + 2 * l.mu * e11, l.lambda * tr + 2 * l.mu * e22,
-                                        2 * l.mu * e12, l.lambda * tr));
+    vm_max = std::max(vm_max, von_mises(l.lambda * tr + 2 * l.mu * e11, l.lambda * tr + 2 * l.mu * e22, 2 * l.mu * e12,
+                                        l.lambda * tr));
   }
   return vm_max;
 }
@@ -119,10 +121,10 @@ TEST(RigidRotation, DiskKeepsCentripetalStressOverTenTurns) {
   EXPECT_LT(vm_last_turn, 1.5 * vm_first_turn);
   // A non-objective kernel would have failed by orders of magnitude.
   EXPECT_GT(small_strain_quarter, 1000 * 1.5 * sigma_c);
-  std::printf("rotation: sigma_c %.3e Pa, max vm %.3e (first turn %.3e, last %.3e), "
-              "small-strain alternative %.3e Pa; %.3f turns\n",
-              sigma_c, vm_max, vm_first_turn, vm_last_turn, small_strain_quarter,
-              angle / (2 * pi));
+  std::printf(
+      "rotation: sigma_c %.3e Pa, max vm %.3e (first turn %.3e, last %.3e), "
+      "small-strain alternative %.3e Pa; %.3f turns\n",
+      sigma_c, vm_max, vm_first_turn, vm_last_turn, small_strain_quarter, angle / (2 * pi));
   // The ledger closes over the rotation too (objectivity in energy).
   solver.update_energy();
   EXPECT_LT(solver.energy().balance_error(), 1e-4);

@@ -28,9 +28,12 @@ void spin_disk(Model& m, Index b, Real vx, Real omega) {
   // Rigid field v = V + omega e_z x (x - c) about the disk's centre.
   Real cx = 0, cy = 0, mass = 0;
   for (Index i = m.bodies[b].node_begin; i < m.bodies[b].node_end; ++i) {
-    cx += m.nodes.x[i]; cy += m.nodes.y[i]; mass += 1;
+    cx += m.nodes.x[i];
+    cy += m.nodes.y[i];
+    mass += 1;
   }
-  cx /= mass; cy /= mass;
+  cx /= mass;
+  cy /= mass;
   for (Index i = m.bodies[b].node_begin; i < m.bodies[b].node_end; ++i) {
     m.nodes.vx[i] = vx - omega * (m.nodes.y[i] - cy);
     m.nodes.vy[i] = omega * (m.nodes.x[i] - cx);
@@ -243,11 +246,11 @@ TEST(SkipIdle, GrainBetweenAsperitiesSleepsAndIsWokenBeforeTheAsperityArrives) {
   EXPECT_NEAR(skip.peak_force / all.peak_force, 1.0, 0.005);
   // Balance: the impact tests' O(dt^2) bound on the penalty work.
   EXPECT_LT(skip.balance, 1e-3);
-  std::printf("asperity hit: v (%.6f, %.6f) vs (%.6f, %.6f) m/s, peak %.6e vs %.6e N/m, "
-              "element updates %lld vs %lld, balance %.2e\n",
-              skip.vx, skip.vy, all.vx, all.vy, skip.peak_force, all.peak_force,
-              static_cast<long long>(skip.element_updates),
-              static_cast<long long>(all.element_updates), skip.balance);
+  std::printf(
+      "asperity hit: v (%.6f, %.6f) vs (%.6f, %.6f) m/s, peak %.6e vs %.6e N/m, "
+      "element updates %lld vs %lld, balance %.2e\n",
+      skip.vx, skip.vy, all.vx, all.vy, skip.peak_force, all.peak_force, static_cast<long long>(skip.element_updates),
+      static_cast<long long>(all.element_updates), skip.balance);
 }
 
 // A grain falling onto a meshed deformable strip (a deformable wall: its
@@ -267,8 +270,12 @@ StripDrop drop_on_strip(bool skipping) {
   const Real v = 0.1;
   add_disk(m, 0, 2 * R, 0, -v);  // bottom R above the strip: ~38 ms of fall
   RectangleMeshSpec rs;
-  rs.x0 = -10e-3; rs.y0 = -2e-3; rs.lx = 20e-3; rs.ly = 2e-3;
-  rs.nx = 24; rs.ny = 3;
+  rs.x0 = -10e-3;
+  rs.y0 = -2e-3;
+  rs.lx = 20e-3;
+  rs.ly = 2e-3;
+  rs.nx = 24;
+  rs.ny = 3;
   rs.group = 1;
   const Index strip = add_rectangle_body(m, rs);
   for (Index i = 0; i <= rs.nx; ++i) {  // bottom row fixed: the strip's outer face
@@ -314,9 +321,8 @@ TEST(SkipIdle, GrainFallingOnADeformableStripSleepsUntilItsImpact) {
   // 0.5 %: the required tolerance for a woken grain's collision.
   EXPECT_NEAR(skip.vy / all.vy, 1.0, 0.005);
   EXPECT_LT(skip.balance, 1e-3);
-  std::printf("drop on a strip: vy %.6f vs %.6f m/s, element updates %lld vs %lld, balance %.2e\n", skip.vy,
-              all.vy, static_cast<long long>(skip.element_updates), static_cast<long long>(all.element_updates),
-              skip.balance);
+  std::printf("drop on a strip: vy %.6f vs %.6f m/s, element updates %lld vs %lld, balance %.2e\n", skip.vy, all.vy,
+              static_cast<long long>(skip.element_updates), static_cast<long long>(all.element_updates), skip.balance);
 }
 
 // advance_to, the pipeline's one call per event, takes the steps a caller

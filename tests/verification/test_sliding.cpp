@@ -23,28 +23,36 @@ namespace granfem {
 namespace {
 
 constexpr Real block_lx = 4e-3, block_ly = 1e-3;  // [m]
-constexpr Real load_n = 1e4;                       // normal load [N/m]
+constexpr Real load_n = 1e4;                      // normal load [N/m]
 
 struct RigidBlockRig {
   Model model;
   std::unique_ptr<ContactSystem> contact;
-  Real mass = 0;           // block mass [kg/m]
-  Real dt = 2e-8;          // [s]: ~1/300 of the block-on-contact period (3.5e-6 s)
-  Real vx = 0, vy = 0;     // block velocity at t - dt/2 [m/s]
-  Real x_disp = 0;         // block displacement along x [m]
+  Real mass = 0;                                         // block mass [kg/m]
+  Real dt = 2e-8;                                        // [s]: ~1/300 of the block-on-contact period (3.5e-6 s)
+  Real vx = 0, vy = 0;                                   // block velocity at t - dt/2 [m/s]
+  Real x_disp = 0;                                       // block displacement along x [m]
   Real stored = 0, friction = 0, damping = 0, work = 0;  // contact ledger terms [J/m]
-  Real fcx = 0, fcy = 0;   // total contact force on the block at the last step [N/m]
+  Real fcx = 0, fcy = 0;                                 // total contact force on the block at the last step [N/m]
 
   explicit RigidBlockRig(const FrictionLaw& law) : model(contact_test::steel_model()) {
     RectangleMeshSpec r;
-    r.x0 = 0; r.y0 = 0; r.lx = block_lx; r.ly = block_ly; r.nx = 4; r.ny = 1;
+    r.x0 = 0;
+    r.y0 = 0;
+    r.lx = block_lx;
+    r.ly = block_ly;
+    r.nx = 4;
+    r.ny = 1;
     add_rectangle_body(model, r);
     const Index nn = model.nodes.n_nodes();
     mass = 7850.0 * block_lx * block_ly;
     for (Index i = 0; i < nn; ++i) model.nodes.mass[i] = mass / nn;
     RigidWall floor;
     floor.name = "bottom";
-    floor.px = 0; floor.py = 0; floor.nx = 0; floor.ny = 1;
+    floor.px = 0;
+    floor.py = 0;
+    floor.nx = 0;
+    floor.ny = 1;
     floor.group = 1;
     model.walls.push_back(floor);
     ContactSettings cs;
@@ -61,12 +69,17 @@ struct RigidBlockRig {
     std::fill(nd.fy.begin(), nd.fy.end(), 0.0);
     contact->add_forces(model, dt, stored, friction, damping, work);
     fcx = fcy = 0;
-    for (Index i = 0; i < nd.n_nodes(); ++i) { fcx += nd.fx[i]; fcy += nd.fy[i]; }
+    for (Index i = 0; i < nd.n_nodes(); ++i) {
+      fcx += nd.fx[i];
+      fcy += nd.fy[i];
+    }
     vx = drag >= 0 ? drag : vx + dt * (fcx + fx_ext) / mass;
     vy += dt * (fcy + fy_ext) / mass;
     for (Index i = 0; i < nd.n_nodes(); ++i) {
-      nd.x[i] += dt * vx; nd.y[i] += dt * vy;
-      nd.vx[i] = vx; nd.vy[i] = vy;
+      nd.x[i] += dt * vx;
+      nd.y[i] += dt * vy;
+      nd.vx[i] = vx;
+      nd.vy[i] = vy;
     }
     x_disp += dt * vx;
   }

@@ -37,8 +37,8 @@ Model plate(ElementKind kind) {
 
 bool all_finite(const Model& m) {
   for (Index i = 0; i < m.nodes.n_nodes(); ++i)
-    if (!std::isfinite(m.nodes.x[i]) || !std::isfinite(m.nodes.y[i]) ||
-        !std::isfinite(m.nodes.vx[i]) || !std::isfinite(m.nodes.vy[i]))
+    if (!std::isfinite(m.nodes.x[i]) || !std::isfinite(m.nodes.y[i]) || !std::isfinite(m.nodes.vx[i]) ||
+        !std::isfinite(m.nodes.vy[i]))
       return false;
   return true;
 }
@@ -95,7 +95,8 @@ Real true_critical_dt(ElementKind kind) {
     for (Index i = 0; i < nn; ++i) norm += nd.mass[i] * (vx[i] * vx[i] + vy[i] * vy[i]);
     norm = std::sqrt(norm);
     for (Index i = 0; i < nn; ++i) {
-      vx[i] /= norm; vy[i] /= norm;
+      vx[i] /= norm;
+      vy[i] /= norm;
       nd.x[i] = nd.x0[i] + eps * vx[i];
       nd.y[i] = nd.y0[i] + eps * vy[i];
     }
@@ -126,8 +127,7 @@ TEST(Stability, StableStepEstimateIsSafeAndTight) {
 }
 
 // Runs `steps` steps at `factor` x the true critical step. Returns the error text or "".
-std::string run_at(ElementKind kind, Real factor, Step steps, Step check_interval,
-                   bool& finite_at_stop) {
+std::string run_at(ElementKind kind, Real factor, Step steps, Step check_interval, bool& finite_at_stop) {
   const Real dt = factor * true_critical_dt(kind);
   Model m = plate(kind);
   SolverSettings s;
@@ -156,8 +156,7 @@ void check_blow_up_caught(ElementKind kind) {
   // the run while every value is still finite.
   std::string what = run_at(kind, 1.2, 2000, 100, finite);
   ASSERT_NE(what, "") << "1.2 x the critical step ran 2000 steps without being stopped";
-  EXPECT_TRUE(what.find("energy balance") != std::string::npos ||
-              what.find("inverted") != std::string::npos) << what;
+  EXPECT_TRUE(what.find("energy balance") != std::string::npos || what.find("inverted") != std::string::npos) << what;
   EXPECT_TRUE(finite) << "stopped only after a non-finite value: " << what;
   std::printf("kind %d at 1.2 x, check every 100: %s\n", static_cast<int>(kind), what.c_str());
   // Checking every step, the energy alarm itself sees the growth first.
@@ -211,8 +210,7 @@ TEST(Stability, NonFiniteVelocityReportedByNode) {
     solver.step();
     FAIL() << "NaN velocity not reported";
   } catch (const StabilityError& e) {
-    EXPECT_NE(std::string(e.what()).find("node 17 (body 0): vx is not finite"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("node 17 (body 0): vx is not finite"), std::string::npos) << e.what();
   }
 }
 

@@ -105,10 +105,11 @@ TEST(WallWorkLedger, RoughWallStartingUnderAGrainAtRestBooksItsWork) {
   const Real U = 0.7 * 0.0254;
   for (const Real mu : {0.0, 0.35}) {
     const WallRun r = rough_wall_meets_grain(mu, U);
-    std::printf("mu %.2f: work %.4e J/m, friction %.3e J/m, worst |imbalance| %.3e J/m (%.2f x the onset bound "
-                "%.3e), at the end %.3e of the work\n",
-                mu, r.work, r.friction, r.worst_imbalance, r.worst_imbalance / r.onset_bound, r.onset_bound,
-                r.end_imbalance / r.work);
+    std::printf(
+        "mu %.2f: work %.4e J/m, friction %.3e J/m, worst |imbalance| %.3e J/m (%.2f x the onset bound "
+        "%.3e), at the end %.3e of the work\n",
+        mu, r.work, r.friction, r.worst_imbalance, r.worst_imbalance / r.onset_bound, r.onset_bound,
+        r.end_imbalance / r.work);
     EXPECT_FALSE(r.stopped) << "mu " << mu;
     // Validity: the wall met the grain and carried it off (its work is the
     // grain's kinetic energy at U, (1/2) 0.354 kg/m U^2 = 5.6e-5 J/m, or more).
