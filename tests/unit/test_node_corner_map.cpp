@@ -16,6 +16,24 @@
 namespace granfem {
 namespace {
 
+// The node arrays of a pass over these vectors (xy: the coordinate mirror, or none).
+NodeArrays arrays(std::vector<Real>& fx, std::vector<Real>& fy, std::vector<Real>& inv_mass, std::vector<Real>& vx,
+                  std::vector<Real>& vy, std::vector<Real>& x, std::vector<Real>& y) {
+  return NodeArrays{.fx = fx.data(),
+                    .fy = fy.data(),
+                    .inv_mass = inv_mass.data(),
+                    .vx = vx.data(),
+                    .vy = vy.data(),
+                    .x = x.data(),
+                    .y = y.data()};
+}
+NodeArrays arrays(std::vector<Real>& fx, std::vector<Real>& fy, std::vector<Real>& inv_mass, std::vector<Real>& vx,
+                  std::vector<Real>& vy, std::vector<Real>& x, std::vector<Real>& y, std::vector<Real>& xy) {
+  NodeArrays a = arrays(fx, fy, inv_mass, vx, vy, x, y);
+  a.xy = xy.data();
+  return a;
+}
+
 // Component-major connectivity [a * n + e] of a mesh given element-major.
 std::vector<Index> component_major(const std::vector<Index>& em, int npe) {
   const Index n = static_cast<Index>(em.size()) / npe;
@@ -103,22 +121,8 @@ TEST(NodeCornerMap, PaddedGatherOfAnOGridDiskHasTheCsrBits) {
     const CentralDifferenceCoefficients k = central_difference_coefficients(7e-8, 0);
     std::vector<Real> fx2 = ax, fy2 = ay, vx2 = vx, vy2 = vy, x2 = x, y2 = y;
     gather_corner_forces(0, n, m, cf.data(), accumulate, ax.data(), ay.data());
-    central_difference_update(0, n, k,
-                              NodeArrays{.fx = ax.data(),
-                                         .fy = ay.data(),
-                                         .inv_mass = im.data(),
-                                         .vx = vx.data(),
-                                         .vy = vy.data(),
-                                         .x = x.data(),
-                                         .y = y.data()});
-    gather_and_update(0, n, m, cf.data(), accumulate, k,
-                      NodeArrays{.fx = fx2.data(),
-                                 .fy = fy2.data(),
-                                 .inv_mass = im.data(),
-                                 .vx = vx2.data(),
-                                 .vy = vy2.data(),
-                                 .x = x2.data(),
-                                 .y = y2.data()});
+    central_difference_update(0, n, k, arrays(ax, ay, im, vx, vy, x, y));
+    gather_and_update(0, n, m, cf.data(), accumulate, k, arrays(fx2, fy2, im, vx2, vy2, x2, y2));
     for (Index i = 0; i < n; ++i) {
       EXPECT_TRUE(same_bits(vx2[i], vx[i]) && same_bits(vy2[i], vy[i])) << "node " << i;
       EXPECT_TRUE(same_bits(x2[i], x[i]) && same_bits(y2[i], y[i])) << "node " << i;
@@ -153,21 +157,9 @@ TEST(GatherAndUpdate, Avx512LoopHasThePortableBits) {
       }
       std::vector<Real> fx1 = f, fy1 = f, vx1 = vx, vy1 = vy, x1 = x, y1 = y, fx2 = f, fy2 = f;
       const int bad_p = gather_and_update_padded_portable(begin, n, m, cf.data(), accumulate, k,
-                                                          NodeArrays{.fx = fx1.data(),
-                                                                     .fy = fy1.data(),
-                                                                     .inv_mass = im.data(),
-                                                                     .vx = vx1.data(),
-                                                                     .vy = vy1.data(),
-                                                                     .x = x1.data(),
-                                                                     .y = y1.data()});
-      const int bad_v = gather_and_update_padded_avx512(begin, n, m, cf.data(), accumulate, k,
-                                                        NodeArrays{.fx = fx2.data(),
-                                                                   .fy = fy2.data(),
-                                                                   .inv_mass = im.data(),
-                                                                   .vx = vx.data(),
-                                                                   .vy = vy.data(),
-                                                                   .x = x.data(),
-                                                                   .y = y.data()});
+                                                          arrays(fx1, fy1, im, vx1, vy1, x1, y1));
+      const int bad_v =
+          gather_and_update_padded_avx512(begin, n, m, cf.data(), accumulate, k, arrays(fx2, fy2, im, vx, vy, x, y));
       if (bad_v < 0) GTEST_SKIP() << "no AVX-512 F/DQ on this CPU";
       EXPECT_EQ(bad_p, 0);
       EXPECT_EQ(bad_v, 0);
@@ -200,25 +192,9 @@ TEST(GatherAndUpdate, Avx512LoopWritesAndChecksTheCoordinateMirror) {
     std::vector<Real> f1(n, 0.0), f2 = f1, vx1(n, 0.1), vy1(n, 0.0), x1(g.x), y1(g.y), im(n, 1e6);
     std::vector<Real> fx2 = f1, fy2 = f1, vx2 = vx1, vy2 = vy1, x2 = x1, y2 = y1, xy1 = xy0, xy2 = xy0;
     const int p = gather_and_update_padded_portable(0, n, m, cf.data(), false, k,
-                                                    NodeArrays{.fx = f1.data(),
-                                                               .fy = f2.data(),
-                                                               .inv_mass = im.data(),
-                                                               .vx = vx1.data(),
-                                                               .vy = vy1.data(),
-                                                               .x = x1.data(),
-                                                               .y = y1.data(),
-                                                               .xy = xy1.data()},
-                                                    true);
+                                                    arrays(f1, f2, im, vx1, vy1, x1, y1, xy1), true);
     const int v = gather_and_update_padded_avx512(0, n, m, cf.data(), false, k,
-                                                  NodeArrays{.fx = fx2.data(),
-                                                             .fy = fy2.data(),
-                                                             .inv_mass = im.data(),
-                                                             .vx = vx2.data(),
-                                                             .vy = vy2.data(),
-                                                             .x = x2.data(),
-                                                             .y = y2.data(),
-                                                             .xy = xy2.data()},
-                                                  true);
+                                                  arrays(fx2, fy2, im, vx2, vy2, x2, y2, xy2), true);
     if (v < 0) GTEST_SKIP() << "no AVX-512 F/DQ on this CPU";
     EXPECT_EQ(p, stale >= 0 ? 2 : 0) << "stale node " << stale;
     EXPECT_EQ(v, stale >= 0 ? 2 : 0) << "stale node " << stale;
@@ -240,26 +216,11 @@ TEST(GatherAndUpdate, Avx512LoopReportsANonFiniteNode) {
   cf[2 * m.padded[5]] = std::numeric_limits<Real>::infinity();
   const CentralDifferenceCoefficients k = central_difference_coefficients(7e-8, 0);
   std::vector<Real> fx(n, 0.0), fy(n, 0.0), vx(n, 0.0), vy(n, 0.0), x(g.x), y(g.y), im(n, 1.0);
-  const int bad = gather_and_update_padded_avx512(0, n, m, cf.data(), false, k,
-                                                  NodeArrays{.fx = fx.data(),
-                                                             .fy = fy.data(),
-                                                             .inv_mass = im.data(),
-                                                             .vx = vx.data(),
-                                                             .vy = vy.data(),
-                                                             .x = x.data(),
-                                                             .y = y.data()});
+  const int bad = gather_and_update_padded_avx512(0, n, m, cf.data(), false, k, arrays(fx, fy, im, vx, vy, x, y));
   if (bad < 0) GTEST_SKIP() << "no AVX-512 F/DQ on this CPU";
   EXPECT_NE(bad, 0);
   std::vector<Real> fx1(n, 0.0), fy1(n, 0.0), vx1(n, 0.0), vy1(n, 0.0), x1(g.x), y1(g.y);
-  EXPECT_NE(gather_and_update_padded_portable(0, n, m, cf.data(), false, k,
-                                              NodeArrays{.fx = fx1.data(),
-                                                         .fy = fy1.data(),
-                                                         .inv_mass = im.data(),
-                                                         .vx = vx1.data(),
-                                                         .vy = vy1.data(),
-                                                         .x = x1.data(),
-                                                         .y = y1.data()}),
-            0);
+  EXPECT_NE(gather_and_update_padded_portable(0, n, m, cf.data(), false, k, arrays(fx1, fy1, im, vx1, vy1, x1, y1)), 0);
 }
 
 TEST(NodeCornerMap, ANodeOfSixCornersFallsBackToTheCsr) {
