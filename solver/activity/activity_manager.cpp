@@ -31,11 +31,9 @@ ActivityManager::ActivityManager(const Model& model, const ActivitySettings& set
     r_max = std::max(r_max, s.radius);
     if (s.mass > 0) m_min_ = std::min(m_min_, s.mass);
   }
-  for (const RigidWall& w : model.walls) wall_speed_ = std::max(wall_speed_, std::hypot(w.vx, w.vy));
-  // Prescribed nodes (a deformable wall's outer face) drive their body like a
-  // wall: their speed is a source the cell energy does not bound.
-  for (const PrescribedVelocity& p : model.prescribed)
-    wall_speed_ = std::max(wall_speed_, std::hypot(p.fix_x ? p.vx : 0.0, p.fix_y ? p.vy : 0.0));
+  // Walls and prescribed nodes (a deformable wall's outer face) drive the
+  // grains: their speed is a source the cell energy does not bound.
+  wall_speed_ = std::max(wall_speed_, max_boundary_speed(model));
   reach_ = settings.reach > 0 ? settings.reach : 0.002 * r_max;
   Real c_max = 0;
   for (const Material& mat : model.materials)

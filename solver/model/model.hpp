@@ -2,6 +2,8 @@
 // materials and the domain's periodicity. Built by solver/scene/ (or by hand
 // in tests); advanced by solver/time/explicit_solver.
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -67,5 +69,16 @@ struct Model {
     return n;
   }
 };
+
+// The fastest speed the boundaries drive the model at: the rigid walls and the
+// prescribed node velocities (a deformable wall's outer face) [m/s]. Energy
+// enters through them at a rate the cell's own energy does not bound.
+inline Real max_boundary_speed(const Model& m) {
+  Real u = 0;
+  for (const RigidWall& w : m.walls) u = std::max(u, std::hypot(w.vx, w.vy));
+  for (const PrescribedVelocity& p : m.prescribed)
+    u = std::max(u, std::hypot(p.fix_x ? p.vx : 0.0, p.fix_y ? p.vy : 0.0));
+  return u;
+}
 
 }  // namespace granfem

@@ -10,13 +10,15 @@
 #include "solver/materials/linear_elastic.hpp"
 
 namespace granfem {
-void EnergyAccumulators::set_growth_floor(const Model& model, Real u_max) {
+void EnergyAccumulators::set_scales(const Model& model) {
   Real total_mass = 0, c_max = 0;
   for (Real m : model.nodes.mass) total_mass += m;
   for (const Material& mat : model.materials)
     c_max = std::max(c_max, dilatational_wave_speed(std::get<LinearElastic>(mat), model.plane));
   growth_floor = 1e-18 * total_mass * c_max * c_max;
-  drive_energy = 0.5 * total_mass * u_max * u_max;
+  Real u = max_boundary_speed(model);
+  for (Index i = 0; i < model.nodes.n_nodes(); ++i) u = std::max(u, std::hypot(model.nodes.vx[i], model.nodes.vy[i]));
+  drive_energy = 0.5 * total_mass * u * u;
 }
 
 void EnergyAccumulators::record(Real kinetic, Real kinetic_mean, Real d_tail, Real r_tail,

@@ -40,9 +40,9 @@ struct EnergyAccumulators {
   // of the energies seen while a cell starting from rest has just begun to
   // move, and a negligible one of the flow's energy scale.
   Real drive_energy = 0;  // [J]
-  // Sets growth_floor and drive_energy; u_max: the fastest wall, prescribed
-  // or initial node speed [m/s].
-  void set_growth_floor(const Model& model, Real u_max);
+  // Sets growth_floor and drive_energy (U: the fastest boundary or initial
+  // node speed) from the model's masses, materials and speeds.
+  void set_scales(const Model& model);
 
   // The ledger at step n from one pass's terms: the kinetic energy (central-
   // difference form) and its step-mean form, the damping and reaction tails

@@ -105,14 +105,7 @@ ExplicitSolver::ExplicitSolver(Model& model, const SolverSettings& settings,
   s.prescribed.merge(model);
   s.prescribed.start(model.nodes);
   if (model.periodic_x && !(model.x_max > model.x_min)) throw SceneError("periodic_x needs x_max > x_min");
-  {  // the fastest wall, prescribed or initial speed (the alarm's drive energy)
-    Real u = 0;
-    for (const RigidWall& w : model.walls) u = std::max(u, std::hypot(w.vx, w.vy));
-    for (const PrescribedVelocities::Fix& f : s.prescribed.fixes())
-      u = std::max(u, std::hypot(f.fx ? f.vx : 0.0, f.fy ? f.vy : 0.0));
-    for (Index i = 0; i < model.nodes.n_nodes(); ++i) u = std::max(u, std::hypot(model.nodes.vx[i], model.nodes.vy[i]));
-    s.energy.set_growth_floor(model, u);
-  }
+  s.energy.set_scales(model);
   s.all_active_ranges();
   if (settings.activity.enabled) s.build_activity();
 }
