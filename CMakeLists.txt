@@ -20,6 +20,12 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 # No fused multiply-add contraction: the same bits on every x86-64 machine
 # for a given thread count (reproducibility is a contract, see README).
 add_compile_options(-Wall -Wextra -ffp-contract=off)
+# A compiler cache, where one is installed, makes rebuilds of several
+# checkouts of the tree cheap; it never changes what is compiled.
+find_program(GRANFEM_CCACHE ccache)
+if(GRANFEM_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${GRANFEM_CCACHE})
+endif()
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
