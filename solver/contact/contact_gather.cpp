@@ -67,6 +67,8 @@ struct ContactSystem::Impl::Gather {
     note_directed(slave_body, master);
     if (record) entries.push_back({key, r.fn, std::abs(r.ft), r.fn * r.px, r.fn * r.py});
   }
+  // An open slot that let its elastic slip go: only its energy (contact_slot.hpp, run_slots).
+  void add_released(const SlotResult& r) { fric += r.friction; }
   // Power of a driven wall on the grains: F . v_wall.
   void add_wall_work(const SlotResult& r, Index w) {
     work += (r.fx * model.walls[w].vx + r.fy * model.walls[w].vy) * dt;
@@ -82,7 +84,7 @@ struct ContactSystem::Impl::Gather {
       note_deep(bn, ns, r,
                 "is inside body " + std::to_string(S.seg_body[r.master]) + " beyond segment " +
                     std::to_string(r.master) + " (pass-through)");
-    if (!r.active) return;
+    if (!r.active) return add_released(r);
     // Reaction on the master's four curve nodes with the curve weights (the
     // exact gradient of the gap, smooth_segment.hpp).
     const Index id[4] = {S.seg_a[S.seg_prev[r.master]], S.seg_a[r.master], S.seg_b[r.master],
@@ -104,7 +106,7 @@ struct ContactSystem::Impl::Gather {
     const Index ns = I.surf.node[bn];
     const Index w = I.wall_cand.slot_wall[j];
     if (r.deep) note_deep(bn, ns, r, "is behind wall " + std::to_string(w) + " (" + model.walls[w].name + ")");
-    if (!r.active) return;
+    if (!r.active) return add_released(r);
     FX[ns] += r.fx;
     FY[ns] += r.fy;
     add_wall_work(r, w);
@@ -119,6 +121,7 @@ struct ContactSystem::Impl::Gather {
     const CandidateSlots& AC = I.asp_cand;
     const SlotResult& r = I.asp_out[k];
     const Index body = AC.slot_body[k], w = AC.slot_wall[k];
+    if (!r.active && !r.deep) return add_released(r);
     const Index a = S.seg_a[r.master], b = S.seg_b[r.master];
     if (r.deep) {
       const Index bn = static_cast<Index>(std::lower_bound(S.node.begin(), S.node.end(), a) - S.node.begin());
@@ -126,7 +129,7 @@ struct ContactSystem::Impl::Gather {
                 "has asperity " + std::to_string(AC.slot_asperity[k]) + " of wall " + std::to_string(w) + " (" +
                     model.walls[w].name + ") inside beyond segment " + std::to_string(r.master));
     }
-    if (!r.active) return;
+    if (!r.active) return add_released(r);
     FX[a] += (1 - r.xi) * r.fx;
     FY[a] += (1 - r.xi) * r.fy;
     FX[b] += r.xi * r.fx;

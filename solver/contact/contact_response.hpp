@@ -29,9 +29,9 @@ struct ContactResponse {
 // penalty [N/m per m]; vn, vt: relative velocity of the slave against the
 // master along n and t (t-dt/2) [m/s]; m_eff: effective mass [kg/m] (0 = no
 // damping); zeta: damping fraction of critical [-]; law: friction law;
-// ft_old: tangential history [N/m]; dt [s].
+// hist: the slot's elastic-slip history of the last step; dt [s].
 inline ContactResponse contact_response(Real p, Real k, Real kt, Real vn, Real vt, Real m_eff, Real zeta,
-                                        const FrictionLaw& law, bool has_friction, Real ft_old, Real dt) {
+                                        const FrictionLaw& law, bool has_friction, const SlipHistory& hist, Real dt) {
   ContactResponse r;
   const Real f_pen = k * p;
   Real fn = f_pen;
@@ -46,7 +46,7 @@ inline ContactResponse contact_response(Real p, Real k, Real kt, Real vn, Real v
   r.stored = 0.5 * k * p * p;
   if (has_friction && kt > 0) {
     const Real mu = friction_coefficient(law, vt);
-    const TangentialResponse tr = coulomb_elastic_slip(ft_old, kt, vt, dt, mu, fn);
+    const TangentialResponse tr = coulomb_elastic_slip(hist, kt, vt, dt, mu, fn);
     r.ft = tr.ft;
     r.stored += tr.stored;
     r.friction_dissipated = tr.dissipated;

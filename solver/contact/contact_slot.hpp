@@ -31,6 +31,7 @@ struct SlotResult {
   Real w[4] = {0, 0, 0, 0};                    // master weights of (prev, a, b, next) (smooth_segment.hpp) [-]
   char active = 0;                             // 1 = force applied
   char deep = 0;                               // 1 = node beyond the pass-through depth
+  char released = 0;                           // 1 = an open contact let its elastic slip go (friction)
 };
 
 // Fraction of the master element size beyond which a node inside a body is
@@ -68,7 +69,7 @@ inline void set_touching(SlotResult& r, const ContactResponse& cr, Real nx, Real
 
 // The flag byte of a slot's result: nonzero when the gather must read it.
 inline std::uint8_t slot_flag(const SlotResult& r) {
-  return static_cast<std::uint8_t>((r.active ? 1 : 0) | (r.deep ? 2 : 0));
+  return static_cast<std::uint8_t>((r.active ? 1 : 0) | (r.deep ? 2 : 0) | (r.released ? 4 : 0));
 }
 
 // What a slot reads this step: the boundary, the node state, the composed
@@ -97,12 +98,12 @@ struct SlotContext {
   // velocity (vrx, vry) [m/s], effective mass [kg], the two contact groups;
   // the slot's friction history h (elastic slip force) is updated.
   ContactResponse respond(Real pen, Real k, Real nx, Real ny, Real vrx, Real vry, Real m_eff, Index group_a,
-                          Index group_b, Real& h) const {
+                          Index group_b, SlipHistory& h) const {
     const Real tx = -ny, ty = nx;
     const Real vn = vrx * nx + vry * ny, vt = vrx * tx + vry * ty;
     const Index gp = group_a * n_groups + group_b;
     const ContactResponse cr = contact_response(pen, k, tscale * k, vn, vt, m_eff, zeta, law[gp], has_law[gp], h, dt);
-    h = cr.ft;
+    h = {cr.ft, tscale * k};
     return cr;
   }
   Index group_of_node(Index node) const { return model.bodies[model.nodes.body[node]].group; }
@@ -113,19 +114,26 @@ struct SlotContext {
 struct SlotOutput {
   SlotResult* out;
   std::uint8_t* flag;
-  Real* hist;  // elastic-slip force per slot [N/m]
+  SlipHistory* hist;  // elastic slip per slot
 };
 
 // Runs contact(i) for every slot i in [0, n) and stores its result: across
 // threads for many slots, else serially without entering any OpenMP construct
 // (even a region with a false `if` clause wakes the team, a syscall per step).
-// An open contact forgets its elastic slip (tested first: most slots are open
-// and already 0, and an unchanged line is not written back).
+// An open contact forgets its elastic slip, and the energy its spring held
+// is booked as dissipated (the limit of the cap mu f_n -> 0 as the contact
+// opens; without it the ledger lost that energy at every release). Tested
+// first: most slots are open and hold nothing, and an unchanged line is not
+// written back.
 template <class Contact>
 void run_slots(int threads, Index n, SlotOutput o, const Contact& contact) {
   const auto slot = [&](Index i) {
-    const SlotResult r = contact(i);
-    if (!r.active && o.hist[i] != 0) o.hist[i] = 0;
+    SlotResult r = contact(i);
+    if (!r.active && o.hist[i].ft != 0) {
+      r.friction = slip_energy(o.hist[i]);
+      r.released = 1;
+      o.hist[i] = {};
+    }
     o.flag[i] = slot_flag(r);
     if (o.flag[i]) o.out[i] = r;
   };

@@ -156,9 +156,9 @@ void ContactSystem::Impl::rebuild(const Model& model) {
   build_asperity_candidates(model, surf, wall_cand, asp_cand);
 
   auto carry = [](const std::vector<Index>& old_node, const std::vector<Index>& old_master,
-                  const std::vector<Real>& old_hist, const std::vector<Index>& new_node,
-                  const std::vector<Index>& new_master, std::vector<Real>& new_hist) {
-    new_hist.assign(new_node.size(), 0);
+                  const std::vector<SlipHistory>& old_hist, const std::vector<Index>& new_node,
+                  const std::vector<Index>& new_master, std::vector<SlipHistory>& new_hist) {
+    new_hist.assign(new_node.size(), SlipHistory{});
     std::size_t i = 0, j = 0;
     while (i < old_node.size() && j < new_node.size() && i < old_hist.size()) {
       const auto ko = std::make_pair(old_node[i], old_master[i]);
@@ -375,7 +375,8 @@ Index ContactSystem::n_boundary_nodes() const { return impl_->surf.n_nodes(); }
 namespace granfem {
 namespace {
 constexpr char kContactMagic[9] = "GFCONTC1";
-constexpr std::uint32_t kContactVersion = 3;  // 2: smooth-surface padding and rebuild travel; 3: asperity slots
+constexpr std::uint32_t kContactVersion =
+    4;  // 2: smooth-surface padding and rebuild travel; 3: asperity slots; 4: slip springs
 }  // namespace
 
 void ContactSystem::save_state(std::vector<char>& out) const {

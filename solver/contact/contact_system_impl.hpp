@@ -22,12 +22,12 @@ struct ContactSystem::Impl {
 
   BoundarySurface surf;
   BroadPhaseGrid grid;
-  CandidateSlots seg_cand, seg_cand_old;       // node-to-segment
-  CandidateSlots wall_cand, wall_cand_old;     // node-to-wall
-  CandidateSlots asp_cand, asp_cand_old;       // rough walls: asperity against grain chords
-  std::vector<Real> asp_hist, asp_hist_old;    // per asperity slot [N/m]
-  std::vector<Real> seg_hist, seg_hist_old;    // elastic-slip force per body slot [N/m]
-  std::vector<Real> wall_hist, wall_hist_old;  // per wall slot [N/m]
+  CandidateSlots seg_cand, seg_cand_old;              // node-to-segment
+  CandidateSlots wall_cand, wall_cand_old;            // node-to-wall
+  CandidateSlots asp_cand, asp_cand_old;              // rough walls: asperity against grain chords
+  std::vector<SlipHistory> asp_hist, asp_hist_old;    // per asperity slot
+  std::vector<SlipHistory> seg_hist, seg_hist_old;    // elastic slip per body slot
+  std::vector<SlipHistory> wall_hist, wall_hist_old;  // per wall slot
   // Per slot of this step: a flag byte (kSlotActive | kSlotDeep), written for
   // every slot, and the full result, written only where a flag is set. The
   // full 144-byte result for every slot was 80 MB written and read back per

@@ -8,9 +8,19 @@
 //   cap:    |f_t| <= mu f_n, f_t = mu f_n f_t*/|f_t*|   (radial return)
 // (Wriggers, Computational Contact Mechanics, sec. 5.2, penalty regularised
 // Coulomb law; LAMMPS GRANULAR "mindlin" history spring with the same cap.)
-// Dissipation of the step is the cap times the plastic slip:
-//   D = mu f_n (|f_t*| - mu f_n) / k_t  when the cap is active, else 0,
-// and the spring stores f_t^2 / (2 k_t).
+// The spring stores f_t^2 / (2 k_t). The dissipation of a step is what the
+// slip's work put into the contact less what the spring kept. Central
+// differences see the work of a force sequence as the trapezoid of consecutive
+// force values over the displacement between them (the shadow kinetic energy
+// (1/2) m v^{n-1/2}.v^{n+1/2} changes by (1/2)(F^n + F^{n+1}).dx), so with the
+// slip s = -v_t dt = (f_t* - f_t^old) / k_t:
+//   D = (1/2)(f_t^old + f_t) s - [f_t^2 / (2 k_t) - (f_t^old)^2 / (2 k_t^old)]
+//     = (1/2)(f_t^old + f_t)(f_t* - f_t) / k_t + (1/2)(f_t^old)^2 (1/k_t^old - 1/k_t).
+// It is 0 in stick at a fixed k_t, the cap's plastic slip when sliding at a
+// fixed cap, and it also books what a shrinking cap (a falling normal force)
+// and a change of spring (a new master face) release: the ledger closes with
+// it step by step. (The cap law alone, mu f_n (|f_t*| - mu f_n) / k_t, left
+// the energy a falling normal force released out of every term.)
 #pragma once
 #include <cmath>
 
@@ -25,6 +35,16 @@ inline Real friction_coefficient(const FrictionLaw& law, Real slip_speed) {
   return law.mu_dynamic + (law.mu_static - law.mu_dynamic) * std::exp(-law.decay * std::abs(slip_speed));
 }
 
+// A slot's elastic-slip history: the force and the spring holding it (the
+// stored energy is ft^2 / (2 kt); kt = 0: none held).
+struct SlipHistory {
+  Real ft = 0;  // [N/m]
+  Real kt = 0;  // [N/m per m]
+};
+
+// Energy the history's spring holds [J/m].
+inline Real slip_energy(const SlipHistory& h) { return h.kt > 0 ? h.ft * h.ft / (2 * h.kt) : 0.0; }
+
 struct TangentialResponse {
   Real ft = 0;          // tangential force on the slave along the contact tangent [N/m]
   Real dissipated = 0;  // friction work dissipated over this step [J/m]
@@ -32,11 +52,12 @@ struct TangentialResponse {
   bool slipping = false;
 };
 
-// [in] ft_old: history force [N/m]; kt: tangential stiffness [N/m per m] (> 0);
-// vt: relative tangential velocity of the slave [m/s]; dt [s]; mu [-];
-// fn: normal force magnitude >= 0 [N/m].
-inline TangentialResponse coulomb_elastic_slip(Real ft_old, Real kt, Real vt, Real dt, Real mu, Real fn) {
+// [in] old: the history of the last step; kt: tangential stiffness now
+// [N/m per m] (> 0); vt: relative tangential velocity of the slave [m/s];
+// dt [s]; mu [-]; fn: normal force magnitude >= 0 [N/m].
+inline TangentialResponse coulomb_elastic_slip(const SlipHistory& old, Real kt, Real vt, Real dt, Real mu, Real fn) {
   TangentialResponse r;
+  const Real ft_old = old.ft;
   const Real trial = ft_old - kt * vt * dt;
   const Real cap = mu * fn;
   if (std::abs(trial) <= cap) {
@@ -44,8 +65,9 @@ inline TangentialResponse coulomb_elastic_slip(Real ft_old, Real kt, Real vt, Re
   } else {
     r.ft = trial > 0 ? cap : -cap;
     r.slipping = true;
-    r.dissipated = cap * (std::abs(trial) - cap) / kt;
   }
+  r.dissipated = 0.5 * (ft_old + r.ft) * (trial - r.ft) / kt;
+  if (old.kt > 0 && old.kt != kt) r.dissipated += 0.5 * ft_old * ft_old * (1 / old.kt - 1 / kt);
   r.stored = r.ft * r.ft / (2 * kt);
   return r;
 }

@@ -137,7 +137,7 @@ struct SegmentSlot {
   }
 
   // The response of boundary node bn (node ns) pressed into face f by pen [m].
-  void touch(Index bn, Index ns, const NearestFace& f, Real pen, Real& hist, SlotResult& r) const {
+  void touch(Index bn, Index ns, const NearestFace& f, Real pen, SlipHistory& hist, SlotResult& r) const {
     const BoundarySurface& S = c.surf;
     Index id[4];
     curve_nodes(f.seg, id);
@@ -164,7 +164,7 @@ struct SegmentSlot {
     set_touching(r, cr, nx, ny, f.best.cx - f.shift, f.best.cy, pen, S.seg_size[f.seg]);
   }
 
-  SlotResult operator()(const CandidateSlots& C, Index i, Real& hist) const {
+  SlotResult operator()(const CandidateSlots& C, Index i, SlipHistory& hist) const {
     SlotResult r;
     const Index bn = C.slot_node[i];
     const Index ns = c.surf.node[bn];

@@ -22,42 +22,58 @@ TEST(FrictionLaw, DecaysFromStaticToDynamicWithSlipSpeed) {
 }
 
 TEST(CoulombElasticSlip, SticksBelowCapAndSlidesAtCap) {
-  // Stick: |trial| < mu fn.
-  TangentialResponse r = coulomb_elastic_slip(0.0, 1e6, 0.1, 1e-6, 0.5, 10.0);
+  // Stick: |trial| < mu fn, nothing dissipated (exactly: trial = ft).
+  TangentialResponse r = coulomb_elastic_slip({0.0, 1e6}, 1e6, 0.1, 1e-6, 0.5, 10.0);
   EXPECT_DOUBLE_EQ(r.ft, -0.1);  // -k_t v dt
   EXPECT_FALSE(r.slipping);
   EXPECT_EQ(r.dissipated, 0.0);
   EXPECT_DOUBLE_EQ(r.stored, 0.01 / 2e6);
-  // Slide: the trial -6 exceeds the cap 5; the plastic slip is (6 - 5) / k_t.
-  r = coulomb_elastic_slip(-4.0, 1e6, 2.0, 1e-6, 0.5, 10.0);
+  // Slide: the trial -6 exceeds the cap 5. The step's slip work is the
+  // trapezoid (1/2)(4 + 5) x 2 um = 9 uJ, the spring went from 8 to 12.5 uJ:
+  // 4.5 uJ dissipated, (1/2)(ft_old + ft)(trial - ft) / k_t.
+  r = coulomb_elastic_slip({-4.0, 1e6}, 1e6, 2.0, 1e-6, 0.5, 10.0);
   EXPECT_DOUBLE_EQ(r.ft, -5.0);
   EXPECT_TRUE(r.slipping);
-  EXPECT_DOUBLE_EQ(r.dissipated, 5.0 * 1.0 / 1e6);
+  EXPECT_DOUBLE_EQ(r.dissipated, 4.5e-6);
 }
 
-TEST(CoulombElasticSlip, WorkEqualsStoredPlusDissipatedOverACycle) {
-  // Impose a back-and-forth slip history; the friction force's work on the
-  // slip (trapezoidal per step, exact for the linear spring) equals the
-  // spring's stored energy change plus what the cap dissipated.
-  const Real kt = 2e5, mu = 0.3, fn = 100, dt = 1e-6;
-  Real ft = 0, work = 0, dissipated = 0, stored = 0;
+TEST(CoulombElasticSlip, FallingCapAndNewSpringAreBooked) {
+  // Sliding at the cap while the normal force halves (cap 5 -> 2.5) over a
+  // 1 nm slip: the spring's energy falls from 12.5 to 3.125 uJ for 3.75 nJ
+  // of slip work, so 9.38 uJ are dissipated (the cap law alone,
+  // mu fn (|trial| - mu fn) / k_t, booked 6.25 uJ and lost 3.1 uJ).
+  const SlipHistory old{-5.0, 1e6};
+  const Real v = 1e-3, dt = 1e-6;  // slip 1 nm
+  TangentialResponse r = coulomb_elastic_slip(old, 1e6, v, dt, 0.5, 5.0);
+  EXPECT_DOUBLE_EQ(r.ft, -2.5);
+  const Real work = -0.5 * (old.ft + r.ft) * v * dt;
+  EXPECT_NEAR(work, (r.stored - slip_energy(old)) + r.dissipated, 1e-15 * slip_energy(old));
+  // The same force held by a spring twice as stiff (a new master face):
+  // stored halves with no work; the difference is booked.
+  r = coulomb_elastic_slip(old, 2e6, 0.0, dt, 0.5, 100.0);
+  EXPECT_DOUBLE_EQ(r.ft, -5.0);
+  EXPECT_NEAR(r.dissipated, slip_energy(old) - r.stored, 1e-15 * slip_energy(old));
+}
+
+TEST(CoulombElasticSlip, WorkEqualsStoredPlusDissipatedStepByStep) {
+  // A back-and-forth slip under a normal force that rises and falls: the
+  // friction force's work on the slip, as central differences see it (the
+  // trapezoid of consecutive force values), equals the spring's stored energy
+  // change plus the dissipation, every step and over the whole history.
+  const Real kt = 2e5, mu = 0.3, dt = 1e-6;
+  SlipHistory h;
+  Real work = 0, dissipated = 0, stored = 0;
   for (int n = 0; n < 4000; ++n) {
-    const Real v = 0.5 * std::sin(2 * pi * n / 1000.0);  // [m/s]
-    const TangentialResponse r = coulomb_elastic_slip(ft, kt, v, dt, mu, fn);
-    // Work done on the spring-slider by the imposed slip v dt: the force on
-    // the slip is -ft; along the elastic part it is the trapezoid of the
-    // spring force, along the capped part the cap.
-    if (!r.slipping) {
-      work += -0.5 * (ft + r.ft) * v * dt;
-    } else {
-      const Real elastic = (r.ft - ft) / (-kt);  // slip taken elastically
-      work += -0.5 * (ft + r.ft) * elastic + std::abs(r.ft) * std::abs(v * dt - elastic);
-    }
+    const Real v = 0.5 * std::sin(2 * pi * n / 1000.0);          // [m/s]
+    const Real fn = 100 * (1.2 + std::sin(2 * pi * n / 333.0));  // [N/m]
+    const TangentialResponse r = coulomb_elastic_slip(h, kt, v, dt, mu, fn);
+    work += -0.5 * (h.ft + r.ft) * v * dt;
     dissipated += r.dissipated;
     stored = r.stored;
-    ft = r.ft;
+    h = {r.ft, kt};
   }
   ASSERT_GT(dissipated, 0);
+  // Round-off of 4000 sums of terms of the size of the total: 1e-12 relative.
   EXPECT_NEAR(work, stored + dissipated, 1e-12 * (stored + dissipated));
 }
 
