@@ -2,12 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace granfem::run {
 
 void append_periodic_images(frame::Frame& f, const Model& m) {
   if (!m.periodic_x) return;
-  const Nodes& n = m.nodes;
+  // The frame's own first nodes are the model's, as current_nodes() gave them.
+  const std::size_t n_model = m.nodes.x.size();
+  if (f.x.size() < n_model)
+    throw std::invalid_argument("append_periodic_images: the frame holds fewer nodes than the model it was made from");
   const Real len = m.x_max - m.x_min;
   std::vector<std::int32_t> cell_base(m.blocks.size() + 1, 0);
   for (std::size_t k = 0; k < m.blocks.size(); ++k) cell_base[k + 1] = cell_base[k] + m.blocks[k].n_elements();
@@ -17,17 +21,17 @@ void append_periodic_images(frame::Frame& f, const Model& m) {
     if (body.node_end <= body.node_begin) continue;
     Real bx0 = 1e300, bx1 = -1e300;
     for (Index i = body.node_begin; i < body.node_end; ++i) {
-      bx0 = std::min(bx0, n.x[i]);
-      bx1 = std::max(bx1, n.x[i]);
+      bx0 = std::min(bx0, f.x[i]);
+      bx1 = std::max(bx1, f.x[i]);
     }
     for (const Real shift : {bx1 > m.x_max ? -len : 0.0, bx0 < m.x_min ? len : 0.0}) {
       if (shift == 0) continue;
       const std::int32_t base = static_cast<std::int32_t>(f.x.size());
       for (Index i = body.node_begin; i < body.node_end; ++i) {
-        f.x.push_back(n.x[i] + shift);
-        f.y.push_back(n.y[i]);
-        f.ux.push_back(n.x[i] - n.x0[i]);
-        f.uy.push_back(n.y[i] - n.y0[i]);
+        f.x.push_back(f.x[i] + shift);
+        f.y.push_back(f.y[i]);
+        f.ux.push_back(f.ux[i]);
+        f.uy.push_back(f.uy[i]);
       }
       const ElementBlock& blk = m.blocks[body.block];
       const int npe = nodes_per_element(blk.kind);
@@ -86,7 +90,7 @@ frame::Frame make_frame(ExplicitSolver& s, bool with_von_mises, bool with_contac
   frame::Frame f;
   f.time = s.time();
   f.step = s.step_count();
-  const Nodes& n = m.nodes;
+  const Nodes& n = s.current_nodes();
   f.x.assign(n.x.begin(), n.x.end());
   f.y.assign(n.y.begin(), n.y.end());
   f.ux.resize(n.x.size());

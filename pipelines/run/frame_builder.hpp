@@ -21,7 +21,8 @@ frame::Frame make_frame(ExplicitSolver& s, bool with_von_mises, bool with_contac
 // image nodes and cells are appended after the model's (same body id and
 // fields), so a grain on the seam shows on both edges of the cell and a
 // deformable wall's strip, one period long but carried along by U t, still
-// covers the whole view. [in] m: the model f was made from.
+// covers the whole view. [in] m: the model f was made from (make_frame: its
+// first nodes are the model's, as the solver's current_nodes() gave them).
 void append_periodic_images(frame::Frame& f, const Model& m);
 
 // The drawable polyline of a rigid wall (asperities as half-disks) over

@@ -76,7 +76,7 @@ void ProfileSampler::sample(const ExplicitSolver& s) {
     const int b = static_cast<int>(std::floor((y - y0_) / H_ * nb));
     return std::clamp(b, 0, nb - 1);  // asperity tips and contact overlap sit just outside [0, H]
   };
-  const Nodes& n = m.nodes;
+  const Nodes& n = s.current_nodes();
   for (Index i = 0; i < n.n_nodes(); ++i) {
     if (any_wall_body_ && wall_body_[n.body[i]]) continue;
     const int b = bin_of(n.y[i]);

@@ -42,10 +42,8 @@ void RunRecorder::record(Step k) {
   const bool hist_due = hist_ && plan_.histories.due(k, last);
   const bool prof_due = prof_ && plan_.profiles.due(k, last);
   const bool frame_due = plan_.frame_due(k);
-  // Quiescent grains' nodes, only where a sampler or a frame reads them:
-  // placing every sleeper each step (rigid, or with its kept vibration,
-  // O(dofs^2) per grain) cost 97 % of a 52-grain run.
-  if (hist_due || prof_due || frame_due) solver_.sync_quiescent_nodes();
+  // Samplers and frames read nodes through the solver's current_nodes() view,
+  // which places quiescent grains' nodes only when something reads them.
   if (hist_due) hist_->sample(solver_);
   if (prof_due) prof_->sample(solver_);
   if (frame_due) record_frame(k);

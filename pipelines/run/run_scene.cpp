@@ -238,7 +238,7 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
     json render_json = {{"key", rkey}};
     if (!plan.needs_gl()) {
       out.render_note = "render skipped: nothing to render";
-      report["stages"]["render_seconds"] = 0.0;
+      r.stages["render_seconds"] = 0.0;
       r.counters["gl_contexts_created"] = 0;
       r.counters["encoders_opened"] = 0;
     } else if (rstamp && out.solved == false && rstamp->value("key", "") == rkey && !opt.force) {

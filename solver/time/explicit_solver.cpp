@@ -117,6 +117,10 @@ void ExplicitSolver::step() { impl_->advance(); }
 void ExplicitSolver::set_next_stop(Real t) { impl_->next_stop = t; }
 Real ExplicitSolver::added_mass_fraction() const { return impl_->control.added_mass_fraction; }
 void ExplicitSolver::sync_quiescent_nodes() { impl_->sync_quiescent_nodes(); }
+const Nodes& ExplicitSolver::current_nodes() const {
+  impl_->sync_quiescent_nodes();
+  return impl_->model.nodes;
+}
 const ActivityManager* ExplicitSolver::activity() const { return impl_->activity.get(); }
 
 void ExplicitSolver::run(Step max_steps) {

@@ -54,9 +54,15 @@ class ExplicitSolver {
   // contacts ends at the first step time at or after the next stop (an
   // output's sample time), as a step would [s].
   void set_next_stop(Real t);
-  // Places every quiescent grain's nodes at the current time; call before
-  // reading Model::nodes directly (frames, profiles). The solver's own
-  // accessors (von_mises, body_*) do it themselves.
+  // The node state now, every quiescent grain's nodes placed at the current
+  // time: the view every output reads nodes through. Placing is lazy (once per
+  // step, and only when something reads them: placing every sleeper each
+  // step, rigidly or with its kept vibration, O(dofs^2) per grain, would cost
+  // nearly all of a dilute run). model().nodes holds the solver's raw state,
+  // where sleepers' nodes may lag; the solver's own accessors (von_mises,
+  // body_*) place them themselves.
+  const Nodes& current_nodes() const;
+  // What current_nodes() does first, for code that then reads model() whole.
   void sync_quiescent_nodes();
   // Mass scaling (SolverSettings::mass_scaling_dt): mass added / physical mass [-].
   Real added_mass_fraction() const;

@@ -114,7 +114,9 @@ TEST(WallWorkLedger, RoughWallStartingUnderAGrainAtRestBooksItsWork) {
     // Validity: the wall met the grain and carried it off (its work is the
     // grain's kinetic energy at U, (1/2) 0.354 kg/m U^2 = 5.6e-5 J/m, or more).
     ASSERT_GT(r.work, 5e-5) << "mu " << mu;
-    if (mu > 0) EXPECT_GT(r.friction, 0);
+    if (mu > 0) {
+      EXPECT_GT(r.friction, 0);
+    }
     EXPECT_LT(r.worst_imbalance, (mu > 0 ? 8 : 1) * r.onset_bound) << "mu " << mu;
     EXPECT_LT(r.end_imbalance, 3e-4 * r.work) << "mu " << mu;
   }
