@@ -102,8 +102,15 @@ struct SlotContext {
     const Real tx = -ny, ty = nx;
     const Real vn = vrx * nx + vry * ny, vt = vrx * tx + vry * ty;
     const Index gp = group_a * n_groups + group_b;
-    const ContactResponse cr = contact_response(pen, k, tscale * k, vn, vt, m_eff, zeta, law[gp], has_law[gp], h, dt);
-    h = {cr.ft, tscale * k};
+    // The penalty of the contact's onset holds until it opens: the master
+    // face's k differs from face to face, and a node pressed at a vertex
+    // moving to the next face at unchanged depth made the booked (1/2) k p^2
+    // jump with no work done. A constant k keeps the energy continuous and
+    // the force its exact gradient.
+    const Real k_held = h.k > 0 ? h.k : k;
+    const ContactResponse cr =
+        contact_response(pen, k_held, tscale * k_held, vn, vt, m_eff, zeta, law[gp], has_law[gp], h, dt);
+    h = {cr.ft, tscale * k_held, k_held};
     return cr;
   }
   Index group_of_node(Index node) const { return model.bodies[model.nodes.body[node]].group; }
@@ -129,9 +136,9 @@ template <class Contact>
 void run_slots(int threads, Index n, SlotOutput o, const Contact& contact) {
   const auto slot = [&](Index i) {
     SlotResult r = contact(i);
-    if (!r.active && o.hist[i].ft != 0) {
+    if (!r.active && o.hist[i].k != 0) {
       r.friction = slip_energy(o.hist[i]);
-      r.released = 1;
+      r.released = r.friction != 0;
       o.hist[i] = {};
     }
     o.flag[i] = slot_flag(r);

@@ -35,11 +35,13 @@ inline Real friction_coefficient(const FrictionLaw& law, Real slip_speed) {
   return law.mu_dynamic + (law.mu_static - law.mu_dynamic) * std::exp(-law.decay * std::abs(slip_speed));
 }
 
-// A slot's elastic-slip history: the force and the spring holding it (the
-// stored energy is ft^2 / (2 kt); kt = 0: none held).
+// A slot's contact history: the elastic-slip force and the spring holding it
+// (the stored energy is ft^2 / (2 kt); kt = 0: none held), and the normal
+// penalty the contact has used since its onset (0: open).
 struct SlipHistory {
   Real ft = 0;  // [N/m]
   Real kt = 0;  // [N/m per m]
+  Real k = 0;   // [N/m per m]
 };
 
 // Energy the history's spring holds [J/m].
