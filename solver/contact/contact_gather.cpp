@@ -1,5 +1,5 @@
 // The serial gather of one step's slot results (contact_slot.hpp), in slot
-// order: forces onto the nodes, energies, penetration statistics, pass-through
+// order: forces onto the nodes, energies, the per-wall resultants, penetration statistics, pass-through
 // reports, the count of touching body pairs and the per-pair resultants. The
 // order is fixed by the slot lists alone, so the sums have the same bits at any
 // thread count of the slot loops.
@@ -67,9 +67,11 @@ struct ContactSystem::Impl::Gather {
     note_directed(slave_body, master);
     if (record) entries.push_back({key, r.fn, std::abs(r.ft), r.fn * r.px, r.fn * r.py});
   }
-  // Power of a driven wall on the grains: F . v_wall.
+  // Power of a driven wall on the grains: F . v_wall; and the wall's resultant.
   void add_wall_work(const SlotResult& r, Index w) {
     work += (r.fx * model.walls[w].vx + r.fy * model.walls[w].vy) * dt;
+    I.wall_forces[w].fx += r.fx;
+    I.wall_forces[w].fy += r.fy;
   }
 
   void segment(Index i) {
@@ -240,6 +242,7 @@ void ContactSystem::Impl::gather(Model& model, Real dt, Real& stored_energy, Rea
            0,
            {}};
   pairs.clear();
+  wall_forces.assign(model.walls.size(), WallResultant{});
   stamp.assign(nb + model.walls.size(), -1);
   dir_begin.assign(nb + 1, 0);
   dir_master.clear();

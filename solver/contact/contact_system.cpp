@@ -363,6 +363,7 @@ Real ContactSystem::stable_step_limit(const Model& model) const {
 const ContactStats& ContactSystem::stats() const { return impl_->stats; }
 void ContactSystem::set_record_pair_forces(bool on) { impl_->settings.record_pair_forces = on; }
 const std::vector<PairResultant>& ContactSystem::pair_resultants() const { return impl_->pairs; }
+const std::vector<WallResultant>& ContactSystem::wall_resultants() const { return impl_->wall_forces; }
 Real ContactSystem::skin() const { return impl_->skin; }
 Index ContactSystem::n_boundary_segments() const { return impl_->surf.n_segments(); }
 Index ContactSystem::n_boundary_nodes() const { return impl_->surf.n_nodes(); }

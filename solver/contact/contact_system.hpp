@@ -25,6 +25,13 @@ struct PairResultant {
   Real px = 0, py = 0;  // force-weighted contact point [m]
 };
 
+// Resultant of every contact force one rigid wall exerts on the grains at one
+// step (its line and its asperities), the sum over its touching slots in slot
+// order [N/m]. The grains exert the opposite force on the wall.
+struct WallResultant {
+  Real fx = 0, fy = 0;
+};
+
 struct ContactStats {
   Real max_penetration = 0;        // largest penetration over the run [m]
   Real max_penetration_rel = 0;    // ... relative to the local element size [-]
@@ -72,6 +79,9 @@ class ContactSystem {
   const ContactStats& stats() const;
   void set_record_pair_forces(bool on);
   const std::vector<PairResultant>& pair_resultants() const;  // of the last add_forces
+  // One per Model::walls entry, of the last add_forces (always computed; not
+  // in the checkpoint: a restored run reads it only after a step).
+  const std::vector<WallResultant>& wall_resultants() const;
 
   // Additive (contact implementation): the broad-phase skin in use [m], the
   // extracted boundary segment count, and whether the penalty/friction law

@@ -19,6 +19,7 @@ struct ContactSystem::Impl {
   ContactSettings settings;
   ContactStats stats;
   std::vector<PairResultant> pairs;
+  std::vector<WallResultant> wall_forces;  // per wall, of the last gather
 
   BoundarySurface surf;
   BroadPhaseGrid grid;

@@ -37,6 +37,17 @@ struct RigidWall {
   Real asperity_radius = 0;      // [m]; 0 = smooth
   std::vector<Real> asperity_s;  // centre positions along the tangent at t = 0 [m]
   Index group = 1;               // contact group
+  Real length = 0;               // extent the grains load, the divisor of its stresses [m]; 0 = not set (stresses NaN)
+};
+
+// A deformable wall strip (solver/scene/deformable_wall.hpp): the body whose
+// outer-face nodes carry the wall's prescribed velocity. The force it exerts on
+// the grains is the reaction at that face (the strip's own inertia aside).
+struct WallStrip {
+  std::string name;     // "bottom" or "top"
+  Index body = -1;      // its body id
+  Real nx = 0, ny = 1;  // unit normal of its inner face, into the domain [-]
+  Real length = 0;      // along the wall [m]
 };
 
 // A nodal velocity prescribed for the whole run (e.g. a clamped end).
@@ -55,6 +66,7 @@ struct Model {
   std::vector<Body> bodies;
   std::vector<Material> materials;
   std::vector<RigidWall> walls;
+  std::vector<WallStrip> wall_strips;
   std::vector<PrescribedVelocity> prescribed;
   std::vector<std::string> group_names = {"grain", "wall"};
 

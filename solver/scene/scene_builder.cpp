@@ -178,6 +178,7 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
       return;
     }
     RigidWall wall = make_wall(name, 0, y, 0, ny, w);
+    wall.length = cell.length;
     const RoughWallLayout layout =
         layout_rough_wall(w.roughness, d, w.asperity_radius, cell.length, cell.periodic_x, name + " wall");
     apply_rough_wall(layout, y, wall);
@@ -198,6 +199,7 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
   if (!cell.periodic_x) {
     model.walls.push_back(make_wall("left", 0, 0, 1, 0, cell.left));
     model.walls.push_back(make_wall("right", cell.length, 0, -1, 0, cell.right));
+    model.walls[model.walls.size() - 2].length = model.walls.back().length = cell.gap;
   }
 
   // Which grain is which kind: counts by weight, order shuffled from the seed.
@@ -252,6 +254,7 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
   for (const PendingStrip& s : strips) {
     report.deformable_walls.push_back(add_deformable_wall(model, *s.spec, s.name, s.layout, spec.mesh_quality));
     const SceneReport::DeformableWall& r = report.deformable_walls.back();
+    model.wall_strips.push_back({s.name, r.body, 0, s.layout.outer_is_lower ? 1.0 : -1.0, s.layout.length});
     report.notes.push_back(s.name + " wall deformable: body " + std::to_string(r.body) + ", " +
                            std::to_string(r.elements) + " " + r.element + " elements (" +
                            (s.layout.rough.asperity_radius > 0

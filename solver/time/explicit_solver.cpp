@@ -260,6 +260,22 @@ void ExplicitSolver::set_threads(int threads) {
 int ExplicitSolver::threads() const { return impl_->threads; }
 
 ContactSystem* ExplicitSolver::contact() { return impl_->contact.get(); }
+
+void ExplicitSolver::wall_loads(std::vector<WallLoad>& out) const {
+  const Model& m = impl_->model;
+  out.clear();
+  const std::vector<WallResultant>* res = impl_->contact ? &impl_->contact->wall_resultants() : nullptr;
+  for (std::size_t w = 0; w < m.walls.size(); ++w) {
+    const RigidWall& wall = m.walls[w];
+    const WallResultant g = res && res->size() == m.walls.size() ? (*res)[w] : WallResultant{};
+    out.push_back(resolve_wall_load(wall.name, false, g.fx, g.fy, wall.nx, wall.ny, m.thickness, wall.length));
+  }
+  for (const WallStrip& s : m.wall_strips) {
+    Real rx, ry;
+    impl_->prescribed.body_reaction(m.nodes, s.body, rx, ry);
+    out.push_back(resolve_wall_load(s.name, true, rx, ry, s.nx, s.ny, m.thickness, s.length));
+  }
+}
 const Model& ExplicitSolver::model() const { return impl_->model; }
 const ExplicitSolver::Counters& ExplicitSolver::counters() const { return impl_->counters; }
 Step ExplicitSolver::mirror_element_passes() const { return impl_->mirror.reads(); }

@@ -15,6 +15,7 @@
 #include "solver/energy/energy_ledger.hpp"
 #include "solver/model/model.hpp"
 #include "solver/time/solver_settings.hpp"
+#include "solver/time/wall_loads.hpp"
 
 namespace granfem {
 
@@ -108,6 +109,12 @@ class ExplicitSolver {
   // identical for a given count (forces at any count; energy sums per chunk).
   void set_threads(int threads);
   int threads() const;
+
+  // The load on every rigid wall (Model::walls order, from the contact forces
+  // of the last force evaluation: call update_energy() first to have them at
+  // the current state) and then every deformable wall strip (Model::wall_strips
+  // order, the face reaction of the last step) (wall_loads.hpp). [out] out.
+  void wall_loads(std::vector<WallLoad>& out) const;
 
   ContactSystem* contact();  // nullptr when contact is off
   const Model& model() const;

@@ -44,16 +44,18 @@ void PrescribedVelocities::save(const Nodes& nd) {
 }
 
 void PrescribedVelocities::apply(Nodes& nd, Real dt, Real alpha, CoordinateMirror* mirror, Real& mvv,
-                                 Real& reaction_work) const {
+                                 Real& reaction_work) {
   const bool damped = alpha != 0;
+  reaction_xy_.assign(2 * fixes_.size(), 0.0);
   // One prescribed component: saved v^{n-1/2} and x^n, the prescribed value,
   // the force f^n; the update's v, x are overridden.
-  const auto component = [&](Real m, Real v_old, Real x_old, Real v_fix, Real f, Real& v, Real& x) {
+  const auto component = [&](Real m, Real v_old, Real x_old, Real v_fix, Real f, Real& v, Real& x, Real& r) {
     if (damped) {
       const Real b_free = 0.5 * (v_old + v), b_fix = 0.5 * (v_old + v_fix);
       mvv += m * (b_fix * b_fix - b_free * b_free);
     }
-    reaction_work += reaction(m, v_old, v_fix, f, dt, alpha) * 0.5 * (v_old + v_fix) * dt;
+    r = reaction(m, v_old, v_fix, f, dt, alpha);
+    reaction_work += r * 0.5 * (v_old + v_fix) * dt;
     v = v_fix;
     x = x_old + dt * v_fix;
   };
@@ -63,13 +65,23 @@ void PrescribedVelocities::apply(Nodes& nd, Real dt, Real alpha, CoordinateMirro
     const Saved& s = saved_[k];
     const Real m = nd.mass[i];
     if (f.fx) {
-      component(m, s.vx, s.x, f.vx, nd.fx[i], nd.vx[i], nd.x[i]);
+      component(m, s.vx, s.x, f.vx, nd.fx[i], nd.vx[i], nd.x[i], reaction_xy_[2 * k]);
       if (mirror) mirror->set_x(i, nd.x[i]);
     }
     if (f.fy) {
-      component(m, s.vy, s.y, f.vy, nd.fy[i], nd.vy[i], nd.y[i]);
+      component(m, s.vy, s.y, f.vy, nd.fy[i], nd.vy[i], nd.y[i], reaction_xy_[2 * k + 1]);
       if (mirror) mirror->set_y(i, nd.y[i]);
     }
+  }
+}
+
+void PrescribedVelocities::body_reaction(const Nodes& nd, Index body, Real& rx, Real& ry) const {
+  rx = ry = 0;
+  if (reaction_xy_.size() != 2 * fixes_.size()) return;  // no step yet
+  for (std::size_t k = 0; k < fixes_.size(); ++k) {
+    if (nd.body[fixes_[k].node] != body) continue;
+    rx += reaction_xy_[2 * k];
+    ry += reaction_xy_[2 * k + 1];
   }
 }
 

@@ -42,7 +42,13 @@ class PrescribedVelocities {
   // state), their reaction's work is added to reaction_work [J], and with
   // damping the step-mean |v_bar|^2 sum mvv is corrected to the prescribed
   // v^{n+1/2} [kg m^2/s^2]. The mirror (when written this step) follows.
-  void apply(Nodes& nodes, Real dt, Real alpha, CoordinateMirror* mirror, Real& mvv, Real& reaction_work) const;
+  // The reactions of the step are kept (body_reaction).
+  void apply(Nodes& nodes, Real dt, Real alpha, CoordinateMirror* mirror, Real& mvv, Real& reaction_work);
+  // Sum of the reactions of the last apply() over the prescribed nodes of one
+  // body [N]: the force the drive exerted on it during step n -> n + 1 (a
+  // deformable wall strip's face; 0 before the first step).
+  // [in] nodes: for the body of each node. [out] rx, ry.
+  void body_reaction(const Nodes& nodes, Index body, Real& rx, Real& ry) const;
   // The ledger terms at state n (f^n in nodes.fx/fy): the true v^{n+1/2} of a
   // prescribed component is the prescribed value, so the kinetic term and the
   // damping tail are corrected, and the reaction tail is formed [J].
@@ -54,7 +60,8 @@ class PrescribedVelocities {
     Real x, y, vx, vy;
   };
   std::vector<Fix> fixes_;
-  std::vector<Saved> saved_;  // per fix, reused every step
+  std::vector<Saved> saved_;       // per fix, reused every step
+  std::vector<Real> reaction_xy_;  // per fix: the last step's reaction (x, y) [N]
 };
 
 }  // namespace granfem
