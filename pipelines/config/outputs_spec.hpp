@@ -48,6 +48,15 @@ struct HistoriesSpec {
   std::vector<int> grains;          // per-grain kinetic energy of these body ids
   std::vector<VonMisesSample> von_mises;
   std::string folder = "histories";
+  // Wall loads (walls.csv, report.json "walls"): per wall the normal and
+  // tangential force the grains exert on it and the stresses over its length
+  // (solver/time/wall_loads.hpp).
+  bool walls = false;
+  // Window statistics of the wall loads and of the cell's kinetic energy
+  // (report.json "walls", "steadiness"): samples at t >= average_from, in
+  // `blocks` consecutive blocks (pipelines/run/block_statistics.hpp).
+  Real average_from = 0;  // [s]; 0 = half of the time the run reaches
+  int blocks = 10;        // [-]
 };
 
 // Profiles across the gap: bins over y, averaged over the samples taken in

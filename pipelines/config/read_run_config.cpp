@@ -8,6 +8,7 @@
 #include "pipelines/config/element_table.hpp"
 #include "pipelines/config/json_reader.hpp"
 #include "pipelines/config/material_table.hpp"
+#include "pipelines/config/read_wall_outputs.hpp"
 #include "pipelines/config/run_config.hpp"
 #include "pipelines/output/path_safety.hpp"
 
@@ -411,6 +412,7 @@ void read_outputs(const JsonReader& o, OutputsSpec& out) {
     if (!v.documenting()) h.von_mises.push_back(s);
   }
   read_output_path(hr, "folder", h.folder, "folder of the CSVs");
+  read_wall_histories(hr, h);
   hr.reject_unknown_keys();
 
   ProfilesSpec& p = out.profiles;

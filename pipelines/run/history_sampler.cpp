@@ -27,7 +27,7 @@ bool locate(const Model& m, int global, Index& block, Index& local) {
 }  // namespace
 
 HistorySampler::HistorySampler(const config::HistoriesSpec& spec, const Model& m) : spec_(spec) {
-  tables_.reserve(4);  // pointers into it stay valid
+  tables_.reserve(5);  // pointers into it stay valid
   using output::CsvColumn;
   using output::CsvTable;
   if (spec.energy) {
@@ -108,6 +108,19 @@ HistorySampler::HistorySampler(const config::HistoriesSpec& spec, const Model& m
     tables_.emplace_back("von_mises", CsvTable(cols));
     vm_table_ = &tables_.back().second;
   }
+  if (spec.walls) {
+    std::vector<CsvColumn> cols = {{"time", "s"}};
+    const auto add = [&](const std::string& name) {
+      cols.push_back({"fn_" + name, "N/m"});
+      cols.push_back({"ft_" + name, "N/m"});
+      cols.push_back({"sigma_" + name, "Pa"});
+      cols.push_back({"tau_" + name, "Pa"});
+    };
+    for (const RigidWall& w : m.walls) add(w.name);
+    for (const WallStrip& w : m.wall_strips) add(w.name);
+    tables_.emplace_back("walls", CsvTable(cols));
+    walls_ = &tables_.back().second;
+  }
 }
 
 Step HistorySampler::von_mises_cost() const {
@@ -118,7 +131,9 @@ Step HistorySampler::von_mises_cost() const {
 
 void HistorySampler::sample(ExplicitSolver& s) {
   const Real t = s.time();
-  if (energy_ || cell_ke_) s.update_energy();
+  // The ledger pass also evaluates the forces of this state if they are not
+  // yet (the wall loads are those of the last force evaluation).
+  if (energy_ || cell_ke_ || walls_) s.update_energy();
   if (energy_) {
     const EnergyLedger& l = s.energy();
     energy_->add_row({t, static_cast<Real>(s.step_count()), l.kinetic, l.internal, l.hourglass, l.contact,
@@ -142,6 +157,12 @@ void HistorySampler::sample(ExplicitSolver& s) {
       row.push_back(mx);
     }
     vm_table_->add_row(row);
+  }
+  if (walls_) {
+    s.wall_loads(loads_);
+    std::vector<Real> row = {t};
+    for (const WallLoad& w : loads_) row.insert(row.end(), {w.fn, w.ft, w.sigma, w.tau});
+    walls_->add_row(row);
   }
 }
 

@@ -1,5 +1,6 @@
 // Time histories: the energy ledger, the kinetic energy of the cell
-// and of chosen grains (the paper's Fig. 9-10), von Mises of chosen elements
+// and of chosen grains (the paper's Fig. 9-10), the walls' loads and
+// stresses (wall_loads.hpp), von Mises of chosen elements
 // by id, by nearest point, or as a grain's maximum (Fig. 8). Von Mises is
 // evaluated only at the samples' elements (ExplicitSolver::von_mises_of), so a
 // histories-only run never computes the whole field.
@@ -27,7 +28,7 @@ class HistorySampler {
   void write(const std::filesystem::path& folder, std::vector<std::filesystem::path>& written) const;
   // Element evaluations of von Mises one sample costs (the plan tests use it).
   Step von_mises_cost() const;
-  const output::CsvTable* table(const std::string& name) const;  // "energy", "cell_kinetic_energy", ...
+  const output::CsvTable* table(const std::string& name) const;  // "energy", "cell_kinetic_energy", "walls", ...
   // Checkpoints (--resume restarts): the rows recorded so far. [out] out: a
   // section is appended. restore_state() on a sampler built from the same spec
   // and model (no rows yet) throws granfem::Error on another layout.
@@ -45,6 +46,8 @@ class HistorySampler {
   output::CsvTable* cell_ke_ = nullptr;
   output::CsvTable* grain_ke_ = nullptr;
   output::CsvTable* vm_table_ = nullptr;
+  output::CsvTable* walls_ = nullptr;  // per wall: fn, ft [N/m], sigma, tau [Pa] (solver/time/wall_loads.hpp)
+  std::vector<WallLoad> loads_;        // scratch of sample()
 };
 
 }  // namespace granfem::run

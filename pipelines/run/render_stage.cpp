@@ -132,6 +132,12 @@ void plot_csvs(LazyContext& lc, const fs::path& run_dir, const config::RunConfig
       for (std::size_t i = 1; i < t.columns().size(); ++i) cols.push_back(i);
       plot(h / "grain_kinetic_energy.csv", 0, cols, "kinetic energy of chosen grains", "kinetic energy [J/m]", false);
     }
+    if (fs::exists(h / "walls.csv")) {  // the stresses: columns sigma_*, tau_* of each wall
+      const auto t = output::read_csv(h / "walls.csv");
+      std::vector<std::size_t> cols;
+      for (std::size_t i = 3; i < t.columns().size(); i += 4) cols.insert(cols.end(), {i, i + 1});
+      plot(h / "walls.csv", 0, cols, "wall stresses (sigma = normal, tau = shear)", "stress [Pa]", false);
+    }
     if (fs::exists(h / "von_mises.csv")) {
       const auto t = output::read_csv(h / "von_mises.csv");
       std::vector<std::size_t> cols;

@@ -34,6 +34,7 @@ class RunRecorder {
   void flush(bool final);
   Step frames_recorded() const { return frames_recorded_; }
   Step history_von_mises_cost() const { return hist_ ? hist_->von_mises_cost() : 0; }
+  const HistorySampler* histories() const { return hist_ ? &*hist_ : nullptr; }
 
  private:
   void record_frame(Step k);

@@ -20,6 +20,7 @@
 #include "pipelines/run/render_stage.hpp"
 #include "pipelines/run/run_recorder.hpp"
 #include "pipelines/run/solve_report.hpp"
+#include "pipelines/run/window_report.hpp"
 #include "solver/activity/activity_manager.hpp"
 #include "solver/core/errors.hpp"
 #include "solver/core/state_blob.hpp"
@@ -60,6 +61,7 @@ json skipped_json(const std::vector<Skipped>& s) {
 // solve.json (the cache stamp) so that a cache hit reports the same.
 struct SolveResult {
   json scene, solver, energy, contact, counters;
+  json statistics = json::object();  // window statistics (window_report.hpp): report.json's "walls", "steadiness"
   std::vector<FrameEntry> frames;
   std::vector<std::string> outputs;  // relative paths
   std::vector<Skipped> skipped;
@@ -68,17 +70,19 @@ struct SolveResult {
 };
 
 json to_json(const SolveResult& r, const std::string& key) {
-  return {{"key", key},
-          {"status", r.status},
-          {"scene", r.scene},
-          {"solver", r.solver},
-          {"energy", r.energy},
-          {"contact", r.contact},
-          {"counters", r.counters},
-          {"frames", to_json(r.frames)},
-          {"outputs", r.outputs},
-          {"skipped", skipped_json(r.skipped)},
-          {"stages", r.stages}};
+  json j = {{"key", key},
+            {"status", r.status},
+            {"scene", r.scene},
+            {"solver", r.solver},
+            {"energy", r.energy},
+            {"contact", r.contact},
+            {"counters", r.counters},
+            {"frames", to_json(r.frames)},
+            {"outputs", r.outputs},
+            {"skipped", skipped_json(r.skipped)},
+            {"stages", r.stages}};
+  if (!r.statistics.empty()) j["statistics"] = r.statistics;
+  return j;
 }
 
 SolveResult solve_from_json(const json& j) {
@@ -93,6 +97,7 @@ SolveResult solve_from_json(const json& j) {
   r.outputs = j.at("outputs").get<std::vector<std::string>>();
   for (const auto& s : j.at("skipped")) r.skipped.push_back({s.at("what"), s.at("reason")});
   r.stages = j.at("stages");
+  if (j.contains("statistics")) r.statistics = j.at("statistics");
   return r;
 }
 
@@ -178,6 +183,8 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   totals.frames_recorded = recorder.frames_recorded();
   totals.history_von_mises_cost = recorder.history_von_mises_cost();
   solver_report(solver, c, totals, r.solver, r.energy, r.contact, r.counters);
+  if (const HistorySampler* h = recorder.histories())
+    r.statistics = window_report(*h, c.outputs.histories, solver.model(), solver.time());
 }
 
 }  // namespace
@@ -277,6 +284,7 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
   report["stages"]["skipped"] = skipped_json(r.skipped);
   report["stages"]["render"] = out.render_note;
   report["counters"] = r.counters;
+  for (const auto& [name, section] : r.statistics.items()) report[name] = section;
   outputs.push_back("config.json");
   outputs.push_back("report.json");
   report["outputs"] = outputs;

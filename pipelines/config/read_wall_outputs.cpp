@@ -1,0 +1,17 @@
+// Wall-load histories and window statistics (see read_wall_outputs.hpp).
+#include "pipelines/config/read_wall_outputs.hpp"
+
+namespace granfem::config {
+
+void read_wall_histories(const JsonReader& hr, HistoriesSpec& h) {
+  hr.boolean("walls", h.walls,
+             "per wall the normal and tangential force the grains exert on it and the stresses over its length "
+             "(walls.csv; window means with standard errors and tau/sigma in report.json)");
+  hr.number("average_from", h.average_from, Quantity::time, non_negative(),
+            "start of the averaging window of the wall stresses and the kinetic energy; 0 = half of the time the run "
+            "reaches");
+  hr.integer("blocks", h.blocks, in_range(2, 1000),
+             "blocks of the window (standard errors from the spread of the block means)");
+}
+
+}  // namespace granfem::config

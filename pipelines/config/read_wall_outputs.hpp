@@ -1,0 +1,13 @@
+// The keys of the wall-load histories and of their window statistics
+// (outputs.histories.walls, average_from, blocks): declared next to the code
+// that reads them (docs/CONVENTIONS.md, Configs), in their own file.
+#pragma once
+#include "pipelines/config/json_reader.hpp"
+#include "pipelines/config/outputs_spec.hpp"
+
+namespace granfem::config {
+
+// [in] hr: the outputs.histories object (read or document mode). [out] h.
+void read_wall_histories(const JsonReader& hr, HistoriesSpec& h);
+
+}  // namespace granfem::config

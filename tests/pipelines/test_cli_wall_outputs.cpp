@@ -1,0 +1,103 @@
+// Wall loads through the real CLI (outputs.histories.walls): the tiny scene's
+// 4 grains thrown at its bottom wall at 5 m/s. walls.csv holds, per wall,
+// the force the grains exert and the stresses over the cell length; every
+// sample of a smooth rigid wall obeys what each of its contacts obeys (compression,
+// sigma >= 0, and Coulomb, |tau| <= mu sigma); report.json's window means are
+// those of the CSV's samples in the window; the steadiness section flags the
+// decaying kinetic energy. With a deformable bottom wall its strip's face
+// reaction is listed as a wall load too.
+#include <cmath>
+
+#include "cli_helpers.hpp"
+#include "pipelines/output/csv_table.hpp"
+
+using namespace granfem_test;
+using nlohmann::json;
+
+namespace {
+
+const char* thrown = R"({"scene": {"initial_velocity": {"mode": "all", "vx": 0, "vy": "-5 m/s"}},
+    "solver": {"t_end": "1.5 ms"},
+    "outputs": {"plots": false, "histories": {"every": "0.005 ms", "walls": true}}})";
+
+}  // namespace
+
+TEST(CliWallOutputs, RigidWallStressesObeyCompressionAndCoulombAndTheReportAveragesTheCsv) {
+  TempDir d;
+  // A smooth bottom wall: on a rough one an asperity's contact normal leans
+  // along the wall, and the wall's tau may exceed mu sigma (its purpose).
+  json c = json::parse(tiny_with(thrown));
+  c["scene"]["cell"]["bottom"]["roughness"] = 0;
+  const fs::path cfg = d.write("walls.json", c.dump());
+  const fs::path out = d.path / "out";
+  const Result r = granfem_test::granfem("run " + cfg.string() + " --out " + out.string() + " --quiet", d.path / "log");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json rep = read_json(out / "report.json");
+  ASSERT_EQ(rep["status"], "ok");
+  const granfem::output::CsvTable t = granfem::output::read_csv(out / "histories" / "walls.csv");
+  ASSERT_EQ(t.columns().size(), 9u);  // time + (fn, ft, sigma, tau) x (bottom, top)
+  EXPECT_EQ(t.columns()[3].quantity, "sigma_bottom");
+  EXPECT_EQ(t.columns()[3].unit, "Pa");
+  EXPECT_EQ(t.columns()[8].quantity, "tau_top");
+  const double L = 1.2 * 0.0254;  // the cell length [m]
+  const double mu = 0.25;         // grain-wall friction of the tiny scene
+  int loaded = 0;
+  for (std::size_t i = 0; i < t.n_rows(); ++i)
+    for (std::size_t c : {1u, 5u}) {
+      const double fn = t.at(i, c), ft = t.at(i, c + 1), sigma = t.at(i, c + 2), tau = t.at(i, c + 3);
+      EXPECT_GE(fn, 0) << "row " << i;  // every contact pushes the grains off the wall
+      // Coulomb per contact, so for the sum; 1e-12 relative: the sums' rounding.
+      EXPECT_LE(std::abs(ft), mu * fn * (1 + 1e-12) + 1e-300) << "row " << i;
+      // The stress is the force over the wall length (unit thickness); the
+      // CSV's 17 digits round-trip, so the division is exact to 1 ulp.
+      EXPECT_NEAR(sigma, fn / L, 1e-15 * std::abs(fn / L));
+      EXPECT_NEAR(tau, ft / L, 1e-15 * std::abs(ft / L));
+      loaded += fn > 0;
+    }
+  // Validity: the grains did hit a wall during the sampled run.
+  ASSERT_GT(loaded, 3);
+
+  // The report's window: samples at t >= half the run, in 10 blocks; its
+  // means are those of the CSV's samples there (first n mod 10 dropped).
+  const json& w = rep["walls"];
+  const double from = w["window"]["from"].get<double>();
+  EXPECT_NEAR(from, 0.5 * rep["solver"]["time_reached"].get<double>(), 1e-18);
+  std::vector<double> sig;
+  for (std::size_t i = 0; i < t.n_rows(); ++i)
+    if (t.at(i, 0) >= from) sig.push_back(t.at(i, 3));
+  ASSERT_EQ(w["window"]["blocks"], 10);
+  const std::size_t used = sig.size() / 10 * 10;
+  ASSERT_EQ(w["window"]["samples"].get<std::size_t>(), used);
+  double s = 0;
+  for (std::size_t i = sig.size() - used; i < sig.size(); ++i) s += sig[i];
+  ASSERT_EQ(w["walls"][0]["wall"], "bottom");
+  EXPECT_NEAR(w["walls"][0]["sigma"]["mean"].get<double>(), s / used, 1e-12 * std::abs(s / used));
+  EXPECT_FALSE(w["walls"][0]["deformable"].get<bool>());
+  EXPECT_NEAR(w["walls"][0]["length"].get<double>(), L, 1e-18);
+  // The thrown grains lose energy in their impacts: not steady.
+  EXPECT_FALSE(rep["steadiness"]["levelled_off"].get<bool>());
+  EXPECT_TRUE(rep["steadiness"].contains("warning"));
+}
+
+TEST(CliWallOutputs, DeformableBottomWallReportsItsFaceReaction) {
+  TempDir d;
+  json cfg = json::parse(tiny_with(thrown));
+  cfg["scene"]["cell"]["bottom"]["kind"] = "deformable";
+  const fs::path p = d.write("walls.json", cfg.dump());
+  const fs::path out = d.path / "out";
+  const Result r = granfem_test::granfem("run " + p.string() + " --out " + out.string() + " --quiet", d.path / "log");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json rep = read_json(out / "report.json");
+  ASSERT_EQ(rep["status"], "ok");
+  const json& walls = rep["walls"]["walls"];
+  ASSERT_EQ(walls.size(), 2u);  // the rigid top wall, then the strip
+  EXPECT_EQ(walls[0]["wall"], "top");
+  EXPECT_EQ(walls[1]["wall"], "bottom");
+  EXPECT_TRUE(walls[1]["deformable"].get<bool>());
+  const granfem::output::CsvTable t = granfem::output::read_csv(out / "histories" / "walls.csv");
+  double peak = 0;
+  for (std::size_t i = 0; i < t.n_rows(); ++i) peak = std::max(peak, t.at(i, 5));
+  // The strip is hit (the grains start 5 m/s towards it): its face carries
+  // a compressive reaction at some sample.
+  EXPECT_GT(peak, 0);
+}
