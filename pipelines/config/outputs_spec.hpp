@@ -70,6 +70,12 @@ struct ProfilesSpec {
   bool velocity = true;        // u/U against y/H
   bool solid_fraction = true;  // area fraction per bin
   std::string folder = "profiles";
+  // Binned by grain centre besides by material (profiles_grains.csv:
+  // u/U, T/U^2, omega R/U, counts, block-average standard errors;
+  // pipelines/run/grain_profile_sampler.hpp); an empty bin is NaN then in
+  // profiles.csv too.
+  bool by_grain_centre = false;
+  int blocks = 10;  // blocks of the window's samples for the standard errors [-]
 };
 
 struct VtuSpec {

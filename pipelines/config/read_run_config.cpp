@@ -426,6 +426,7 @@ void read_outputs(const JsonReader& o, OutputsSpec& out) {
   pr.boolean("velocity", p.velocity, "mean x velocity u/U against y/H (Fig. 4)");
   pr.boolean("solid_fraction", p.solid_fraction, "solid (area) fraction against y/H (Fig. 11b)");
   read_output_path(pr, "folder", p.folder, "folder of the CSVs");
+  read_grain_profiles(pr, p);
   pr.reject_unknown_keys();
 
   out.vtu.enabled = !o.documenting() && o.has("vtu");

@@ -14,4 +14,11 @@ void read_wall_histories(const JsonReader& hr, HistoriesSpec& h) {
              "blocks of the window (standard errors from the spread of the block means)");
 }
 
+void read_grain_profiles(const JsonReader& pr, ProfilesSpec& p) {
+  pr.boolean("by_grain_centre", p.by_grain_centre,
+             "also bin by grain centre: u/U, granular temperature T/U^2, spin omega R/U, counts and block-average "
+             "standard errors (profiles_grains.csv); empty bins are NaN");
+  pr.integer("blocks", p.blocks, in_range(2, 1000), "blocks of the window's samples for the standard errors");
+}
+
 }  // namespace granfem::config

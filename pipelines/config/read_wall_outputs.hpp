@@ -1,6 +1,7 @@
 // The keys of the wall-load histories and of their window statistics
-// (outputs.histories.walls, average_from, blocks): declared next to the code
-// that reads them (docs/CONVENTIONS.md, Configs), in their own file.
+// (outputs.histories.walls, average_from, blocks), and of the profiles binned
+// by grain centre (outputs.profiles.by_grain_centre, blocks): declared next
+// to the code that reads them (docs/CONVENTIONS.md, Configs), in their own file.
 #pragma once
 #include "pipelines/config/json_reader.hpp"
 #include "pipelines/config/outputs_spec.hpp"
@@ -9,5 +10,7 @@ namespace granfem::config {
 
 // [in] hr: the outputs.histories object (read or document mode). [out] h.
 void read_wall_histories(const JsonReader& hr, HistoriesSpec& h);
+// [in] pr: the outputs.profiles object. [out] p.
+void read_grain_profiles(const JsonReader& pr, ProfilesSpec& p);
 
 }  // namespace granfem::config

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "solver/core/errors.hpp"
 
@@ -67,6 +68,42 @@ ProfileSampler::ProfileSampler(const config::ProfilesSpec& spec, const Model& m)
   momentum_.assign(spec.bins, 0);
   mass_.assign(spec.bins, 0);
   area_.assign(spec.bins, 0);
+  if (spec.by_grain_centre) grains_.emplace(spec.bins, H_, U_, spec.blocks);
+}
+
+// Every grain's centre of mass, velocity and spin (omega = sum m (r x v) /
+// sum m |r|^2 about the centre, the rigid rotation that best fits its nodes'
+// velocities) times its equal-area radius.
+void ProfileSampler::sample_grains(const Model& m) {
+  const Nodes& n = m.nodes;
+  grain_scratch_.clear();
+  for (Index b = 0; b < m.n_bodies(); ++b) {
+    if (wall_body_[b]) continue;
+    const Body& body = m.bodies[b];
+    Real M = 0, cx = 0, cy = 0, px = 0, py = 0;
+    for (Index i = body.node_begin; i < body.node_end; ++i) {
+      M += n.mass[i];
+      cx += n.mass[i] * n.x[i];
+      cy += n.mass[i] * n.y[i];
+      px += n.mass[i] * n.vx[i];
+      py += n.mass[i] * n.vy[i];
+    }
+    if (!(M > 0)) continue;
+    cx /= M;
+    cy /= M;
+    const Real vx = px / M, vy = py / M;
+    Real L = 0, J = 0;
+    for (Index i = body.node_begin; i < body.node_end; ++i) {
+      const Real dx = n.x[i] - cx, dy = n.y[i] - cy;
+      L += n.mass[i] * (dx * (n.vy[i] - vy) - dy * (n.vx[i] - vx));
+      J += n.mass[i] * (dx * dx + dy * dy);
+    }
+    const Real R = std::sqrt(body.area0 / 3.14159265358979323846);
+    grain_scratch_.push_back({cy - y0_, vx, vy, J > 0 ? L / J * R : 0.0});
+  }
+  const Real bin_area = length_ * H_ / spec_.bins;
+  for (Real& a : area_scratch_) a /= bin_area;
+  grains_->add_sample(grain_scratch_, area_scratch_);
 }
 
 void ProfileSampler::sample(const ExplicitSolver& s) {
@@ -77,6 +114,7 @@ void ProfileSampler::sample(const ExplicitSolver& s) {
     return std::clamp(b, 0, nb - 1);  // asperity tips and contact overlap sit just outside [0, H]
   };
   const Nodes& n = m.nodes;
+  if (grains_) area_scratch_.assign(nb, 0.0);
   for (Index i = 0; i < n.n_nodes(); ++i) {
     if (any_wall_body_ && wall_body_[n.body[i]]) continue;
     const int b = bin_of(n.y[i]);
@@ -95,8 +133,10 @@ void ProfileSampler::sample(const ExplicitSolver& s) {
         cy += n.y[p];
       }
       area_[bin_of(cy / npe)] += 0.5 * std::abs(a2);
+      if (grains_) area_scratch_[bin_of(cy / npe)] += 0.5 * std::abs(a2);
     }
   }
+  if (grains_) sample_grains(m);
   ++samples_;
 }
 
@@ -106,7 +146,10 @@ output::CsvTable ProfileSampler::table() const {
   const Real bin_area = length_ * H_ / nb;
   for (int b = 0; b < nb; ++b) {
     const Real yc = (b + 0.5) / nb;
-    const Real u = mass_[b] > 0 ? momentum_[b] / mass_[b] : 0.0;
+    // A bin no node entered has no velocity: NaN with by_grain_centre (0
+    // before it, kept for the outputs of configs that do not ask).
+    const Real empty = grains_ ? std::numeric_limits<Real>::quiet_NaN() : 0.0;
+    const Real u = mass_[b] > 0 ? momentum_[b] / mass_[b] : empty;
     const Real sf = samples_ > 0 ? area_[b] / (samples_ * bin_area) : 0.0;
     t.add_row({yc, y0_ + yc * H_, u / U_, u, sf});
   }
@@ -118,6 +161,11 @@ void ProfileSampler::write(const std::filesystem::path& folder, std::vector<std:
   const auto p = folder / "profiles.csv";
   t.write(p);
   written.push_back(p);
+  if (grains_) {
+    const auto q = folder / "profiles_grains.csv";
+    grains_->table().write(q);
+    written.push_back(q);
+  }
 }
 
 }  // namespace granfem::run
@@ -127,21 +175,29 @@ void ProfileSampler::write(const std::filesystem::path& folder, std::vector<std:
 
 namespace granfem::run {
 
+// With grain-centre profiles the section is version 2: the sums, then the
+// grain records (a config without them keeps its version-1 bytes).
 void ProfileSampler::save_state(std::vector<char>& out) const {
-  StateWriter w(out, "GFPROFS1", 1);
+  StateWriter w(out, "GFPROFS1", grains_ ? 2 : 1);
   w.put_vector(momentum_);
   w.put_vector(mass_);
   w.put_vector(area_);
   w.put(static_cast<std::uint64_t>(samples_));
+  if (grains_) w.put_vector(grains_->records());
 }
 
 void ProfileSampler::restore_state(const std::vector<char>& in) {
-  StateReader r(in, "GFPROFS1", 1, "profile sampler state");
+  StateReader r(in, "GFPROFS1", grains_ ? 2 : 1, "profile sampler state");
   const auto bins = static_cast<std::int64_t>(momentum_.size());
   r.get_vector(momentum_, "momentum sums", bins);
   r.get_vector(mass_, "mass sums", bins);
   r.get_vector(area_, "area sums", bins);
   samples_ = static_cast<std::size_t>(r.get<std::uint64_t>());
+  if (grains_) {
+    std::vector<Real> rec;
+    r.get_vector(rec, "grain-centre records");
+    grains_->set_records(rec);
+  }
   r.finish();
 }
 

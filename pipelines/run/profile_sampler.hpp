@@ -11,12 +11,17 @@
 // deformable wall's strip (body shape "deformable_wall") is a wall here: its
 // inner face is the wall line, its prescribed speed a wall speed, and its
 // nodes and elements are not binned (the profiles are of the grains).
+// With by_grain_centre, the grains are also binned by centre
+// (grain_profile_sampler.hpp, profiles_grains.csv), and a bin no node entered
+// is NaN in profiles.csv.
 #pragma once
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "pipelines/config/outputs_spec.hpp"
 #include "pipelines/output/csv_table.hpp"
+#include "pipelines/run/grain_profile_sampler.hpp"
 #include "solver/time/explicit_solver.hpp"
 
 namespace granfem::run {
@@ -29,6 +34,7 @@ class ProfileSampler {
   std::size_t samples() const { return samples_; }
   // The averaged profile: y/H, y, u/U, u, solid fraction, per bin.
   output::CsvTable table() const;
+  const GrainProfileSampler* grains() const { return grains_ ? &*grains_ : nullptr; }
   void write(const std::filesystem::path& folder, std::vector<std::filesystem::path>& written) const;
   Real wall_speed() const { return U_; }
   // Checkpoints (--resume restarts): the sums over the samples so far. [out]
@@ -44,6 +50,10 @@ class ProfileSampler {
   std::vector<char> wall_body_;               // per body: a deformable wall's strip (not binned)
   bool any_wall_body_ = false;
   std::size_t samples_ = 0;
+  std::optional<GrainProfileSampler> grains_;  // by_grain_centre
+  std::vector<GrainSample> grain_scratch_;
+  std::vector<Real> area_scratch_;  // this sample's area per bin [m^2]
+  void sample_grains(const Model& m);
 };
 
 }  // namespace granfem::run

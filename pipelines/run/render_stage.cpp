@@ -1,5 +1,6 @@
 #include "pipelines/run/render_stage.hpp"
 
+#include <cmath>
 #include <memory>
 
 #include "pipelines/output/csv_table.hpp"
@@ -97,6 +98,41 @@ std::vector<Real> column(const output::CsvTable& t, std::size_t c) {
 std::string label_of(const output::CsvColumn& c) { return c.quantity + " [" + c.unit + "]"; }
 
 // One plot per history/profile CSV present, beside it.
+// A profile series against y/H (up), leaving out the bins without a value
+// (NaN: no grain centre, or no node, ever entered them).
+render::PlotSeries profile_series(const std::string& label, const std::vector<Real>& q, const std::vector<Real>& y) {
+  render::PlotSeries s{label, {}, {}, true};
+  for (std::size_t i = 0; i < q.size(); ++i)
+    if (std::isfinite(q[i])) {
+      s.x.push_back(q[i]);
+      s.y.push_back(y[i]);
+    }
+  return s;
+}
+
+// Profiles with by_grain_centre: u/U by grain centre beside u/U by material
+// (node mass), each labelled; T/U^2 by grain centre.
+void plot_grain_profiles(LazyContext& lc, const output::CsvTable& material, const output::CsvTable& grains,
+                         const fs::path& folder, const config::ProfilesSpec& p, std::vector<fs::path>& out) {
+  const auto draw = [&](const std::vector<render::PlotSeries>& series, const std::string& title,
+                        const std::string& xlabel, const std::string& name) {
+    render::PlotSettings ps;
+    ps.title = title;
+    ps.x_label = xlabel;
+    ps.y_label = "y/H";
+    ps.legend = series.size() > 1;
+    const fs::path png = folder / name;
+    render::write_plot_png(lc.get(), series, ps, png.string());
+    out.push_back(png);
+  };
+  if (p.velocity)
+    draw({profile_series("by grain centre", column(grains, 2), column(grains, 0)),
+          profile_series("by material (node mass)", column(material, 2), column(material, 0))},
+         "velocity profile across the gap", "u/U", "velocity_profile.png");
+  draw({profile_series("by grain centre", column(grains, 4), column(grains, 0))}, "granular temperature across the gap",
+       "T/U^2", "temperature_profile.png");
+}
+
 void plot_csvs(LazyContext& lc, const fs::path& run_dir, const config::RunConfig& c, std::vector<fs::path>& out) {
   const auto& o = c.outputs;
   auto plot = [&](const fs::path& csv, std::size_t xcol, std::vector<std::size_t> ycols, const std::string& title,
@@ -160,7 +196,12 @@ void plot_csvs(LazyContext& lc, const fs::path& run_dir, const config::RunConfig
         render::write_plot_png(lc.get(), {s}, ps, png.string());
         out.push_back(png);
       };
-      if (o.profiles.velocity) one(2, "velocity profile across the gap", "velocity_profile.png");
+      const fs::path g = run_dir / o.profiles.folder / "profiles_grains.csv";
+      if (o.profiles.by_grain_centre && fs::exists(g)) {
+        plot_grain_profiles(lc, t, output::read_csv(g), run_dir / o.profiles.folder, o.profiles, out);
+      } else if (o.profiles.velocity) {
+        one(2, "velocity profile across the gap", "velocity_profile.png");
+      }
       if (o.profiles.solid_fraction) one(4, "solid fraction across the gap", "solid_fraction_profile.png");
     }
   }

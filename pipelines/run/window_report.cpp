@@ -110,21 +110,22 @@ json steadiness_json(const output::CsvTable& t, Real from, int blocks) {
   const Real relative = d.slope * span / e.mean;
   const bool drifting =
       std::isfinite(d.stderr_slope) && std::abs(d.slope) > 2 * d.stderr_slope && std::abs(relative) > 0.01;
-  json j = {
-      {"window", window_json(w, e, from)},
-      {"kinetic_energy",
-       {{"unit", "J/m"},
-        {"mean", num(e.mean)},
-        {"stderr", num(e.stderr_mean)},
-        {"tau_int_samples", num(e.tau_int)},
-        {"block_means", e.means}}},
-      {"drift",
-       {{"slope", num(d.slope)},
-        {"stderr", num(d.stderr_slope)},
-        {"unit", "J/m/s"},
-        {"relative_over_window", num(relative)},
-        {"definition", "least-squares slope of the block means against time; levelled off unless |slope| > 2 stderr and the drift over the window exceeds 1 % of the mean"}}},
-      {"levelled_off", !drifting && std::isfinite(d.stderr_slope)}};
+  json j = {{"window", window_json(w, e, from)},
+            {"kinetic_energy",
+             {{"unit", "J/m"},
+              {"mean", num(e.mean)},
+              {"stderr", num(e.stderr_mean)},
+              {"tau_int_samples", num(e.tau_int)},
+              {"block_means", e.means}}},
+            {"drift",
+             {{"slope", num(d.slope)},
+              {"stderr", num(d.stderr_slope)},
+              {"unit", "J/m/s"},
+              {"relative_over_window", num(relative)},
+              {"definition",
+               "least-squares slope of the block means against time; levelled off unless |slope| > 2 stderr and the "
+               "drift over the window exceeds 1 % of the mean"}}},
+            {"levelled_off", !drifting && std::isfinite(d.stderr_slope)}};
   if (drifting) {
     char buf[256];
     std::snprintf(buf, sizeof buf,
