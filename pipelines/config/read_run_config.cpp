@@ -88,6 +88,7 @@ void read_wall(const JsonReader& w, WallSpec& s, std::vector<std::string>& group
            "roughness R: 0 smooth .. 1 a whole grain fits between asperities (solver/scene/rough_wall.hpp)");
   w.number("asperity_radius", s.asperity_radius, Quantity::length, non_negative(),
            "half-disk asperity radius; 0 = the grains' equal-area radius");
+  read_touching_asperities(w, s);
   w.number("vx", s.vx, Quantity::velocity, any_value(), "prescribed wall velocity, x");
   w.number("vy", s.vy, Quantity::velocity, any_value(), "prescribed wall velocity, y");
   w.string("group", group_name, "contact group name (friction pairs name groups)");

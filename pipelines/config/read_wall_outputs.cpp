@@ -21,4 +21,13 @@ void read_grain_profiles(const JsonReader& pr, ProfilesSpec& p) {
   pr.integer("blocks", p.blocks, in_range(2, 1000), "blocks of the window's samples for the standard errors");
 }
 
+void read_touching_asperities(const JsonReader& w, WallSpec& s) {
+  w.boolean("touching_asperities", s.touching_asperities,
+            "true: half-disk asperities edge to edge (pitch = asperity diameter, the bumpy wall of molecular-dynamics "
+            "Couette studies; roughness must be 0, which alone means smooth); the achieved pitch is reported");
+  if (!w.documenting() && s.touching_asperities && s.roughness != 0)
+    w.fail("touching_asperities",
+           "touching asperities have no clear gap between them: roughness must be 0 (absent) with it");
+}
+
 }  // namespace granfem::config

@@ -68,6 +68,14 @@ json scene_report(const SceneReport& s) {
             {"grain_diameter", s.grain_diameter},
             {"packing_method", s.packing_method},
             {"notes", s.notes}};
+  // Rough walls: the achieved asperity pitch and radius (only when a wall is rough).
+  const auto rough = [&](Real pitch, Real radius) -> json {
+    if (!(radius > 0)) return nullptr;
+    return {{"pitch", pitch}, {"asperity_radius", radius}, {"pitch_over_asperity_diameter", pitch / (2 * radius)}};
+  };
+  if (s.asperity_radius_bottom > 0 || s.asperity_radius_top > 0)
+    j["asperities"] = {{"bottom", rough(s.pitch_bottom, s.asperity_radius_bottom)},
+                       {"top", rough(s.pitch_top, s.asperity_radius_top)}};
   // Deformable (meshed) walls: which, and their mesh (empty for rigid walls).
   j["deformable_walls"] = json::array();
   for (const SceneReport::DeformableWall& w : s.deformable_walls)

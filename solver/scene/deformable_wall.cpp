@@ -101,7 +101,8 @@ DeformableWallLayout layout_deformable_wall(const WallSpec& w, const std::string
   // long); the size is rounded to the nearest divisor of L.
   l.nx = std::max<Index>(1, static_cast<Index>(std::lround(length / h)));
   l.ny = w.elements_through;
-  l.rough = layout_rough_wall(w.roughness, grain_diameter, w.asperity_radius, length, periodic_x, name + " wall");
+  l.rough = layout_rough_wall(w.roughness, grain_diameter, w.asperity_radius, length, periodic_x, name + " wall",
+                              w.touching_asperities);
   const Real hx = length / l.nx, hy = l.thickness / l.ny;
   const Real aspect = std::max(hx, hy) / std::min(hx, hy);
   if (l.rough.asperity_radius == 0 && aspect > limits.max_aspect_ratio)  // a rough strip's mesh is checked whole

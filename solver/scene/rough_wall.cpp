@@ -10,18 +10,23 @@
 namespace granfem {
 
 RoughWallLayout layout_rough_wall(Real roughness, Real grain_diameter, Real asperity_radius, Real length,
-                                  bool periodic_x, const std::string& who) {
+                                  bool periodic_x, const std::string& who, bool touching) {
   if (!(roughness >= 0 && roughness <= 1)) {
     std::ostringstream m;
     m << who << ": roughness R = " << roughness << " outside [0, 1]";
     throw SceneError(m.str());
   }
   if (!(asperity_radius >= 0)) throw SceneError(who + ": asperity radius must be >= 0 [m]");
+  if (touching && roughness != 0) {
+    std::ostringstream m;
+    m << who << ": touching asperities have no clear gap: roughness must be 0 (it is " << roughness << ")";
+    throw SceneError(m.str());
+  }
   RoughWallLayout layout;
-  if (roughness == 0) return layout;  // smooth by convention
+  if (roughness == 0 && !touching) return layout;  // smooth by convention
   const Real d = grain_diameter;
   const Real ra = asperity_radius > 0 ? asperity_radius : d / 2;
-  const Real pitch = 2 * ra + roughness * d;  // s = R d between asperity edges
+  const Real pitch = 2 * ra + roughness * d;  // s = R d between asperity edges (touching: 0)
   if (pitch > length) {
     std::ostringstream m;
     m << who << ": asperity pitch " << pitch << " m (2 r_a + R d) exceeds the cell length " << length << " m";
@@ -30,7 +35,9 @@ RoughWallLayout layout_rough_wall(Real roughness, Real grain_diameter, Real aspe
   layout.asperity_radius = ra;
   if (periodic_x) {
     // The row must tile the period: round the count, stretch the pitch.
-    const int n = std::max(1, static_cast<int>(std::lround(length / pitch)));
+    // Touching: never fewer than fit, so the stretched pitch never overlaps.
+    const long fit = touching ? static_cast<long>(std::floor(length / pitch)) : std::lround(length / pitch);
+    const int n = std::max(1, static_cast<int>(fit));
     layout.pitch = length / n;
     for (int k = 0; k < n; ++k) layout.centres_x.push_back((k + 0.5) * layout.pitch);
   } else {

@@ -21,6 +21,13 @@
 // n = round(L / p) (at least 1), the pitch becomes L / n and the achieved R =
 // (L/n - 2 r_a) / d is reported (it may differ slightly from the request).
 // Closed cells keep the requested pitch and centre the row of asperities.
+//
+// Touching asperities (the bumpy wall of the molecular-dynamics Couette
+// literature, pitch = asperity diameter) have no clear gap, s = 0, which the
+// definition above would call R = 0, the smooth wall. They are asked for
+// explicitly (touching = true, R = 0): pitch 2 r_a; with x periodicity the
+// count n = floor(L / (2 r_a)) keeps the pitch L / n >= 2 r_a (never
+// overlapping), and the achieved pitch is reported.
 #pragma once
 #include <string>
 #include <vector>
@@ -38,10 +45,11 @@ struct RoughWallLayout {
 };
 
 // [in] roughness R in [0, 1]; grain_diameter d > 0 [m]; asperity_radius r_a
-// [m] (0 = d/2); length L [m]; periodic_x. Throws SceneError (naming `who`)
-// for R outside [0, 1] or a pitch longer than the cell.
+// [m] (0 = d/2); length L [m]; periodic_x; touching: pitch 2 r_a (R must be
+// 0). Throws SceneError (naming `who`) for R outside [0, 1], touching with
+// R > 0, or a pitch longer than the cell.
 RoughWallLayout layout_rough_wall(Real roughness, Real grain_diameter, Real asperity_radius, Real length,
-                                  bool periodic_x, const std::string& who);
+                                  bool periodic_x, const std::string& who, bool touching = false);
 
 // Writes the layout into a RigidWall: asperity_radius and the centres' arc
 // positions s = (X - P) . t along the wall's tangent t = (-ny, nx).

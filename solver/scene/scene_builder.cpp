@@ -160,7 +160,14 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
     DeformableWallLayout layout;
   };
   std::vector<PendingStrip> strips;
-  const auto add_wall = [&](const std::string& name, const WallSpec& w, Real y, Real ny, Real& achieved) {
+  const auto add_wall = [&](const std::string& name, const WallSpec& w, Real y, Real ny, Real& achieved, Real& pitch,
+                            Real& radius) {
+    // Touching asperities: said so, with the achieved pitch over the asperity diameter.
+    const auto touching_note = [&](const RoughWallLayout& l) {
+      return w.touching_asperities
+                 ? "; touching asperities: pitch / (2 r_a) = " + format_number(l.pitch / (2 * l.asperity_radius), 6)
+                 : std::string();
+    };
     if (!w.present) return;
     if (w.kind == WallKind::deformable) {
       strips.push_back({name, &w,
@@ -169,20 +176,25 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
                                                static_cast<Index>(spec.materials.size()), spec.mesh_quality)});
       const RoughWallLayout& rough = strips.back().layout.rough;
       achieved = rough.roughness;
+      pitch = rough.pitch;
+      radius = rough.asperity_radius;
       for (Real x : rough.centres_x) region.obstacles.push_back({x, y, rough.asperity_radius});
       if (rough.asperity_radius > 0)
         report.notes.push_back(name + " wall (deformable) rough: " + std::to_string(rough.centres_x.size()) +
                                " meshed half-disk asperities of radius " + format_number(rough.asperity_radius) +
-                               " m, pitch " + format_number(rough.pitch) + " m, achieved R = " +
-                               format_number(rough.roughness) + " (requested " + format_number(w.roughness) + ")");
+                               " m, pitch " + format_number(rough.pitch) +
+                               " m, achieved R = " + format_number(rough.roughness) + " (requested " +
+                               format_number(w.roughness) + ")" + touching_note(rough));
       return;
     }
     RigidWall wall = make_wall(name, 0, y, 0, ny, w);
     wall.length = cell.length;
-    const RoughWallLayout layout =
-        layout_rough_wall(w.roughness, d, w.asperity_radius, cell.length, cell.periodic_x, name + " wall");
+    const RoughWallLayout layout = layout_rough_wall(w.roughness, d, w.asperity_radius, cell.length, cell.periodic_x,
+                                                     name + " wall", w.touching_asperities);
     apply_rough_wall(layout, y, wall);
     achieved = layout.roughness;
+    pitch = layout.pitch;
+    radius = layout.asperity_radius;
     for (Real x : layout.centres_x) region.obstacles.push_back({x, y, layout.asperity_radius});
     if (layout.asperity_radius > 0) {
       report.notes.push_back(name + " wall rough: " + std::to_string(layout.centres_x.size()) +
@@ -190,12 +202,13 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
                              format_number(layout.pitch) + " m, achieved R = " + format_number(layout.roughness) +
                              " (requested " + format_number(w.roughness) +
                              "); R = clear gap between asperities / "
-                             "grain diameter (solver/scene/rough_wall.hpp)");
+                             "grain diameter (solver/scene/rough_wall.hpp)" +
+                             touching_note(layout));
     }
     model.walls.push_back(std::move(wall));
   };
-  add_wall("bottom", cell.bottom, 0, 1, report.roughness_bottom);
-  add_wall("top", cell.top, cell.gap, -1, report.roughness_top);
+  add_wall("bottom", cell.bottom, 0, 1, report.roughness_bottom, report.pitch_bottom, report.asperity_radius_bottom);
+  add_wall("top", cell.top, cell.gap, -1, report.roughness_top, report.pitch_top, report.asperity_radius_top);
   if (!cell.periodic_x) {
     model.walls.push_back(make_wall("left", 0, 0, 1, 0, cell.left));
     model.walls.push_back(make_wall("right", cell.length, 0, -1, 0, cell.right));

@@ -60,8 +60,13 @@ struct WallSpec {
                              //   within y in [0, gap]), default true
   Real roughness = 0;        // R in [0, 1], default 0 = smooth (definition in scene/rough_wall.hpp)
   Real asperity_radius = 0;  // half-disk radius [m]; 0 = automatic: the grains' equal-area radius
-  Real vx = 0, vy = 0;       // prescribed velocity [m/s], default at rest
-  Index group = 1;           // contact group, default 1 "wall"
+  // Touching asperities: pitch = 2 r_a, no clear gap (the bumpy wall of the
+  // molecular-dynamics Couette literature). R = 0 stays "smooth"; this is
+  // how a wall with no gap between its asperities is asked for (roughness
+  // must then be 0). Default false.
+  bool touching_asperities = false;
+  Real vx = 0, vy = 0;  // prescribed velocity [m/s], default at rest
+  Index group = 1;      // contact group, default 1 "wall"
   // Deformable walls (kind = deformable; top/bottom only; roughness > 0
   // meshes the asperities into the strip; see solver/scene/deformable_wall.hpp).
   // Ignored by rigid walls.
@@ -139,6 +144,10 @@ struct SceneReport {
   Real min_gap = 0;                  // clearance used [m]
   Real roughness_bottom = 0;         // achieved R of the bottom wall [-] (pitch rounded to tile the cell)
   Real roughness_top = 0;            // achieved R of the top wall [-]
+  Real pitch_bottom = 0;             // achieved asperity pitch of the bottom wall [m]; 0 = smooth
+  Real pitch_top = 0;                // ... of the top wall [m]
+  Real asperity_radius_bottom = 0;   // [m]
+  Real asperity_radius_top = 0;      // [m]
   Real min_angle_deg = 180;          // worst element angle over all grain kinds [deg]
   Real max_aspect_ratio = 1;         // worst element aspect ratio over all grain kinds [-]
   std::vector<Index> moving_grains;  // bodies given an initial velocity (k_grains/all/gaussian)

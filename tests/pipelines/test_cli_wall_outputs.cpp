@@ -101,3 +101,37 @@ TEST(CliWallOutputs, DeformableBottomWallReportsItsFaceReaction) {
   // a compressive reaction at some sample.
   EXPECT_GT(peak, 0);
 }
+
+TEST(CliWallOutputs, SteadyCouetteValidationConfigRunsWithTouchingAsperities) {
+  TempDir d;
+  const fs::path out = d.path / "out";
+  const std::string cfg = std::string(GRANFEM_SOURCE_DIR) + "/configs/validation/couette_steady.json";
+  const Result r =
+      granfem_test::granfem("run " + cfg + " --out " + out.string() + " --steps 3000 --quiet", d.path / "log");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json rep = read_json(out / "report.json");
+  ASSERT_EQ(rep["status"], "ok");
+  EXPECT_EQ(rep["scene"]["particles"], 72);
+  // Solid fraction 0.50 as the issue's cell (grain area / cell area; the
+  // packing places all 72 grains of exactly that area: 1e-3 is the config's
+  // 5-digit cell dimensions).
+  EXPECT_NEAR(rep["scene"]["solid_fraction"].get<double>(), 0.50, 1e-3);
+  // Touching: 22 asperities of radius d/2 tile the 6.7527 in period, pitch
+  // 6.7527 / 22 in over d = 0.29854 in: 1.0281 (never below 1: no overlap).
+  for (const char* w : {"bottom", "top"}) {
+    const double ratio = rep["scene"]["asperities"][w]["pitch_over_asperity_diameter"].get<double>();
+    EXPECT_NEAR(ratio, 6.7527 / 22 / 0.29854, 1e-4) << w;
+    EXPECT_GE(ratio, 1.0) << w;
+  }
+}
+
+TEST(CliWallOutputs, TouchingAsperitiesWithARoughnessAreRefused) {
+  TempDir d;
+  const fs::path cfg =
+      d.write("bad.json", tiny_with(R"({"scene": {"cell": {"bottom": {"touching_asperities": true}}}})"));
+  const Result r = granfem_test::granfem("validate " + cfg.string(), d.path / "log");
+  EXPECT_EQ(r.code, 2) << r.err;
+  // tiny.json's bottom wall has roughness 1: refused, naming the key.
+  EXPECT_NE(r.err.find("/scene/cell/bottom/touching_asperities"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("roughness must be 0"), std::string::npos) << r.err;
+}

@@ -113,5 +113,26 @@ TEST(RoughWall, SceneGrainsStayClearOfAsperities) {
   EXPECT_LT(rep.roughness_top, 0.55);
 }
 
+TEST(RoughWall, TouchingAsperitiesHavePitchTwoRadiiAndNeverOverlap) {
+  // Closed cell: pitch exactly 2 r_a, R = 0 (no clear gap), not smooth.
+  const RoughWallLayout c = layout_rough_wall(0, 1.0, 0, 10.3, false, "bottom wall", true);
+  EXPECT_EQ(c.asperity_radius, 0.5);
+  EXPECT_EQ(c.pitch, 1.0);
+  EXPECT_EQ(c.centres_x.size(), 10u);
+  EXPECT_EQ(c.roughness, 0.0);
+  // Periodic: n = floor(L / (2 r_a)) = 10, pitch L / n = 1.03 >= 2 r_a
+  // (rounding the count, as for R > 0, would give overlapping asperities at
+  // L = 10.6: 11 of pitch 0.96).
+  const RoughWallLayout p = layout_rough_wall(0, 1.0, 0, 10.3, true, "bottom wall", true);
+  EXPECT_EQ(p.centres_x.size(), 10u);
+  EXPECT_NEAR(p.pitch, 1.03, 1e-15);
+  const RoughWallLayout q = layout_rough_wall(0, 1.0, 0, 10.6, true, "bottom wall", true);
+  EXPECT_EQ(q.centres_x.size(), 10u);
+  EXPECT_GE(q.pitch, 2 * q.asperity_radius);
+  // R = 0 without touching is still smooth; touching with R > 0 is refused.
+  EXPECT_EQ(layout_rough_wall(0, 1.0, 0, 10.3, true, "w").asperity_radius, 0.0);
+  EXPECT_THROW(layout_rough_wall(0.5, 1.0, 0, 10.3, true, "w", true), SceneError);
+}
+
 }  // namespace
 }  // namespace granfem
