@@ -6,7 +6,10 @@
 // those of the CSV's samples in the window; the steadiness section flags the
 // decaying kinetic energy. With a deformable bottom wall its strip's face
 // reaction is listed as a wall load too.
+#include <chrono>
 #include <cmath>
+#include <csignal>
+#include <thread>
 
 #include "cli_helpers.hpp"
 #include "pipelines/output/csv_table.hpp"
@@ -134,4 +137,48 @@ TEST(CliWallOutputs, TouchingAsperitiesWithARoughnessAreRefused) {
   // tiny.json's bottom wall has roughness 1: refused, naming the key.
   EXPECT_NE(r.err.find("/scene/cell/bottom/touching_asperities"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("roughness must be 0"), std::string::npos) << r.err;
+}
+
+// --resume with wall loads and grain-centre profiles (the profile section's
+// version 2 carries the per-sample grain records): killed after its second
+// checkpoint and resumed, the run writes the uninterrupted run's bytes.
+TEST(CliWallOutputs, ResumeKeepsWallLoadsAndGrainProfilesBitForBit) {
+  TempDir d;
+  const fs::path cfg = d.write("r.json", tiny_with(R"({"solver": {"t_end": "5 ms", "threads": 1},
+      "outputs": {"plots": false, "histories": {"every": "0.05 ms", "walls": true},
+                  "profiles": {"from": "0.2 ms", "every": "0.1 ms", "bins": 6, "by_grain_centre": true},
+                  "checkpoints": {"every": "0.5 ms"}}})"));
+  const fs::path ref = d.path / "ref", run = d.path / "run";
+  ASSERT_EQ(
+      granfem_test::granfem("run " + cfg.string() + " --out " + ref.string() + " --quiet", d.path / "log_ref").code, 0);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string exe = granfem_exe();
+    ::execl(exe.c_str(), exe.c_str(), "run", cfg.c_str(), "--out", run.c_str(), "--quiet", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  bool have = false;
+  while (!have && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(50)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    std::error_code ec;
+    if (fs::is_directory(run / "checkpoints", ec))
+      for (const auto& e : fs::directory_iterator(run / "checkpoints", ec))
+        have |= e.path().extension() == ".ckpt" && e.path().filename().string() > "checkpoint_000010000";
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(have) << "no checkpoint appeared";
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed: the test proves nothing";
+  const Result r =
+      granfem_test::granfem("run " + cfg.string() + " --out " + run.string() + " --resume --quiet", d.path / "log_run");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json rep = read_json(run / "report.json"), rref = read_json(ref / "report.json");
+  EXPECT_GT(rep["solver"]["resumed_from_step"].get<std::int64_t>(), 0);  // a real restart
+  for (const char* f : {"histories/walls.csv", "profiles/profiles.csv", "profiles/profiles_grains.csv"})
+    EXPECT_TRUE(!read_text(ref / f).empty() && read_text(run / f) == read_text(ref / f)) << f;
+  EXPECT_EQ(rep["walls"], rref["walls"]);
+  EXPECT_EQ(rep["steadiness"], rref["steadiness"]);
 }
