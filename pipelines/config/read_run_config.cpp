@@ -8,6 +8,7 @@
 #include "pipelines/config/element_table.hpp"
 #include "pipelines/config/json_reader.hpp"
 #include "pipelines/config/material_table.hpp"
+#include "pipelines/config/read_wall_outputs.hpp"
 #include "pipelines/config/run_config.hpp"
 #include "pipelines/output/path_safety.hpp"
 
@@ -87,6 +88,7 @@ void read_wall(const JsonReader& w, WallSpec& s, std::vector<std::string>& group
            "roughness R: 0 smooth .. 1 a whole grain fits between asperities (solver/scene/rough_wall.hpp)");
   w.number("asperity_radius", s.asperity_radius, Quantity::length, non_negative(),
            "half-disk asperity radius; 0 = the grains' equal-area radius");
+  read_touching_asperities(w, s);
   w.number("vx", s.vx, Quantity::velocity, any_value(), "prescribed wall velocity, x");
   w.number("vy", s.vy, Quantity::velocity, any_value(), "prescribed wall velocity, y");
   w.string("group", group_name, "contact group name (friction pairs name groups)");
@@ -411,6 +413,7 @@ void read_outputs(const JsonReader& o, OutputsSpec& out) {
     if (!v.documenting()) h.von_mises.push_back(s);
   }
   read_output_path(hr, "folder", h.folder, "folder of the CSVs");
+  read_wall_histories(hr, h);
   hr.reject_unknown_keys();
 
   ProfilesSpec& p = out.profiles;
@@ -424,6 +427,7 @@ void read_outputs(const JsonReader& o, OutputsSpec& out) {
   pr.boolean("velocity", p.velocity, "mean x velocity u/U against y/H (Fig. 4)");
   pr.boolean("solid_fraction", p.solid_fraction, "solid (area) fraction against y/H (Fig. 11b)");
   read_output_path(pr, "folder", p.folder, "folder of the CSVs");
+  read_grain_profiles(pr, p);
   pr.reject_unknown_keys();
 
   out.vtu.enabled = !o.documenting() && o.has("vtu");
