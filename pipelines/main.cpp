@@ -10,6 +10,7 @@
 #include "pipelines/config/run_config.hpp"
 #include "pipelines/run/init_command.hpp"
 #include "pipelines/run/run_command.hpp"
+#include "solver/core/errors.hpp"
 
 int main(int argc, char** argv) {
   using granfem::run::RunOptions;
@@ -99,8 +100,15 @@ int main(int argc, char** argv) {
     if (*init) return granfem::run::init_command(init_dir);
     std::cout << (schema ? granfem::config::config_schema_json() : granfem::config::keys_markdown());
     return 0;
-  } catch (const std::exception& e) {
+  } catch (const granfem::Error& e) {
     std::fprintf(stderr, "granfem: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    // A library's bare text ("vector::_M_fill_insert") names neither what
+    // nor where: say which command met it.
+    const char* what = *run ? "run" : *validate ? "validate" : *nightly ? "nightly" : *init ? "init" : "keys";
+    std::fprintf(stderr, "granfem: unexpected error in `granfem %s`: %s (a granfem defect: please report it)\n", what,
+                 e.what());
     return 1;
   }
 }

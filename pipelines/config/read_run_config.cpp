@@ -9,6 +9,7 @@
 #include "pipelines/config/json_reader.hpp"
 #include "pipelines/config/material_table.hpp"
 #include "pipelines/config/run_config.hpp"
+#include "pipelines/config/run_limits.hpp"
 #include "pipelines/output/path_safety.hpp"
 
 namespace granfem::config {
@@ -175,7 +176,10 @@ void read_scene(const JsonReader& s, RunConfig& c, std::vector<std::string>& gro
   s.enum_of("plane", sc.plane, plane_keywords, "plane strain (default) or plane stress");
   s.number("thickness", sc.thickness, Quantity::length, positive(),
            "out-of-plane thickness (forces and energies are per this thickness)");
-  s.number("grain_area", sc.grain_area, Quantity::area, positive(), "area of every grain (the paper: 0.07 in^2)");
+  // Grains from 1.1 nm to 1.1 km across: the squares and fourth powers of
+  // their element lengths (Jacobians, stiffness products) stay normal doubles.
+  s.number("grain_area", sc.grain_area, Quantity::area, in_range(1e-18, 1e6),
+           "area of every grain (the paper: 0.07 in^2)");
 
   const JsonReader cell = s.object("cell", "the shear cell");
   cell.number("length", sc.cell.length, Quantity::length, positive(), "x extent (the paper: 12 in)");
@@ -478,6 +482,7 @@ void check_consistency(const JsonReader& root, const RunConfig& c) {
                           ": must be a grain id < /scene/packing/count (" + std::to_string(count) + ")");
   }
   (void)root;
+  check_run_limits(c);
 }
 
 void read_all(const JsonReader& root, RunConfig& c) {

@@ -5,15 +5,22 @@
 
 namespace granfem::run {
 
+// Step counts are clamped to 2^62 before the conversion: a double beyond
+// int64's range converts to an undefined value. Validation refuses runs of
+// over 2^53 steps (config/run_limits.hpp), so no valid config meets the clamp.
+constexpr Real max_step_count = 4611686018427387904.0;  // 2^62
+
 Step step_of_time(Real t, Real dt) {
   if (t <= 0) return 0;
-  return static_cast<Step>(std::ceil(t / dt * (1 - 1e-9)));
+  return static_cast<Step>(std::ceil(std::min(t / dt * (1 - 1e-9), max_step_count)));
 }
 
 namespace {
 
 // Interval in steps of a time interval (at least one step).
-Step interval_steps(Real every, Real dt) { return std::max<Step>(1, static_cast<Step>(std::llround(every / dt))); }
+Step interval_steps(Real every, Real dt) {
+  return std::max<Step>(1, static_cast<Step>(std::llround(std::min(every / dt, max_step_count))));
+}
 
 Schedule image_schedule(const config::ImageSeriesSpec& s, Real dt, Step last) {
   Schedule sc;

@@ -50,6 +50,15 @@ void write_json(const fs::path& p, const json& j) { output::write_file_atomic(p,
 
 std::string rel(const fs::path& p, const fs::path& base) { return fs::relative(p, base).generic_string(); }
 
+// A failure's text for report.json and the console: granfem's own errors say
+// what and where; anything else (a standard-library or third-party exception,
+// whose bare text such as "vector::_M_fill_insert" says neither) is named
+// with what the run was doing.
+std::string failure_text(const std::exception& e, const std::string& doing) {
+  if (dynamic_cast<const Error*>(&e)) return e.what();
+  return "unexpected error while " + doing + ": " + e.what() + " (a granfem defect: please report it with config.json)";
+}
+
 json skipped_json(const std::vector<Skipped>& s) {
   json a = json::array();
   for (const auto& k : s) a.push_back({{"what", k.what}, {"reason", k.reason}});
@@ -99,21 +108,24 @@ SolveResult solve_from_json(const json& j) {
 // The solve stage. Fills r; throws on failure (the caller reports it), after
 // writing whatever was recorded so far (histories, frames index).
 void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, const std::string& key,
-           const std::string& label, SolveResult& r, Plan& plan_out) {
+           const std::string& label, SolveResult& r, Plan& plan_out, std::string& doing) {
   const config::RunConfig& c = run.config;
   auto t0 = Clock::now();
+  doing = "building the scene";
   SceneReport srep;
   Model model = build_scene(c.scene, &srep);
   r.stages["scene_seconds"] = seconds_since(t0);
   r.scene = scene_report(srep);
 
   t0 = Clock::now();
+  doing = "setting up the solver";
   SolverSettings ss = c.solver;
   if (opt.threads > 0) ss.threads = opt.threads;
   std::optional<ContactSettings> cs;
   if (c.contact.enabled) cs = c.contact;
   ExplicitSolver solver(model, ss, cs);
   if (ss.threads > 0) solver.set_threads(ss.threads);
+  doing = "making the plan";
   const Plan plan = make_plan(c, solver.dt(), opt.max_steps, true);
   plan_out = plan;
   r.skipped = plan.skipped;
@@ -126,6 +138,7 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   // continues with the next step; no step before it is solved again.
   Step resume_step = -1;
   if (opt.resume) {
+    doing = "restoring the latest checkpoint";
     if (const auto from = latest_checkpoint(dir / c.outputs.checkpoints.folder)) {
       const std::vector<char> ps = restore_checkpoint(*from, key, model, solver);
       PipelineRecords records = recorder.records();
@@ -147,6 +160,7 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   // that records something (a jump between contacts lands there at the
   // latest), with the contact pair resultants recorded by the step that lands
   // on a frame drawing force chains.
+  doing = "solving";
   try {
     for (;;) {
       const Step k = solver.step_count();
@@ -163,6 +177,7 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
     r.solver["time_reached"] = solver.time();
     throw;
   }
+  doing = "writing the solver report";
   progress.finish(solver.step_count());
   const double wall = seconds_since(t0);
   r.stages["solve_seconds"] = wall;
@@ -191,6 +206,7 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
   std::vector<std::string> outputs;
   SolveResult r;
   Plan plan;
+  std::string doing = "writing config.json";
   try {
     fs::create_directories(dir);
     write_json(dir / "config.json", run.document.doc);  // the run's own document: --set applied, sweep expanded
@@ -218,9 +234,9 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
       fs::remove(dir / "render.json", ec);
       r = SolveResult{};
       try {
-        solve(run, dir, opt, skey, label, r, plan);
+        solve(run, dir, opt, skey, label, r, plan, doing);
       } catch (const std::exception& e) {
-        r.status = e.what();
+        r.status = failure_text(e, doing);
         write_json(dir / "solve.json", to_json(r, skey));  // status != ok: never a cache hit
         throw;
       }
@@ -248,6 +264,7 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
       r.counters["encoders_opened"] = 0;
     } else {
       out.render_note = out.solved ? "rendered" : "re-rendered (render settings changed), solver results reused";
+      doing = "rendering";
       const auto t0 = Clock::now();
       const RenderOutcome ro = render_stage(dir, c, r.frames, plan);
       r.stages["render_seconds"] = seconds_since(t0);
@@ -263,7 +280,7 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
     }
     report["status"] = "ok";
   } catch (const std::exception& e) {
-    report["status"] = e.what();
+    report["status"] = failure_text(e, doing);
     out.exit_code = 1;
     outputs.insert(outputs.end(), r.outputs.begin(), r.outputs.end());
   }
