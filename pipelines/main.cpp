@@ -1,6 +1,8 @@
 // build/granfem: the command line (CLI11). See `granfem --help` and
 // configs/README.md. Exit codes: 0 ok, 1 run failed (report.json says why),
-// 2 bad input (message names the JSON pointer; nothing written).
+// 2 bad input (message names the JSON pointer; nothing written), 3
+// interrupted by SIGTERM or SIGINT (the step in progress finished, a
+// checkpoint and report.json "interrupted" written; --resume continues).
 #include <cstdio>
 #include <iostream>
 
@@ -9,6 +11,7 @@
 #include "pipelines/config/config_schema.hpp"
 #include "pipelines/config/run_config.hpp"
 #include "pipelines/run/init_command.hpp"
+#include "pipelines/run/interrupt.hpp"
 #include "pipelines/run/run_command.hpp"
 #include "solver/core/errors.hpp"
 
@@ -94,6 +97,7 @@ int main(int argc, char** argv) {
   }
   opt.out = out;
   try {
+    if (*run || *nightly) granfem::run::install_interrupt_handlers();
     if (*run) return granfem::run::run_command(config, opt);
     if (*validate) return granfem::run::validate_command(config, validate_sets);
     if (*nightly) return granfem::run::nightly_command(dir, opt);

@@ -5,6 +5,7 @@
 
 #include "pipelines/config/config_error.hpp"
 #include "pipelines/output/atomic_file.hpp"
+#include "pipelines/run/interrupt.hpp"
 #include "pipelines/run/prepare.hpp"
 #include "pipelines/run/render_stage.hpp"
 #include "pipelines/run/run_scene.hpp"
@@ -19,6 +20,7 @@ namespace {
 struct CommandResult {
   int exit_code = 0;
   json summary = json::array();  // per run: folder, status, solve, render
+  bool interrupted = false;      // a signal stopped it (interrupt.hpp)
 };
 
 CommandResult run_all(const std::vector<PreparedRun>& runs, const fs::path& out, const RunOptions& opt,
@@ -33,9 +35,12 @@ CommandResult run_all(const std::vector<PreparedRun>& runs, const fs::path& out,
     const std::string status = o.report.value("status", "?");
     // Always said, also with --quiet (which silences progress only): what ran,
     // what was skipped and why.
-    std::fprintf(stderr, "granfem: %s: %s; %s; %s -> %s/report.json\n", label.c_str(),
-                 status == "ok" ? "ok" : ("FAILED: " + status).c_str(), o.solve_note.c_str(), o.render_note.c_str(),
-                 dir.string().c_str());
+    const bool interrupted = o.exit_code == exit_interrupted;
+    const std::string said = status == "ok" ? "ok"
+                             : interrupted  ? "INTERRUPTED: " + o.report["interrupted"].value("message", "")
+                                            : "FAILED: " + status;
+    std::fprintf(stderr, "granfem: %s: %s; %s; %s -> %s/report.json\n", label.c_str(), said.c_str(),
+                 o.solve_note.c_str(), o.render_note.c_str(), dir.string().c_str());
     res.summary.push_back({{"run", label},
                            {"folder", dir.string()},
                            {"status", status},
@@ -46,8 +51,15 @@ CommandResult run_all(const std::vector<PreparedRun>& runs, const fs::path& out,
     std::string legend;
     for (const auto& l : r.document.labels) legend += (legend.empty() ? "" : ", ") + l;
     if (o.exit_code == 0) sweep_runs.push_back({legend, dir});
+    // A signal (even one that came after this run's solve) ends the
+    // command: the runs after it are not started.
+    if (interrupt_signal() != 0) {
+      res.exit_code = exit_interrupted;
+      res.interrupted = true;
+      break;
+    }
   }
-  if (runs.size() > 1 || !runs.front().document.folder.empty()) {
+  if (!res.interrupted && (runs.size() > 1 || !runs.front().document.folder.empty())) {
     // Sweep: figures overlaying the runs, and the list of runs.
     json sweep = {{"runs", res.summary}, {"figures", json::array()}};
     if (runs.front().config.outputs.plots) {
@@ -112,7 +124,7 @@ int nightly_command(const fs::path& config_dir, const RunOptions& opt) {
       const auto runs = prepare_runs(cfg, opt.sets);
       const CommandResult r = run_all(runs, out, opt, relp.generic_string());
       entry["runs"] = r.summary;
-      entry["status"] = r.exit_code == 0 ? "ok" : "failed";
+      entry["status"] = r.interrupted ? "interrupted" : r.exit_code == 0 ? "ok" : "failed";
       exit_code = std::max(exit_code, r.exit_code);
     } catch (const config::ConfigError& e) {
       std::fprintf(stderr, "granfem nightly: %s: %s\n", cfg.string().c_str(), e.what());
@@ -120,11 +132,26 @@ int nightly_command(const fs::path& config_dir, const RunOptions& opt) {
       exit_code = 2;
     }
     summary["configs"].push_back(entry);
+    if (interrupt_signal() != 0) break;  // the signal reached the run in progress; start no other
+  }
+  // Which runs a signal stopped (each resumable with --resume), and which
+  // configs it kept from starting.
+  if (interrupt_signal() != 0) {
+    json stopped = json::array(), not_started = json::array();
+    for (const auto& c : summary["configs"])
+      if (c.contains("runs"))
+        for (const auto& r : c["runs"])
+          if (r.value("status", "") == "interrupted") stopped.push_back(r["run"]);
+    for (std::size_t i = summary["configs"].size(); i < configs.size(); ++i) not_started.push_back(configs[i].string());
+    summary["interrupted"] = {
+        {"signal", signal_name(interrupt_signal())}, {"runs", stopped}, {"not_started", not_started}};
+    exit_code = exit_interrupted;
   }
   int solved = 0, reused = 0, rendered = 0;
   for (const auto& c : summary["configs"])
     if (c.contains("runs"))
       for (const auto& r : c["runs"]) {
+        if (r.value("status", "") == "interrupted") continue;  // neither solved nor reused
         (r["solved"].get<bool>() ? solved : reused) += 1;
         rendered += r["rendered"].get<bool>() ? 1 : 0;
       }

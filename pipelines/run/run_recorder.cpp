@@ -77,10 +77,19 @@ void RunRecorder::record_frame(Step k) {
   frames_.push_back(e);
 }
 
-void RunRecorder::record_checkpoint(Step k) {
+std::string RunRecorder::checkpoint_now(Step k) {
   const fs::path p = dir_ / c_.outputs.checkpoints.folder / numbered("checkpoint_%09lld.ckpt", k);
-  flush(false);                      // histories so far, consistent with the checkpoint
-  outputs_.push_back(rel(p, dir_));  // listed in its own pipeline state: a restart lists it once
+  // Not listed in the outputs it carries: the run resumed from it lists, and
+  // writes, the same bytes as the uninterrupted run (report.json of the
+  // interrupted run names it).
+  if (!(plan_.checkpoints.active && plan_.checkpoints.due(k, plan_.last_step))) record_checkpoint(k, false);
+  return rel(p, dir_);
+}
+
+void RunRecorder::record_checkpoint(Step k, bool listed) {
+  const fs::path p = dir_ / c_.outputs.checkpoints.folder / numbered("checkpoint_%09lld.ckpt", k);
+  flush(false);                                  // histories so far, consistent with the checkpoint
+  if (listed) outputs_.push_back(rel(p, dir_));  // listed in its own pipeline state: a restart lists it once
   write_checkpoint(p, key_, solver_, save_pipeline_state(records()));
 }
 

@@ -32,12 +32,15 @@ class RunRecorder {
   void record(Step k);
   // Writes the recorded files; final: lists them in the outputs too.
   void flush(bool final);
+  // A checkpoint of step k now (an interruption), unless record(k) wrote
+  // one; returns its path relative to the run's folder.
+  std::string checkpoint_now(Step k);
   Step frames_recorded() const { return frames_recorded_; }
   Step history_von_mises_cost() const { return hist_ ? hist_->von_mises_cost() : 0; }
 
  private:
   void record_frame(Step k);
-  void record_checkpoint(Step k);
+  void record_checkpoint(Step k, bool listed = true);
 
   const config::RunConfig& c_;
   const Plan& plan_;

@@ -1,5 +1,6 @@
 #include "pipelines/run/run_scene.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "pipelines/run/checkpoint.hpp"
 #include "pipelines/run/frame_builder.hpp"
 #include "pipelines/run/history_sampler.hpp"
+#include "pipelines/run/interrupt.hpp"
 #include "pipelines/run/pipeline_state.hpp"
 #include "pipelines/run/plan.hpp"
 #include "pipelines/run/profile_sampler.hpp"
@@ -161,15 +163,27 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   // latest), with the contact pair resultants recorded by the step that lands
   // on a frame drawing force chains.
   doing = "solving";
+  // SIGTERM / SIGINT (interrupt.hpp): the advance ends after the step it is
+  // in. A checkpoint between two events continues that event's advance.
+  const auto stop = [] { return interrupt_signal() != 0; };
+  if (resume_step > 0 && plan.next_event(resume_step - 1) != resume_step) solver.continue_interrupted_advance();
+  bool interrupted = false;
   try {
     for (;;) {
       const Step k = solver.step_count();
-      if (!restored_step) recorder.record(k);
+      if (!restored_step) recorder.record(k);  // nothing is due at a step between events
       restored_step = false;
       if (k >= last) break;
+      if ((interrupted = stop())) break;
       const Step next = plan.next_event(k);
       if (k < resume_step) steps_replayed += std::min(next, resume_step) - k;
-      solver.advance_to(next, plan.chains_due(next, c.outputs), [&](Step n) { progress.update(n); });
+      solver.advance_to(
+          next, plan.chains_due(next, c.outputs), [&](Step n) { progress.update(n); }, stop);
+    }
+    if (interrupted) {
+      doing = "writing the checkpoint of an interrupted run";
+      const std::string checkpoint = recorder.checkpoint_now(solver.step_count());
+      throw Interrupted(interrupt_signal(), solver.step_count(), solver.time(), checkpoint);
     }
   } catch (...) {
     recorder.flush(true);
@@ -279,6 +293,17 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
       out.rendered = true;
     }
     report["status"] = "ok";
+  } catch (const Interrupted& e) {
+    report["status"] = "interrupted";
+    report["interrupted"] = {{"signal", signal_name(e.signal())},
+                             {"step", e.step()},
+                             {"time", e.time()},
+                             {"checkpoint", e.checkpoint()},
+                             {"message", e.what()}};
+    out.exit_code = exit_interrupted;
+    outputs.insert(outputs.end(), r.outputs.begin(), r.outputs.end());
+    for (const auto& f : r.frames) outputs.push_back(f.file);
+    if (std::find(outputs.begin(), outputs.end(), e.checkpoint()) == outputs.end()) outputs.push_back(e.checkpoint());
   } catch (const std::exception& e) {
     report["status"] = failure_text(e, doing);
     out.exit_code = 1;

@@ -136,16 +136,24 @@ void ExplicitSolver::run(Step max_steps) {
   }
 }
 
-void ExplicitSolver::advance_to(Step target, bool record_pairs, const std::function<void(Step)>& on_step) {
+void ExplicitSolver::advance_to(Step target, bool record_pairs, const std::function<void(Step)>& on_step,
+                                const std::function<bool()>& stop) {
   Impl& s = *impl_;
+  const bool keep_stop = s.continuing_advance;
+  s.continuing_advance = false;
   if (s.step >= target) return;
-  s.next_stop = s.time() + static_cast<Real>(target - s.step) * s.control.dt;
+  // t_base + (k0 - step_base) dt + (target - k0) dt is not the same double
+  // for every start k0: a continued advance keeps the value its start gave.
+  if (!keep_stop) s.next_stop = s.time() + static_cast<Real>(target - s.step) * s.control.dt;
   while (s.step < target) {
     if (s.contact) s.contact->set_record_pair_forces(record_pairs && s.step + 1 == target);
     s.advance();
     if (on_step) on_step(s.step);
+    if (stop && s.step < target && stop()) return;
   }
 }
+
+void ExplicitSolver::continue_interrupted_advance() { impl_->continuing_advance = true; }
 
 Real ExplicitSolver::time() const { return impl_->time(); }
 Step ExplicitSolver::step_count() const { return impl_->step; }

@@ -45,8 +45,16 @@ class ExplicitSolver {
   // has), a jump between contacts stopping there at the latest. With
   // record_pairs the step that lands on target records the contact pair
   // resultants (force chains; the other steps do not). on_step, when given, is
-  // told the step count after each step (progress).
-  void advance_to(Step target, bool record_pairs, const std::function<void(Step)>& on_step = {});
+  // told the step count after each step (progress). stop, when given, is
+  // asked after each step: true ends the advance there, before target (a
+  // caller's interruption; the solver knows nothing of why).
+  void advance_to(Step target, bool record_pairs, const std::function<void(Step)>& on_step = {},
+                  const std::function<bool()>& stop = {});
+  // The next advance_to continues one that `stop` ended at this step (and
+  // that a checkpoint restored): it keeps that advance's stop time (its
+  // jumps between contacts end where the uninterrupted advance's would, to
+  // the bit) instead of computing it again from this step.
+  void continue_interrupted_advance();
 
   Real time() const;
 

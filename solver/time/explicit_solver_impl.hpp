@@ -115,6 +115,7 @@ struct ExplicitSolver::Impl {
   Real t_base = 0;
   Step step_base = 0;
   Real next_stop = std::numeric_limits<Real>::infinity();
+  bool continuing_advance = false;  // continue_interrupted_advance(): the next advance_to keeps next_stop
 
   Impl(Model& m, const SolverSettings& s) : model(m), settings(s) {}
 
