@@ -50,6 +50,7 @@ class Reader {
   std::vector<T> vec() {
     const auto n = pod<std::uint64_t>();
     if (n > (std::uint64_t{1} << 34) / sizeof(T)) fail("implausible array length");
+    if (n * sizeof(T) > remaining()) fail("truncated (an array runs past the end of the file)");
     std::vector<T> v(n);
     if (n) is_.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(sizeof(T) * n));
     check();
@@ -63,7 +64,15 @@ class Reader {
     check();
     return s;
   }
-  [[noreturn]] void fail(const std::string& why) const { throw std::runtime_error("frame file " + path_ + ": " + why); }
+  // Bytes left after the read position: no array larger is ever allocated.
+  std::uint64_t remaining() {
+    const auto here = is_.tellg();
+    is_.seekg(0, std::ios::end);
+    const auto end = is_.tellg();
+    is_.seekg(here);
+    return here >= 0 && end >= here ? static_cast<std::uint64_t>(end - here) : 0;
+  }
+  [[noreturn]] void fail(const std::string& why) const { throw FrameError("frame file " + path_ + ": " + why); }
 
  private:
   void check() const {
@@ -79,7 +88,7 @@ void write_frame(const std::string& path, const Frame& f) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
-    if (!os) throw std::runtime_error("frame file " + path + ": cannot open for writing");
+    if (!os) throw FrameError("frame file " + path + ": cannot open for writing");
     Writer w(os);
     os.write(kMagic, 4);
     w.pod(kVersion);
@@ -114,15 +123,15 @@ void write_frame(const std::string& path, const Frame& f) {
     w.pod(f.y_min);
     w.pod(f.y_max);
     os.flush();
-    if (!os) throw std::runtime_error("frame file " + path + ": write failed");
+    if (!os) throw FrameError("frame file " + path + ": write failed");
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("frame file " + path + ": cannot rename from " + tmp);
+    throw FrameError("frame file " + path + ": cannot rename from " + tmp);
 }
 
 Frame read_frame(const std::string& path) {
   std::ifstream is(path, std::ios::binary);
-  if (!is) throw std::runtime_error("frame file " + path + ": cannot open");
+  if (!is) throw FrameError("frame file " + path + ": cannot open");
   Reader r(is, path);
   char magic[4];
   is.read(magic, 4);

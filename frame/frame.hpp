@@ -8,6 +8,7 @@
 #pragma once
 #include <cstdint>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -60,9 +61,18 @@ struct Frame {
   std::int32_t n_nodes() const { return static_cast<std::int32_t>(x.size()); }
 };
 
+// A frame file that cannot be read or written (the message names the path
+// and the fault: cannot open, truncated, bad magic, implausible length).
+class FrameError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // Binary, versioned, little-endian. write_frame writes to path + ".tmp" and
-// renames, so a reader never sees a truncated frame. Throws std::runtime_error
-// naming the path on any I/O or format fault.
+// renames, so a reader never sees a frame being written; one truncated
+// afterwards (a full disk, a copy cut short) is detected: no array is read
+// past the file's end. Throws FrameError naming the path on any I/O or
+// format fault.
 void write_frame(const std::string& path, const Frame& f);
 Frame read_frame(const std::string& path);
 

@@ -1,5 +1,6 @@
 #include "pipelines/run/checkpoint.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -39,30 +40,37 @@ void put_bytes(std::string& out, const std::vector<char>& b) {
 template <class T>
 T get(std::istream& in, const std::filesystem::path& p) {
   T v;
-  if (!in.read(reinterpret_cast<char*>(&v), sizeof v)) throw Error(p.string() + ": truncated checkpoint");
+  if (!in.read(reinterpret_cast<char*>(&v), sizeof v)) throw DamagedCheckpoint(p.string() + ": truncated checkpoint");
   return v;
 }
 
 std::string read_string(std::istream& in, const std::filesystem::path& p) {
   const auto n = get<std::uint32_t>(in, p);
-  if (n > (1u << 20)) throw Error(p.string() + ": corrupt checkpoint (string length)");
+  if (n > (1u << 20)) throw DamagedCheckpoint(p.string() + ": corrupt checkpoint (string length)");
   std::string s(n, '\0');
-  if (!in.read(s.data(), n)) throw Error(p.string() + ": truncated checkpoint");
+  if (!in.read(s.data(), n)) throw DamagedCheckpoint(p.string() + ": truncated checkpoint");
   return s;
 }
 
 std::vector<char> read_bytes(std::istream& in, const std::filesystem::path& p) {
   const auto n = get<std::uint64_t>(in, p);
-  if (n > (std::uint64_t{1} << 36)) throw Error(p.string() + ": corrupt checkpoint (section length)");
+  // A length beyond the file's end is a truncated file (never allocated).
+  const auto here = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto end = in.tellg();
+  in.seekg(here);
+  if (here < 0 || end < here || n > static_cast<std::uint64_t>(end - here))
+    throw DamagedCheckpoint(p.string() + ": truncated checkpoint (a section runs past the end of the file)");
   std::vector<char> b(n);
-  if (!in.read(b.data(), static_cast<std::streamsize>(n))) throw Error(p.string() + ": truncated checkpoint");
+  if (!in.read(b.data(), static_cast<std::streamsize>(n)))
+    throw DamagedCheckpoint(p.string() + ": truncated checkpoint");
   return b;
 }
 
 CheckpointHeader read_header(std::istream& in, const std::filesystem::path& p) {
   char m[8];
   CheckpointHeader h;
-  if (!in.read(m, 8)) throw Error(p.string() + ": not a granfem checkpoint");
+  if (!in.read(m, 8)) throw DamagedCheckpoint(p.string() + ": truncated checkpoint (no header)");
   if (std::memcmp(m, magic_v2, 8) == 0)
     h.version = 2;
   else if (std::memcmp(m, magic_v1, 8) == 0)
@@ -123,34 +131,61 @@ std::vector<char> restore_checkpoint(const std::filesystem::path& path, const st
                 "without --resume, or delete the checkpoints folder");
   if (h.key != key)
     throw Error(path.string() + ": checkpoint of another config (key " + h.key + ", this run " + key + ")");
+  // The whole file is read into copies of the arrays before anything of the
+  // model changes: a damaged file leaves the model and the solver as they
+  // were (the caller then tries an older checkpoint).
   std::vector<Real> walls(2 * model.walls.size());
   const auto arrays = model_arrays(model, walls);
+  std::vector<std::vector<Real>> values(arrays.size());
   const auto n = get<std::uint32_t>(in, path);
   if (n != arrays.size())
     throw Error(path.string() + ": " + std::to_string(n) + " arrays, expected " + std::to_string(arrays.size()));
-  for (const auto& [name, v] : arrays) {
+  for (std::size_t a = 0; a < arrays.size(); ++a) {
+    const auto& [name, v] = arrays[a];
     const std::string file_name = read_string(in, path);
     if (file_name != name) throw Error(path.string() + ": array " + file_name + " where " + name + " was expected");
     const auto len = get<std::uint64_t>(in, path);
     if (len != v->size())
       throw Error(path.string() + ": array " + name + " has " + std::to_string(len) + " values, this model " +
                   std::to_string(v->size()) + " (another scene?)");
-    if (!in.read(reinterpret_cast<char*>(v->data()), static_cast<std::streamsize>(len * sizeof(Real))))
-      throw Error(path.string() + ": truncated checkpoint");
+    values[a].resize(len);
+    if (!in.read(reinterpret_cast<char*>(values[a].data()), static_cast<std::streamsize>(len * sizeof(Real))))
+      throw DamagedCheckpoint(path.string() + ": truncated checkpoint");
   }
+  const std::vector<char> solver_blob = read_bytes(in, path);
+  std::vector<char> pipeline_blob = read_bytes(in, path);
+  if (in.peek() != std::char_traits<char>::eof())
+    throw DamagedCheckpoint(path.string() + ": trailing bytes (corrupt checkpoint)");
+  for (std::size_t a = 0; a < arrays.size(); ++a) *arrays[a].second = std::move(values[a]);
   for (std::size_t w = 0; w < model.walls.size(); ++w) {
     model.walls[w].ux = walls[2 * w];
     model.walls[w].uy = walls[2 * w + 1];
   }
-  const std::vector<char> solver_blob = read_bytes(in, path);
-  std::vector<char> pipeline_blob = read_bytes(in, path);
-  if (in.peek() != std::char_traits<char>::eof()) throw Error(path.string() + ": trailing bytes (corrupt checkpoint)");
   try {
     s.restore_state(solver_blob);
   } catch (const Error& e) {
     throw Error(path.string() + ": " + e.what());
   }
   return pipeline_blob;
+}
+
+std::vector<std::filesystem::path> checkpoints_newest_first(const std::filesystem::path& folder,
+                                                            std::vector<std::string>& unreadable) {
+  std::vector<std::pair<Step, std::filesystem::path>> found;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec)) return {};
+  for (const auto& e : std::filesystem::directory_iterator(folder)) {
+    if (e.path().extension() != ".ckpt") continue;
+    try {
+      found.emplace_back(read_checkpoint_header(e.path()).step, e.path());
+    } catch (const Error& err) {
+      unreadable.push_back(err.what());
+    }
+  }
+  std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<std::filesystem::path> paths;
+  for (auto& f : found) paths.push_back(std::move(f.second));
+  return paths;
 }
 
 std::optional<std::filesystem::path> latest_checkpoint(const std::filesystem::path& folder) {

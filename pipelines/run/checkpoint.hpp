@@ -22,9 +22,19 @@
 #include <string>
 #include <vector>
 
+#include "solver/core/errors.hpp"
 #include "solver/time/explicit_solver.hpp"
 
 namespace granfem::run {
+
+// A checkpoint file that fails its structural checks (truncated, a section
+// length beyond the file, trailing bytes): resume skips it for an older one.
+// Other refusals (another config's key, the replay-only version) are plain
+// Errors: resuming from an older checkpoint would not help.
+class DamagedCheckpoint : public Error {
+ public:
+  using Error::Error;
+};
 
 struct CheckpointHeader {
   std::string key;  // solver cache key of the run that wrote it
@@ -43,9 +53,14 @@ CheckpointHeader read_checkpoint_header(const std::filesystem::path& path);
 // `model`: the model's arrays, then the solver's state. [in] key: this run's
 // solver cache key (another config's checkpoint is refused). [out] model,
 // s: at the checkpoint's state; returns the pipeline blob. Throws
-// granfem::Error naming the path and what does not match.
+// granfem::Error naming the path and what does not match (DamagedCheckpoint,
+// leaving model and s as they were, when the file is damaged).
 std::vector<char> restore_checkpoint(const std::filesystem::path& path, const std::string& key, Model& model,
                                      ExplicitSolver& s);
+// The checkpoints in `folder` whose header reads, highest step first; the
+// messages of those whose header does not are appended to `unreadable`.
+std::vector<std::filesystem::path> checkpoints_newest_first(const std::filesystem::path& folder,
+                                                            std::vector<std::string>& unreadable);
 // The checkpoint of the highest step in `folder`, if any (unreadable files
 // are skipped; a version-1 file is returned, restore_checkpoint refuses it).
 std::optional<std::filesystem::path> latest_checkpoint(const std::filesystem::path& folder);

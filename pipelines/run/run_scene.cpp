@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 
+#include "frame/frame.hpp"
 #include "pipelines/output/atomic_file.hpp"
 #include "pipelines/output/vtu_writer.hpp"
 #include "pipelines/run/cache_key.hpp"
@@ -38,14 +39,31 @@ namespace {
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-std::optional<json> read_json(const fs::path& p) {
+// A cache stamp (solve.json, render.json): nullopt when absent, or when
+// damaged (not a JSON object), then with why in `damaged`: a damaged stamp is
+// a cache miss that says so, never an error.
+std::optional<json> read_stamp(const fs::path& p, std::string& damaged) {
   std::ifstream in(p);
   if (!in) return std::nullopt;
   try {
-    return json::parse(in);
-  } catch (const json::exception&) {
-    return std::nullopt;  // a damaged stamp is a cache miss, not an error
+    json j = json::parse(in);
+    if (j.is_object()) return j;
+    damaged = p.filename().string() + " is damaged (not a JSON object)";
+  } catch (const json::exception& e) {
+    damaged = p.filename().string() + " is damaged (" + e.what() + ")";
   }
+  return std::nullopt;
+}
+
+// The first recorded frame that does not read whole ("" when all do): a
+// truncated frame is never rendered as if whole.
+std::string damaged_frame(const fs::path& dir, const std::vector<FrameEntry>& frames) {
+  for (const auto& f : frames) try {
+      frame::read_frame((dir / f.file).string());
+    } catch (const frame::FrameError& e) {
+      return e.what();
+    }
+  return "";
 }
 
 void write_json(const fs::path& p, const json& j) { output::write_file_atomic(p, j.dump(2) + "\n"); }
@@ -57,7 +75,7 @@ std::string rel(const fs::path& p, const fs::path& base) { return fs::relative(p
 // whose bare text such as "vector::_M_fill_insert" says neither) is named
 // with what the run was doing.
 std::string failure_text(const std::exception& e, const std::string& doing) {
-  if (dynamic_cast<const Error*>(&e)) return e.what();
+  if (dynamic_cast<const Error*>(&e) || dynamic_cast<const frame::FrameError*>(&e)) return e.what();
   return "unexpected error while " + doing + ": " + e.what() + " (a granfem defect: please report it with config.json)";
 }
 
@@ -107,6 +125,31 @@ SolveResult solve_from_json(const json& j) {
   return r;
 }
 
+// --resume: restores the newest checkpoint that reads whole; a damaged one
+// (truncated, DamagedCheckpoint) is named, listed in the report and skipped
+// for the next older. Returns the restored step, -1 if none.
+Step resume_from_newest_intact(const fs::path& folder, const std::string& key, Model& model, ExplicitSolver& solver,
+                               RunRecorder& recorder, std::vector<std::string>& damaged) {
+  for (const fs::path& from : checkpoints_newest_first(folder, damaged)) {
+    try {
+      const std::vector<char> ps = restore_checkpoint(from, key, model, solver);
+      PipelineRecords records = recorder.records();
+      restore_pipeline_state(records, ps, from);
+    } catch (const DamagedCheckpoint& e) {
+      damaged.push_back(e.what());
+      continue;
+    }
+    for (const auto& d : damaged)
+      std::fprintf(stderr, "granfem: --resume: skipped a damaged checkpoint (%s); resuming from %s\n", d.c_str(),
+                   from.string().c_str());
+    return solver.step_count();
+  }
+  for (const auto& d : damaged)
+    std::fprintf(stderr, "granfem: --resume: skipped a damaged checkpoint (%s); no intact one: solving from step 0\n",
+                 d.c_str());
+  return -1;
+}
+
 // The solve stage. Fills r; throws on failure (the caller reports it), after
 // writing whatever was recorded so far (histories, frames index).
 void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, const std::string& key,
@@ -139,14 +182,10 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   // state of its step, samples and frames of that step included, so the loop
   // continues with the next step; no step before it is solved again.
   Step resume_step = -1;
+  std::vector<std::string> damaged;  // checkpoints --resume skipped
   if (opt.resume) {
     doing = "restoring the latest checkpoint";
-    if (const auto from = latest_checkpoint(dir / c.outputs.checkpoints.folder)) {
-      const std::vector<char> ps = restore_checkpoint(*from, key, model, solver);
-      PipelineRecords records = recorder.records();
-      restore_pipeline_state(records, ps, *from);
-      resume_step = solver.step_count();
-    }
+    resume_step = resume_from_newest_intact(dir / c.outputs.checkpoints.folder, key, model, solver, recorder, damaged);
   }
 
   const Step last = plan.last_step;
@@ -207,6 +246,7 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   totals.frames_recorded = recorder.frames_recorded();
   totals.history_von_mises_cost = recorder.history_von_mises_cost();
   solver_report(solver, c, totals, r.solver, r.energy, r.contact, r.counters);
+  if (!damaged.empty()) r.solver["resume"]["skipped_damaged"] = damaged;
 }
 
 }  // namespace
@@ -225,13 +265,22 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
     fs::create_directories(dir);
     write_json(dir / "config.json", run.document.doc);  // the run's own document: --set applied, sweep expanded
     // Solve, or reuse the cached results.
-    const auto stamp = read_json(dir / "solve.json");
+    std::string damaged;  // a damaged stamp or frame: why the cache is not used
+    const auto stamp = read_stamp(dir / "solve.json", damaged);
     bool cached = false;
     if (stamp && !opt.force && !opt.resume && stamp->value("key", "") == skey && stamp->value("status", "") == "ok") {
-      SolveResult old = solve_from_json(*stamp);
+      SolveResult old;
       bool complete = true;
+      try {
+        old = solve_from_json(*stamp);
+      } catch (const json::exception& e) {
+        damaged = std::string("solve.json is damaged (") + e.what() + ")";
+        complete = false;
+      }
       for (const auto& o : old.outputs) complete = complete && fs::exists(dir / o);
       for (const auto& f : old.frames) complete = complete && fs::exists(dir / f.file);
+      if (complete) damaged = damaged_frame(dir, old.frames);
+      if (complete && !damaged.empty()) complete = false;
       if (complete) {
         r = std::move(old);
         cached = true;
@@ -239,10 +288,11 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
       }
     }
     if (!cached) {
-      out.solve_note = opt.force    ? "solved (--force)"
-                       : opt.resume ? "solved (--resume)"
-                       : stamp      ? "solved: solver-relevant settings or granfem version changed"
-                                    : "solved: no cached results";
+      out.solve_note = opt.force          ? "solved (--force)"
+                       : opt.resume       ? "solved (--resume)"
+                       : !damaged.empty() ? "solved again: " + damaged + "; its results are regenerated"
+                       : stamp            ? "solved: solver-relevant settings or granfem version changed"
+                                          : "solved: no cached results";
       std::error_code ec;
       fs::remove(dir / "solve.json", ec);
       fs::remove(dir / "render.json", ec);
@@ -264,7 +314,12 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
     for (const auto& f : r.frames) outputs.push_back(f.file);
 
     // Render, or reuse.
-    const auto rstamp = read_json(dir / "render.json");
+    std::string render_damaged;
+    auto rstamp = read_stamp(dir / "render.json", render_damaged);
+    if (rstamp && !(rstamp->contains("outputs") && (*rstamp)["outputs"].is_array())) {
+      render_damaged = "render.json is damaged (no outputs list)";
+      rstamp.reset();
+    }
     json render_json = {{"key", rkey}};
     if (!plan.needs_gl()) {
       out.render_note = "render skipped: nothing to render";
@@ -277,7 +332,9 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
       r.counters["gl_contexts_created"] = 0;
       r.counters["encoders_opened"] = 0;
     } else {
-      out.render_note = out.solved ? "rendered" : "re-rendered (render settings changed), solver results reused";
+      out.render_note = out.solved                ? "rendered"
+                        : !render_damaged.empty() ? "re-rendered: " + render_damaged + ", solver results reused"
+                                                  : "re-rendered (render settings changed), solver results reused";
       doing = "rendering";
       const auto t0 = Clock::now();
       const RenderOutcome ro = render_stage(dir, c, r.frames, plan);
