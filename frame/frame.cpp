@@ -2,6 +2,7 @@
 // length-prefixed array of little-endian values (x86-64 native order).
 #include "frame/frame.hpp"
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -88,7 +89,7 @@ void write_frame(const std::string& path, const Frame& f) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
-    if (!os) throw FrameError("frame file " + path + ": cannot open for writing");
+    if (!os) throw FrameError("frame file " + path + ": cannot open for writing: " + std::strerror(errno));
     Writer w(os);
     os.write(kMagic, 4);
     w.pod(kVersion);
@@ -123,7 +124,12 @@ void write_frame(const std::string& path, const Frame& f) {
     w.pod(f.y_min);
     w.pod(f.y_max);
     os.flush();
-    if (!os) throw FrameError("frame file " + path + ": write failed");
+    if (!os) {
+      const int err = errno;  // e.g. ENOSPC: the partial file is removed, an older frame of that name kept
+      os.close();
+      std::remove(tmp.c_str());
+      throw FrameError("frame file " + path + ": write failed: " + std::strerror(err));
+    }
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
     throw FrameError("frame file " + path + ": cannot rename from " + tmp);

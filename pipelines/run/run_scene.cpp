@@ -225,7 +225,11 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
       throw Interrupted(interrupt_signal(), solver.step_count(), solver.time(), checkpoint);
     }
   } catch (...) {
-    recorder.flush(true);
+    try {
+      recorder.flush(true);
+    } catch (const Error&) {
+      // (a full disk): the failure that stopped the run is the one reported
+    }
     r.solver["steps"] = solver.step_count();
     r.solver["time_reached"] = solver.time();
     throw;
@@ -301,7 +305,11 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
         solve(run, dir, opt, skey, label, r, plan, doing);
       } catch (const std::exception& e) {
         r.status = failure_text(e, doing);
-        write_json(dir / "solve.json", to_json(r, skey));  // status != ok: never a cache hit
+        try {
+          write_json(dir / "solve.json", to_json(r, skey));  // status != ok: never a cache hit
+        } catch (const Error&) {
+          // (a full disk): the failure's own message is the one to report
+        }
         throw;
       }
       write_json(dir / "solve.json", to_json(r, skey));
