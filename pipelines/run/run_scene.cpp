@@ -1,5 +1,6 @@
 #include "pipelines/run/run_scene.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -7,12 +8,14 @@
 #include <optional>
 #include <sstream>
 
+#include "frame/frame.hpp"
 #include "pipelines/output/atomic_file.hpp"
 #include "pipelines/output/vtu_writer.hpp"
 #include "pipelines/run/cache_key.hpp"
 #include "pipelines/run/checkpoint.hpp"
 #include "pipelines/run/frame_builder.hpp"
 #include "pipelines/run/history_sampler.hpp"
+#include "pipelines/run/interrupt.hpp"
 #include "pipelines/run/pipeline_state.hpp"
 #include "pipelines/run/plan.hpp"
 #include "pipelines/run/profile_sampler.hpp"
@@ -37,19 +40,45 @@ namespace {
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-std::optional<json> read_json(const fs::path& p) {
+// A cache stamp (solve.json, render.json): nullopt when absent, or when
+// damaged (not a JSON object), then with why in `damaged`: a damaged stamp is
+// a cache miss that says so, never an error.
+std::optional<json> read_stamp(const fs::path& p, std::string& damaged) {
   std::ifstream in(p);
   if (!in) return std::nullopt;
   try {
-    return json::parse(in);
-  } catch (const json::exception&) {
-    return std::nullopt;  // a damaged stamp is a cache miss, not an error
+    json j = json::parse(in);
+    if (j.is_object()) return j;
+    damaged = p.filename().string() + " is damaged (not a JSON object)";
+  } catch (const json::exception& e) {
+    damaged = p.filename().string() + " is damaged (" + e.what() + ")";
   }
+  return std::nullopt;
+}
+
+// The first recorded frame that does not read whole ("" when all do): a
+// truncated frame is never rendered as if whole.
+std::string damaged_frame(const fs::path& dir, const std::vector<FrameEntry>& frames) {
+  for (const auto& f : frames) try {
+      frame::read_frame((dir / f.file).string());
+    } catch (const frame::FrameError& e) {
+      return e.what();
+    }
+  return "";
 }
 
 void write_json(const fs::path& p, const json& j) { output::write_file_atomic(p, j.dump(2) + "\n"); }
 
 std::string rel(const fs::path& p, const fs::path& base) { return fs::relative(p, base).generic_string(); }
+
+// A failure's text for report.json and the console: granfem's own errors say
+// what and where; anything else (a standard-library or third-party exception,
+// whose bare text such as "vector::_M_fill_insert" says neither) is named
+// with what the run was doing.
+std::string failure_text(const std::exception& e, const std::string& doing) {
+  if (dynamic_cast<const Error*>(&e) || dynamic_cast<const frame::FrameError*>(&e)) return e.what();
+  return "unexpected error while " + doing + ": " + e.what() + " (a granfem defect: please report it with config.json)";
+}
 
 json skipped_json(const std::vector<Skipped>& s) {
   json a = json::array();
@@ -101,24 +130,52 @@ SolveResult solve_from_json(const json& j) {
   return r;
 }
 
+// --resume: restores the newest checkpoint that reads whole; a damaged one
+// (truncated, DamagedCheckpoint) is named, listed in the report and skipped
+// for the next older. Returns the restored step, -1 if none.
+Step resume_from_newest_intact(const fs::path& folder, const std::string& key, Model& model, ExplicitSolver& solver,
+                               RunRecorder& recorder, std::vector<std::string>& damaged) {
+  for (const fs::path& from : checkpoints_newest_first(folder, damaged)) {
+    try {
+      const std::vector<char> ps = restore_checkpoint(from, key, model, solver);
+      PipelineRecords records = recorder.records();
+      restore_pipeline_state(records, ps, from);
+    } catch (const DamagedCheckpoint& e) {
+      damaged.push_back(e.what());
+      continue;
+    }
+    for (const auto& d : damaged)
+      std::fprintf(stderr, "granfem: --resume: skipped a damaged checkpoint (%s); resuming from %s\n", d.c_str(),
+                   from.string().c_str());
+    return solver.step_count();
+  }
+  for (const auto& d : damaged)
+    std::fprintf(stderr, "granfem: --resume: skipped a damaged checkpoint (%s); no intact one: solving from step 0\n",
+                 d.c_str());
+  return -1;
+}
+
 // The solve stage. Fills r; throws on failure (the caller reports it), after
 // writing whatever was recorded so far (histories, frames index).
 void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, const std::string& key,
-           const std::string& label, SolveResult& r, Plan& plan_out) {
+           const std::string& label, SolveResult& r, Plan& plan_out, std::string& doing) {
   const config::RunConfig& c = run.config;
   auto t0 = Clock::now();
+  doing = "building the scene";
   SceneReport srep;
   Model model = build_scene(c.scene, &srep);
   r.stages["scene_seconds"] = seconds_since(t0);
   r.scene = scene_report(srep);
 
   t0 = Clock::now();
+  doing = "setting up the solver";
   SolverSettings ss = c.solver;
   if (opt.threads > 0) ss.threads = opt.threads;
   std::optional<ContactSettings> cs;
   if (c.contact.enabled) cs = c.contact;
   ExplicitSolver solver(model, ss, cs);
   if (ss.threads > 0) solver.set_threads(ss.threads);
+  doing = "making the plan";
   const Plan plan = make_plan(c, solver.dt(), opt.max_steps, true);
   plan_out = plan;
   r.skipped = plan.skipped;
@@ -130,13 +187,10 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   // state of its step, samples and frames of that step included, so the loop
   // continues with the next step; no step before it is solved again.
   Step resume_step = -1;
+  std::vector<std::string> damaged;  // checkpoints --resume skipped
   if (opt.resume) {
-    if (const auto from = latest_checkpoint(dir / c.outputs.checkpoints.folder)) {
-      const std::vector<char> ps = restore_checkpoint(*from, key, model, solver);
-      PipelineRecords records = recorder.records();
-      restore_pipeline_state(records, ps, *from);
-      resume_step = solver.step_count();
-    }
+    doing = "restoring the latest checkpoint";
+    resume_step = resume_from_newest_intact(dir / c.outputs.checkpoints.folder, key, model, solver, recorder, damaged);
   }
 
   const Step last = plan.last_step;
@@ -152,22 +206,40 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   // that records something (a jump between contacts lands there at the
   // latest), with the contact pair resultants recorded by the step that lands
   // on a frame drawing force chains.
+  doing = "solving";
+  // SIGTERM / SIGINT (interrupt.hpp): the advance ends after the step it is
+  // in. A checkpoint between two events continues that event's advance.
+  const auto stop = [] { return interrupt_signal() != 0; };
+  if (resume_step > 0 && plan.next_event(resume_step - 1) != resume_step) solver.continue_interrupted_advance();
+  bool interrupted = false;
   try {
     for (;;) {
       const Step k = solver.step_count();
-      if (!restored_step) recorder.record(k);
+      if (!restored_step) recorder.record(k);  // nothing is due at a step between events
       restored_step = false;
       if (k >= last) break;
+      if ((interrupted = stop())) break;
       const Step next = plan.next_event(k);
       if (k < resume_step) steps_replayed += std::min(next, resume_step) - k;
-      solver.advance_to(next, plan.chains_due(next, c.outputs), [&](Step n) { progress.update(n); });
+      solver.advance_to(
+          next, plan.chains_due(next, c.outputs), [&](Step n) { progress.update(n); }, stop);
+    }
+    if (interrupted) {
+      doing = "writing the checkpoint of an interrupted run";
+      const std::string checkpoint = recorder.checkpoint_now(solver.step_count());
+      throw Interrupted(interrupt_signal(), solver.step_count(), solver.time(), checkpoint);
     }
   } catch (...) {
-    recorder.flush(true);
+    try {
+      recorder.flush(true);
+    } catch (const Error&) {
+      // (a full disk): the failure that stopped the run is the one reported
+    }
     r.solver["steps"] = solver.step_count();
     r.solver["time_reached"] = solver.time();
     throw;
   }
+  doing = "writing the solver report";
   progress.finish(solver.step_count());
   const double wall = seconds_since(t0);
   r.stages["solve_seconds"] = wall;
@@ -185,6 +257,7 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   solver_report(solver, c, totals, r.solver, r.energy, r.contact, r.counters);
   if (const HistorySampler* h = recorder.histories())
     r.statistics = window_report(*h, c.outputs.histories, solver.model(), solver.time());
+  if (!damaged.empty()) r.solver["resume"]["skipped_damaged"] = damaged;
 }
 
 }  // namespace
@@ -198,17 +271,27 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
   std::vector<std::string> outputs;
   SolveResult r;
   Plan plan;
+  std::string doing = "writing config.json";
   try {
     fs::create_directories(dir);
     write_json(dir / "config.json", run.document.doc);  // the run's own document: --set applied, sweep expanded
     // Solve, or reuse the cached results.
-    const auto stamp = read_json(dir / "solve.json");
+    std::string damaged;  // a damaged stamp or frame: why the cache is not used
+    const auto stamp = read_stamp(dir / "solve.json", damaged);
     bool cached = false;
     if (stamp && !opt.force && !opt.resume && stamp->value("key", "") == skey && stamp->value("status", "") == "ok") {
-      SolveResult old = solve_from_json(*stamp);
+      SolveResult old;
       bool complete = true;
+      try {
+        old = solve_from_json(*stamp);
+      } catch (const json::exception& e) {
+        damaged = std::string("solve.json is damaged (") + e.what() + ")";
+        complete = false;
+      }
       for (const auto& o : old.outputs) complete = complete && fs::exists(dir / o);
       for (const auto& f : old.frames) complete = complete && fs::exists(dir / f.file);
+      if (complete) damaged = damaged_frame(dir, old.frames);
+      if (complete && !damaged.empty()) complete = false;
       if (complete) {
         r = std::move(old);
         cached = true;
@@ -216,19 +299,24 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
       }
     }
     if (!cached) {
-      out.solve_note = opt.force    ? "solved (--force)"
-                       : opt.resume ? "solved (--resume)"
-                       : stamp      ? "solved: solver-relevant settings or granfem version changed"
-                                    : "solved: no cached results";
+      out.solve_note = opt.force          ? "solved (--force)"
+                       : opt.resume       ? "solved (--resume)"
+                       : !damaged.empty() ? "solved again: " + damaged + "; its results are regenerated"
+                       : stamp            ? "solved: solver-relevant settings or granfem version changed"
+                                          : "solved: no cached results";
       std::error_code ec;
       fs::remove(dir / "solve.json", ec);
       fs::remove(dir / "render.json", ec);
       r = SolveResult{};
       try {
-        solve(run, dir, opt, skey, label, r, plan);
+        solve(run, dir, opt, skey, label, r, plan, doing);
       } catch (const std::exception& e) {
-        r.status = e.what();
-        write_json(dir / "solve.json", to_json(r, skey));  // status != ok: never a cache hit
+        r.status = failure_text(e, doing);
+        try {
+          write_json(dir / "solve.json", to_json(r, skey));  // status != ok: never a cache hit
+        } catch (const Error&) {
+          // (a full disk): the failure's own message is the one to report
+        }
         throw;
       }
       write_json(dir / "solve.json", to_json(r, skey));
@@ -241,7 +329,12 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
     for (const auto& f : r.frames) outputs.push_back(f.file);
 
     // Render, or reuse.
-    const auto rstamp = read_json(dir / "render.json");
+    std::string render_damaged;
+    auto rstamp = read_stamp(dir / "render.json", render_damaged);
+    if (rstamp && !(rstamp->contains("outputs") && (*rstamp)["outputs"].is_array())) {
+      render_damaged = "render.json is damaged (no outputs list)";
+      rstamp.reset();
+    }
     json render_json = {{"key", rkey}};
     if (!plan.needs_gl()) {
       out.render_note = "render skipped: nothing to render";
@@ -254,7 +347,10 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
       r.counters["gl_contexts_created"] = 0;
       r.counters["encoders_opened"] = 0;
     } else {
-      out.render_note = out.solved ? "rendered" : "re-rendered (render settings changed), solver results reused";
+      out.render_note = out.solved                ? "rendered"
+                        : !render_damaged.empty() ? "re-rendered: " + render_damaged + ", solver results reused"
+                                                  : "re-rendered (render settings changed), solver results reused";
+      doing = "rendering";
       const auto t0 = Clock::now();
       const RenderOutcome ro = render_stage(dir, c, r.frames, plan);
       r.stages["render_seconds"] = seconds_since(t0);
@@ -269,8 +365,19 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
       out.rendered = true;
     }
     report["status"] = "ok";
+  } catch (const Interrupted& e) {
+    report["status"] = "interrupted";
+    report["interrupted"] = {{"signal", signal_name(e.signal())},
+                             {"step", e.step()},
+                             {"time", e.time()},
+                             {"checkpoint", e.checkpoint()},
+                             {"message", e.what()}};
+    out.exit_code = exit_interrupted;
+    outputs.insert(outputs.end(), r.outputs.begin(), r.outputs.end());
+    for (const auto& f : r.frames) outputs.push_back(f.file);
+    if (std::find(outputs.begin(), outputs.end(), e.checkpoint()) == outputs.end()) outputs.push_back(e.checkpoint());
   } catch (const std::exception& e) {
-    report["status"] = e.what();
+    report["status"] = failure_text(e, doing);
     out.exit_code = 1;
     outputs.insert(outputs.end(), r.outputs.begin(), r.outputs.end());
   }
