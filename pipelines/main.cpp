@@ -8,6 +8,8 @@
 
 #include "pipelines/config/config_schema.hpp"
 #include "pipelines/config/run_config.hpp"
+#include "pipelines/nightly/nightly_command.hpp"
+#include "pipelines/nightly/nightly_task.hpp"
 #include "pipelines/run/init_command.hpp"
 #include "pipelines/run/run_command.hpp"
 
@@ -58,15 +60,44 @@ int main(int argc, char** argv) {
   validate->footer("Example:\n  granfem validate configs/paper/fig3a_round.json");
 
   std::string dir;
+  granfem::nightly::NightlyOptions nopt;
+  std::string collect;
   CLI::App* nightly = app.add_subcommand(
       "nightly", "run every config under DIR, re-solving only what changed, re-rendering only what changed");
-  nightly->add_option("DIR", dir, "folder of configs (*.json, recursively)")->required();
-  nightly->add_option("--out", out, "output folder: one sub-folder per config")->required();
+  nightly->add_option("DIR", dir, "folder of configs (*.json, recursively)");
+  CLI::Option* nightly_out =
+      nightly->add_option("--out", out, "output folder: one sub-folder per config (shared by the nodes with slurm)");
   nightly->add_option("--threads", opt.threads, "OpenMP threads")->check(CLI::Range(1, 1024));
   nightly->add_option("--steps", opt.max_steps, "stop each run after N steps");
   nightly->add_flag("--force", opt.force, "re-solve everything");
   nightly->add_flag("--quiet", opt.quiet, "no progress output");
-  nightly->footer("Example:\n  granfem nightly configs/paper --out out/nightly");
+  nightly->add_option("--scheduler", nopt.scheduler, "local: in this process (default); slurm: one Slurm job array")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  nightly->add_option("--cpus-per-task", nopt.slurm.cpus_per_task, "slurm: cores per task (default: the runs' threads)")
+      ->check(CLI::Range(1, 4096));
+  nightly->add_option("--mem", nopt.slurm.mem_mb, "slurm: memory per task [MB] (default: from the scene)")
+      ->check(CLI::Range(1, 1 << 30));
+  nightly
+      ->add_option("--time-limit", nopt.slurm.time_minutes,
+                   "slurm: time limit per task [min] (default: from last night's timings)")
+      ->check(CLI::Range(1, 1 << 30));
+  nightly->add_option("--sbatch-arg", nopt.slurm.sbatch_args, "slurm: extra sbatch option, e.g. --partition=long")
+      ->allow_extra_args(false);
+  bool no_wait = false;
+  nightly->add_flag("--no-wait", no_wait, "slurm: return once submitted; gather with --collect OUT");
+  nightly->add_option("--collect", collect, "gather a submitted night's results into OUT (no DIR)");
+  nightly->footer(
+      "Examples:\n  granfem nightly configs/paper --out out/nightly\n"
+      "  granfem nightly configs/paper --out /shared/nightly --scheduler slurm --sbatch-arg=--partition=long\n"
+      "  granfem nightly configs/paper --out /shared/nightly --scheduler slurm --no-wait\n"
+      "  granfem nightly --collect /shared/nightly");
+
+  std::string task_plan;
+  long long task_index = -1;
+  CLI::App* task = app.add_subcommand("nightly-task", "one planned run of a night (what a Slurm array task runs)");
+  task->group("");  // internal: not in the help
+  task->add_option("PLAN", task_plan, "OUT/.nightly/plan.json")->required();
+  task->add_option("INDEX", task_index, "the run's index in the plan")->required();
 
   std::string init_dir;
   CLI::App* init = app.add_subcommand(
@@ -95,7 +126,23 @@ int main(int argc, char** argv) {
   try {
     if (*run) return granfem::run::run_command(config, opt);
     if (*validate) return granfem::run::validate_command(config, validate_sets);
-    if (*nightly) return granfem::run::nightly_command(dir, opt);
+    if (*nightly) {
+      if (!collect.empty()) {
+        if (!dir.empty()) {
+          std::fprintf(stderr, "granfem nightly: --collect OUT takes no DIR\n");
+          return 2;
+        }
+        return granfem::nightly::nightly_collect_command(collect);
+      }
+      if (dir.empty() || nightly_out->count() == 0) {
+        std::fprintf(stderr, "granfem nightly: DIR and --out OUT are required (or --collect OUT alone)\n");
+        return 2;
+      }
+      nopt.run = opt;
+      nopt.slurm.wait = !no_wait;
+      return granfem::nightly::nightly_command(dir, nopt);
+    }
+    if (*task) return granfem::nightly::nightly_task_command(task_plan, task_index);
     if (*init) return granfem::run::init_command(init_dir);
     std::cout << (schema ? granfem::config::config_schema_json() : granfem::config::keys_markdown());
     return 0;

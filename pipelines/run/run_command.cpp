@@ -4,10 +4,9 @@
 #include <cstdio>
 
 #include "pipelines/config/config_error.hpp"
-#include "pipelines/output/atomic_file.hpp"
 #include "pipelines/run/prepare.hpp"
-#include "pipelines/run/render_stage.hpp"
 #include "pipelines/run/run_scene.hpp"
+#include "pipelines/run/sweep_outputs.hpp"
 
 namespace granfem::run {
 
@@ -47,21 +46,9 @@ CommandResult run_all(const std::vector<PreparedRun>& runs, const fs::path& out,
     for (const auto& l : r.document.labels) legend += (legend.empty() ? "" : ", ") + l;
     if (o.exit_code == 0) sweep_runs.push_back({legend, dir});
   }
-  if (runs.size() > 1 || !runs.front().document.folder.empty()) {
-    // Sweep: figures overlaying the runs, and the list of runs.
-    json sweep = {{"runs", res.summary}, {"figures", json::array()}};
-    if (runs.front().config.outputs.plots) {
-      try {
-        for (const auto& f : render_sweep_figures(out, runs.front().config, sweep_runs))
-          sweep["figures"].push_back(fs::relative(f, out).generic_string());
-      } catch (const std::exception& e) {
-        sweep["figures_error"] = e.what();
-        std::fprintf(stderr, "granfem: %s: sweep figures failed: %s\n", name.c_str(), e.what());
-        res.exit_code = std::max(res.exit_code, 1);
-      }
-    }
-    output::write_file_atomic(out / "sweep.json", sweep.dump(2) + "\n");
-  }
+  if (runs.size() > 1 || !runs.front().document.folder.empty())
+    res.exit_code =
+        std::max(res.exit_code, write_sweep_outputs(out, runs.front().config, res.summary, sweep_runs, name));
   return res;
 }
 
@@ -87,56 +74,6 @@ int validate_command(const fs::path& config_file, const std::vector<std::string>
     std::fprintf(stderr, "%s\n", e.what());
     return 2;
   }
-}
-
-int nightly_command(const fs::path& config_dir, const RunOptions& opt) {
-  if (!fs::is_directory(config_dir)) {
-    std::fprintf(stderr, "granfem nightly: %s is not a folder\n", config_dir.string().c_str());
-    return 2;
-  }
-  // Every *.json under the folder, in a fixed order; files whose name starts
-  // with '_' are bases for `extends`, not runs.
-  std::vector<fs::path> configs;
-  for (const auto& e : fs::recursive_directory_iterator(config_dir))
-    if (e.is_regular_file() && e.path().extension() == ".json" && e.path().filename().string()[0] != '_')
-      configs.push_back(e.path());
-  std::sort(configs.begin(), configs.end());
-  int exit_code = 0;
-  json summary = {{"granfem_version", GRANFEM_VERSION}, {"configs", json::array()}};
-  for (const auto& cfg : configs) {
-    fs::path relp = fs::relative(cfg, config_dir);
-    relp.replace_extension();
-    const fs::path out = opt.out / relp;
-    json entry = {{"config", cfg.string()}, {"out", out.string()}};
-    try {
-      const auto runs = prepare_runs(cfg, opt.sets);
-      const CommandResult r = run_all(runs, out, opt, relp.generic_string());
-      entry["runs"] = r.summary;
-      entry["status"] = r.exit_code == 0 ? "ok" : "failed";
-      exit_code = std::max(exit_code, r.exit_code);
-    } catch (const config::ConfigError& e) {
-      std::fprintf(stderr, "granfem nightly: %s: %s\n", cfg.string().c_str(), e.what());
-      entry["status"] = e.what();
-      exit_code = 2;
-    }
-    summary["configs"].push_back(entry);
-  }
-  int solved = 0, reused = 0, rendered = 0;
-  for (const auto& c : summary["configs"])
-    if (c.contains("runs"))
-      for (const auto& r : c["runs"]) {
-        (r["solved"].get<bool>() ? solved : reused) += 1;
-        rendered += r["rendered"].get<bool>() ? 1 : 0;
-      }
-  summary["solved"] = solved;
-  summary["solve_skipped"] = reused;
-  summary["rendered"] = rendered;
-  output::write_file_atomic(opt.out / "nightly.json", summary.dump(2) + "\n");
-  std::fprintf(
-      stderr,
-      "granfem nightly: %zu config(s): %d run(s) solved, %d re-solve(s) skipped (cache current), %d rendered -> %s\n",
-      configs.size(), solved, reused, rendered, (opt.out / "nightly.json").string().c_str());
-  return exit_code;
 }
 
 }  // namespace granfem::run

@@ -1,5 +1,5 @@
 // The commands behind build/granfem: run (one config or every run of its
-// sweep), nightly (every config under a folder, re-solving only what changed).
+// sweep) and validate; the nightly is in pipelines/nightly/.
 #pragma once
 #include <filesystem>
 #include <string>
@@ -23,6 +23,5 @@ struct RunOptions {
 // (message on stderr, nothing written).
 int run_command(const std::filesystem::path& config_file, const RunOptions& opt);
 int validate_command(const std::filesystem::path& config_file, const std::vector<std::string>& sets);
-int nightly_command(const std::filesystem::path& config_dir, const RunOptions& opt);
 
 }  // namespace granfem::run

@@ -1,0 +1,113 @@
+#include "pipelines/nightly/nightly_collect.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+
+#include "pipelines/config/config_error.hpp"
+#include "pipelines/output/atomic_file.hpp"
+#include "pipelines/run/prepare.hpp"
+#include "pipelines/run/sweep_outputs.hpp"
+
+namespace granfem::nightly {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// The task's entry, or a failed one saying why there is none.
+json task_entry(const NightlyPlan& plan, std::size_t i, const std::map<std::size_t, std::string>& unfinished,
+                int& code) {
+  std::ifstream in(task_result_file(plan.out, i));
+  json e;
+  if (in) {
+    try {
+      e = json::parse(in);
+    } catch (const json::exception&) {
+      e = json();
+    }
+  }
+  if (!e.is_object()) {
+    const auto u = unfinished.find(i);
+    const std::string why = u != unfinished.end() ? u->second : "no result (the task did not finish)";
+    e = {{"run", plan.runs[i].label},
+         {"folder", plan.runs[i].dir.string()},
+         {"status", "not run: " + why},
+         {"solved", false},
+         {"solve", ""},
+         {"rendered", false},
+         {"render", ""},
+         {"exit_code", 1}};
+  }
+  code = e.at("exit_code").get<int>();
+  e.erase("exit_code");
+  return e;
+}
+
+}  // namespace
+
+int collect_night(const NightlyPlan& plan, const std::map<std::size_t, std::string>& unfinished) {
+  int exit_code = 0;
+  std::vector<std::string> failed;
+  json summary = {{"granfem_version", GRANFEM_VERSION}, {"configs", json::array()}};
+  for (const auto& c : plan.configs) {
+    json entry = {{"config", c.config}, {"out", c.out.string()}};
+    if (!c.error.empty()) {
+      std::fprintf(stderr, "granfem nightly: %s: %s\n", c.config.c_str(), c.error.c_str());
+      entry["status"] = c.error;
+      exit_code = 2;
+      failed.push_back(c.name + " (config error)");
+      summary["configs"].push_back(entry);
+      continue;
+    }
+    int config_code = 0;
+    json runs = json::array();
+    std::vector<std::pair<std::string, fs::path>> ok_runs;
+    for (const std::size_t i : c.runs) {
+      int code = 0;
+      runs.push_back(task_entry(plan, i, unfinished, code));
+      if (code == 0)
+        ok_runs.push_back({plan.runs[i].legend, plan.runs[i].dir});
+      else
+        failed.push_back(plan.runs[i].label);
+      config_code = std::max(config_code, code);
+    }
+    if (c.sweep) {
+      try {
+        const auto prepared = run::prepare_runs(c.config, {});
+        config_code =
+            std::max(config_code, run::write_sweep_outputs(c.out, prepared.front().config, runs, ok_runs, c.name));
+      } catch (const config::ConfigError& e) {
+        config_code = 2;
+      }
+    }
+    entry["runs"] = runs;
+    entry["status"] = config_code == 0 ? "ok" : "failed";
+    exit_code = std::max(exit_code, config_code);
+    summary["configs"].push_back(entry);
+  }
+  int solved = 0, reused = 0, rendered = 0;
+  for (const auto& c : summary["configs"])
+    if (c.contains("runs"))
+      for (const auto& r : c["runs"]) {
+        (r["solved"].get<bool>() ? solved : reused) += 1;
+        rendered += r["rendered"].get<bool>() ? 1 : 0;
+      }
+  summary["solved"] = solved;
+  summary["solve_skipped"] = reused;
+  summary["rendered"] = rendered;
+  output::write_file_atomic(plan.out / "nightly.json", summary.dump(2) + "\n");
+  std::fprintf(
+      stderr,
+      "granfem nightly: %zu config(s): %d run(s) solved, %d re-solve(s) skipped (cache current), %d rendered -> %s\n",
+      plan.configs.size(), solved, reused, rendered, (plan.out / "nightly.json").string().c_str());
+  if (!failed.empty()) {
+    std::string list;
+    for (const auto& f : failed) list += (list.empty() ? "" : ", ") + f;
+    std::fprintf(stderr, "granfem nightly: %zu run(s) failed: %s\n", failed.size(), list.c_str());
+  }
+  return exit_code;
+}
+
+}  // namespace granfem::nightly
