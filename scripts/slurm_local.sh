@@ -18,15 +18,27 @@ dir=${2:?usage: slurm_local.sh start|stop DIR}
 mkdir -p "$dir"
 dir=$(cd "$dir" && pwd)
 
+# The cluster's state (keys, sockets, spool, logs) lives in a short folder of
+# its own, named in DIR/state_dir: a Unix socket's path may be at most 108
+# bytes, and slurmd puts its step sockets in its spool folder, so a test's
+# long temporary folder cannot hold them. DIR gets slurm.conf (a link) and
+# the logs' folder (a link).
 stop() {
+  [ -f "$dir/state_dir" ] || return 0
+  local st
+  st=$(cat "$dir/state_dir")
   for d in slurmd slurmctld munged; do
-    [ -f "$dir/$d.pid" ] || continue
-    pid=$(cat "$dir/$d.pid")
+    [ -f "$st/$d.pid" ] || continue
+    pid=$(cat "$st/$d.pid")
     kill "$pid" 2>/dev/null || true
     for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
     kill -9 "$pid" 2>/dev/null || true
-    rm -f "$dir/$d.pid"
+    rm -f "$st/$d.pid"
   done
+  # Keep the logs for whoever looks after a failure; drop the rest.
+  rm -rf "$dir/log" "$dir/slurm.conf"
+  cp -r "$st/log" "$dir/log" 2>/dev/null || true
+  rm -rf "$st" "$dir/state_dir"
 }
 
 if [ "$cmd" = stop ]; then
@@ -50,23 +62,27 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 stop  # a previous cluster in the same folder
-chmod 700 "$dir"
-mkdir -p "$dir/munge" "$dir/spool/ctld" "$dir/spool/d" "$dir/log"
-chmod 700 "$dir/munge"
+st=$(mktemp -d /tmp/granfem-slurm.XXXXXX)
+echo "$st" >"$dir/state_dir"
+chmod 755 "$st"
+mkdir -p "$st/munge" "$st/spool/ctld" "$st/spool/d" "$st/log" "$st/sock"
+chmod 700 "$st/munge"
+chmod 755 "$st/sock"
+ln -sfn "$st/log" "$dir/log"
 # munge: a fresh key (1024 random bytes, mode 0400, as mungekey makes it).
-head -c 1024 /dev/urandom >"$dir/munge/munge.key"
-chmod 400 "$dir/munge/munge.key"
-sock="$dir/munge/munge.socket"
-munged --force --key-file="$dir/munge/munge.key" --socket="$sock" --pid-file="$dir/munged.pid" \
-  --log-file="$dir/log/munged.log" --seed-file="$dir/munge/munge.seed" ||
-  { echo "slurm_local.sh: munged did not start: $(tail -n 3 "$dir/log/munged.log" 2>/dev/null)" >&2; exit 1; }
+head -c 1024 /dev/urandom >"$st/munge/munge.key"
+chmod 400 "$st/munge/munge.key"
+sock="$st/sock/munge.socket"
+munged --force --key-file="$st/munge/munge.key" --socket="$sock" --pid-file="$st/munged.pid" \
+  --log-file="$st/log/munged.log" --seed-file="$st/munge/munge.seed" ||
+  { echo "slurm_local.sh: munged did not start: $(tail -n 3 "$st/log/munged.log" 2>/dev/null)" >&2; exit 1; }
 
 host=$(hostname -s)
 cpus=$(nproc)
 mem_mb=$(awk '/MemTotal/ {print int($2 / 1024 * 0.8)}' /proc/meminfo)
 base=$((20000 + ($$ % 2000) * 2))
 user=$(id -un)
-cat >"$dir/slurm.conf" <<EOF
+cat >"$st/slurm.conf" <<EOF
 ClusterName=granfem-test
 SlurmctldHost=$host
 SlurmctldPort=$base
@@ -76,12 +92,12 @@ SlurmdUser=root
 AuthType=auth/munge
 AuthInfo=socket=$sock
 CredType=cred/munge
-StateSaveLocation=$dir/spool/ctld
-SlurmdSpoolDir=$dir/spool/d
-SlurmctldPidFile=$dir/slurmctld.pid
-SlurmdPidFile=$dir/slurmd.pid
-SlurmctldLogFile=$dir/log/slurmctld.log
-SlurmdLogFile=$dir/log/slurmd.log
+StateSaveLocation=$st/spool/ctld
+SlurmdSpoolDir=$st/spool/d
+SlurmctldPidFile=$st/slurmctld.pid
+SlurmdPidFile=$st/slurmd.pid
+SlurmctldLogFile=$st/log/slurmctld.log
+SlurmdLogFile=$st/log/slurmd.log
 SchedulerType=sched/backfill
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core_Memory
@@ -90,7 +106,7 @@ TaskPlugin=task/none
 JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
 JobCompType=jobcomp/filetxt
-JobCompLoc=$dir/log/jobcomp.txt
+JobCompLoc=$st/log/jobcomp.txt
 MpiDefault=none
 ReturnToService=2
 # Finished jobs stay visible to scontrol for 10 minutes: with no accounting
@@ -103,11 +119,12 @@ KillWait=5
 NodeName=$host CPUs=$cpus RealMemory=$mem_mb State=UNKNOWN
 PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
-export SLURM_CONF="$dir/slurm.conf"
+ln -sfn "$st/slurm.conf" "$dir/slurm.conf"
+export SLURM_CONF="$st/slurm.conf"
 slurmctld -f "$SLURM_CONF" ||
-  { echo "slurm_local.sh: slurmctld did not start: $(tail -n 5 "$dir/log/slurmctld.log" 2>/dev/null)" >&2; stop; exit 1; }
+  { echo "slurm_local.sh: slurmctld did not start: $(tail -n 5 "$st/log/slurmctld.log" 2>/dev/null)" >&2; stop; exit 1; }
 slurmd -f "$SLURM_CONF" ||
-  { echo "slurm_local.sh: slurmd did not start: $(tail -n 5 "$dir/log/slurmd.log" 2>/dev/null)" >&2; stop; exit 1; }
+  { echo "slurm_local.sh: slurmd did not start: $(tail -n 5 "$st/log/slurmd.log" 2>/dev/null)" >&2; stop; exit 1; }
 # The node must come up idle before jobs can start (30 s is ample: it takes
 # about a second here; slurmd registers at once).
 for _ in $(seq 300); do
@@ -116,6 +133,6 @@ for _ in $(seq 300); do
   sleep 0.1
 done
 echo "slurm_local.sh: node $host did not become idle (state '${state:-none}'): " \
-  "$(tail -n 5 "$dir/log/slurmctld.log" "$dir/log/slurmd.log" 2>/dev/null)" >&2
+  "$(tail -n 5 "$st/log/slurmctld.log" "$st/log/slurmd.log" 2>/dev/null)" >&2
 stop
 exit 1

@@ -13,8 +13,9 @@ namespace {
 
 // States after which a task does not change any more (Slurm's job state codes).
 bool final_state(const std::string& s) {
-  static const std::set<std::string> k = {"COMPLETED", "FAILED",    "CANCELLED",     "TIMEOUT",  "NODE_FAIL",
-                                          "PREEMPTED", "BOOT_FAIL", "OUT_OF_MEMORY", "DEADLINE", "REVOKED"};
+  static const std::set<std::string> k = {"COMPLETED", "FAILED",    "CANCELLED",    "TIMEOUT",
+                                          "NODE_FAIL", "PREEMPTED", "BOOT_FAIL",    "OUT_OF_MEMORY",
+                                          "DEADLINE",  "REVOKED",   "LAUNCH_FAILED"};
   return k.count(s) > 0;
 }
 
@@ -44,24 +45,42 @@ bool from_sacct(const std::string& job, TaskStates& t) {
   return true;
 }
 
-// `scontrol -o show job JOB`: one line per task with ArrayTaskId= and JobState=.
-void from_scontrol(const std::string& job, TaskStates& t) {
+// The value of `key=` in a `scontrol -o` line ("" when absent).
+std::string field(const std::string& line, const std::string& key) {
+  const auto a = line.find(" " + key + "=");
+  if (a == std::string::npos) return "";
+  const auto b = a + key.size() + 2;
+  return line.substr(b, line.find(' ', b) - b);
+}
+
+// `scontrol -o show job JOB`: one line per task with ArrayTaskId= and
+// JobState=; false when scontrol does not know the job (any more).
+bool from_scontrol(const std::string& job, TaskStates& t) {
   const Capture c = capture("scontrol -o show job " + shell_quote(job));
+  if (c.status != 0) return false;
   t.finished = true;
-  if (c.status != 0) return;  // the job is gone: nothing is pending or running
-  std::istringstream in(c.output);
+  std::istringstream in(" " + c.output);
   std::string line;
   while (std::getline(in, line)) {
-    const auto a = line.find("ArrayTaskId="), s = line.find("JobState=");
-    if (a == std::string::npos || s == std::string::npos) continue;
-    const std::string idx = line.substr(a + 12, line.find(' ', a) - a - 12);
-    const std::string state = first_word(line.substr(s + 9));
+    line = " " + line;
+    const std::string idx = field(line, "ArrayTaskId");
+    std::string state = first_word(field(line, "JobState"));
+    if (idx.empty() || state.empty()) continue;
+    // A task whose launch failed is held by Slurm and would wait forever: it
+    // ended, outside its run. Cancel it so that it never starts later.
+    const std::string reason = field(line, "Reason");
+    if (state == "PENDING" && reason.find("held") != std::string::npos &&
+        idx.find_first_not_of("0123456789") == std::string::npos) {
+      capture("scancel " + shell_quote(job + "_" + idx));
+      state = "LAUNCH_FAILED";
+    }
     if (idx.find_first_not_of("0123456789") != std::string::npos || !final_state(state)) {
       t.finished = false;
       continue;
     }
     t.states[std::stoul(idx)] = state;
   }
+  return true;
 }
 
 }  // namespace
@@ -86,7 +105,9 @@ Capture capture(const std::string& command_line) {
 
 TaskStates task_states(const std::string& job_id) {
   TaskStates t;
-  if (!from_sacct(job_id, t)) from_scontrol(job_id, t);
+  // scontrol first: it knows pending tasks' reasons (a held task); sacct for
+  // jobs scontrol forgot (older than MinJobAge); neither: the job is gone.
+  if (!from_scontrol(job_id, t) && !from_sacct(job_id, t)) t.finished = true;
   return t;
 }
 

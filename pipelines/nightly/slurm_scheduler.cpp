@@ -82,7 +82,8 @@ std::map<std::size_t, std::string> wait_for(const std::string& job) {
 // Slurm states of a task that ended for a reason outside its run: the run
 // itself may well succeed when given another node or another try.
 bool outside_the_run(const std::string& state) {
-  static const std::set<std::string> k = {"NODE_FAIL", "BOOT_FAIL", "TIMEOUT", "PREEMPTED", "DEADLINE", "UNKNOWN"};
+  static const std::set<std::string> k = {"NODE_FAIL", "BOOT_FAIL",     "TIMEOUT", "PREEMPTED",
+                                          "DEADLINE",  "LAUNCH_FAILED", "UNKNOWN"};
   return k.count(state) > 0;
 }
 
