@@ -16,6 +16,8 @@ pkgs=(
   libegl-dev libegl-mesa0  # headless OpenGL context (EGL backend)
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev  # MP4 encoding
   fonts-dejavu-core        # the one font every label uses
+  slurm-wlm munge          # tests: the nightly through a single-node Slurm cluster (scripts/slurm_local.sh)
+  chromium                 # tests: the nightly's report page opened in a headless browser
 )
 missing=()
 status=$(dpkg-query -W -f='${Package} ${db:Status-Abbrev}\n' "${pkgs[@]}" 2>/dev/null || true)

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "pipelines/config/config_error.hpp"
+#include "pipelines/nightly/report_page.hpp"
 #include "pipelines/output/atomic_file.hpp"
 #include "pipelines/run/prepare.hpp"
 #include "pipelines/run/sweep_outputs.hpp"
@@ -98,6 +99,16 @@ int collect_night(const NightlyPlan& plan, const std::map<std::size_t, std::stri
   summary["solve_skipped"] = reused;
   summary["rendered"] = rendered;
   output::write_file_atomic(plan.out / "nightly.json", summary.dump(2) + "\n");
+  try {
+    const json changes = write_report_page(plan, summary);
+    std::fprintf(stderr, "granfem nightly: %zu figure(s) changed since the previous night%s -> %s\n",
+                 changes["changed_figures"].size(),
+                 changes["nondeterministic"].empty() ? "" : " (NON-DETERMINISM: see the page)",
+                 (plan.out / "index.html").string().c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "granfem nightly: the report page failed: %s\n", e.what());
+    exit_code = std::max(exit_code, 1);
+  }
   std::fprintf(
       stderr,
       "granfem nightly: %zu config(s): %d run(s) solved, %d re-solve(s) skipped (cache current), %d rendered -> %s\n",

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "pipelines/nightly/night_snapshot.hpp"
 #include "pipelines/nightly/nightly_collect.hpp"
 #include "pipelines/nightly/nightly_task.hpp"
 #include "pipelines/output/atomic_file.hpp"
@@ -24,6 +25,7 @@ int nightly_command(const fs::path& config_dir, const NightlyOptions& opt) {
   std::error_code ec;
   fs::remove_all(state_dir(plan.out) / "tasks", ec);
   fs::remove_all(state_dir(plan.out) / "slurm", ec);
+  snapshot_previous_night(plan);  // for the page's "what changed"
   output::write_file_atomic(plan_file(plan.out), to_json(plan).dump(2) + "\n");
   if (opt.scheduler == "slurm") return slurm_night(plan, opt.slurm);
   for (std::size_t i = 0; i < plan.runs.size(); ++i) run_task(plan, i, opt.run);

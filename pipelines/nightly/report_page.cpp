@@ -1,0 +1,288 @@
+#include "pipelines/nightly/report_page.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "pipelines/nightly/figure_changes.hpp"
+#include "pipelines/nightly/night_snapshot.hpp"
+#include "pipelines/output/atomic_file.hpp"
+
+namespace granfem::nightly {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string esc(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
+    }
+  }
+  return o;
+}
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+json read_or_null(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) return nullptr;
+  try {
+    return json::parse(in);
+  } catch (const json::exception&) {
+    return nullptr;
+  }
+}
+
+std::string text_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+double stage_seconds(const json& rep) {
+  double s = 0;
+  if (rep.is_object() && rep.contains("stages"))
+    for (const auto& [k, v] : rep["stages"].items())
+      if (v.is_number() && k.find("seconds") != std::string::npos) s += v.get<double>();
+  return s;
+}
+
+// The key numbers: every number of the energy ledger and the contact summary,
+// and the steps, as "section.key".
+std::vector<std::pair<std::string, double>> key_numbers(const json& rep) {
+  std::vector<std::pair<std::string, double>> k;
+  if (!rep.is_object()) return k;
+  for (const char* sec : {"energy", "contact"})
+    if (rep.contains(sec) && rep[sec].is_object())
+      for (const auto& [name, v] : rep[sec].items())
+        if (v.is_number()) k.push_back({std::string(sec) + "." + name, v.get<double>()});
+  if (rep.contains("solver") && rep["solver"].contains("steps") && rep["solver"]["steps"].is_number())
+    k.push_back({"solver.steps", rep["solver"]["steps"].get<double>()});
+  return k;
+}
+
+struct Card {
+  std::string html;
+  std::vector<std::string> changed;
+  bool nondeterministic = false;
+};
+
+std::string figure_cell(const FigureChange& f) {
+  std::string h = "<figure class=\"fig " + f.state + "\"><a href=\"" + esc(f.file) + "\"><img src=\"" + esc(f.file) +
+                  "\" alt=\"" + esc(f.file) + "\" loading=\"eager\"></a><figcaption>" +
+                  esc(fs::path(f.file).filename().string());
+  if (f.state == "changed")
+    h += " <b class=\"changed\">changed: " + num(100 * f.differing_fraction) + " % of pixels</b>";
+  else if (f.state == "same")
+    h += " <span class=\"same\">unchanged</span>";
+  else
+    h += " <span class=\"new\">" + f.state + "</span>";
+  h += "</figcaption></figure>\n";
+  if (f.state == "changed") {
+    h += "<div class=\"triple\" data-figure=\"" + esc(f.file) + "\"><figure><a href=\"" + esc(f.previous) +
+         "\"><img src=\"" + esc(f.previous) + "\" alt=\"previous\"></a><figcaption>previous</figcaption></figure>";
+    h += "<figure><a href=\"" + esc(f.file) + "\"><img src=\"" + esc(f.file) +
+         "\" alt=\"new\"></a><figcaption>new</figcaption></figure>";
+    if (!f.diff.empty())
+      h += "<figure><a href=\"" + esc(f.diff) + "\"><img src=\"" + esc(f.diff) +
+           "\" alt=\"difference\"></a><figcaption>difference (red: beyond tolerance)</figcaption></figure>";
+    h += "</div>\n";
+  }
+  return h;
+}
+
+// One run's card. [in] entry: its nightly.json entry; dir: its folder.
+Card run_card(const fs::path& out, const json& entry, const fs::path& dir) {
+  Card c;
+  const json rep = read_or_null(dir / "report.json");
+  const json prev = read_or_null(previous_dir(out) / fs::relative(dir, out) / "report.json");
+  const std::string rel = fs::relative(dir, out).generic_string();
+  const std::string status = entry.value("status", "?");
+  std::string& h = c.html;
+  h += "<section class=\"card " + std::string(status == "ok" ? "ok" : "failed") + "\" id=\"run-" + esc(rel) +
+       "\">\n<h2>" + esc(entry.value("run", rel)) + " <span class=\"status\">" + esc(status) + "</span></h2>\n";
+  h += "<p class=\"notes\">" + esc(entry.value("solve", "")) + "; " + esc(entry.value("render", "")) + "</p>\n";
+  h += "<p class=\"links\"><a href=\"" + esc(rel) + "/report.json\">report.json</a> · <a href=\"" + esc(rel) +
+       "/config.json\">config.json</a></p>\n";
+  if (rep.is_object()) {
+    h += "<table class=\"timings\"><tr><th>stage</th><th>seconds</th></tr>";
+    for (const auto& [k, v] : rep["stages"].items())
+      if (v.is_number()) h += "<tr><td>" + esc(k) + "</td><td>" + num(v.get<double>()) + "</td></tr>";
+    h += "</table>\n<table class=\"counters\"><tr><th>counter (what the run did and skipped)</th><th>value</th></tr>";
+    if (rep["counters"].is_object())
+      for (const auto& [k, v] : rep["counters"].items())
+        h += "<tr><td>" + esc(k) + "</td><td>" + esc(v.dump()) + "</td></tr>";
+    h += "</table>\n<details><summary>skipped by the plan</summary><ul>";
+    for (const auto& s : rep["stages"].value("skipped", json::array()))
+      h += "<li>" + esc(s.value("what", "")) + ": " + esc(s.value("reason", "")) + "</li>";
+    h += "</ul></details>\n";
+    // Figures and the movie, from the report's list of outputs.
+    std::string figs, movies;
+    const bool same_inputs = prev.is_object() &&
+                             text_of(dir / "config.json") == text_of(previous_dir(out) / rel / "config.json") &&
+                             prev.value("granfem_version", "") == rep.value("granfem_version", "");
+    for (const auto& o : rep.value("outputs", json::array())) {
+      const fs::path p = dir / o.get<std::string>();
+      const std::string orel = fs::relative(p, out).generic_string();
+      if (p.extension() == ".png" && fs::exists(p)) {
+        const FigureChange f = compare_figure(out, orel);
+        if (f.state == "changed") {
+          c.changed.push_back(orel);
+          if (same_inputs) c.nondeterministic = true;
+        }
+        figs += figure_cell(f);
+      } else if (p.extension() == ".mp4" && fs::exists(p)) {
+        movies += "<video controls preload=\"metadata\" src=\"" + esc(orel) + "\"></video>\n";
+      }
+    }
+    if (c.nondeterministic)
+      h += "<p class=\"alarm\">non-deterministic: a figure changed although neither the config nor the granfem "
+           "version did</p>\n";
+    h += "<div class=\"figures\">\n" + figs + "</div>\n" + movies;
+    // Key numbers against the previous night.
+    if (prev.is_object()) {
+      const auto now = key_numbers(rep), before = key_numbers(prev);
+      h += "<table class=\"numbers\"><tr><th>key number</th><th>previous</th><th>new</th><th>difference</th></tr>";
+      for (const auto& [k, v] : now)
+        for (const auto& [pk, pv] : before)
+          if (pk == k)
+            h += "<tr" + std::string(v != pv ? " class=\"changed\"" : "") + "><td>" + esc(k) + "</td><td>" + num(pv) +
+                 "</td><td>" + num(v) + "</td><td>" + num(v - pv) + "</td></tr>";
+      h += "</table>\n";
+    }
+  }
+  h += "</section>\n";
+  return c;
+}
+
+const char* kStyle = R"(<style>
+body{font-family:DejaVu Sans,sans-serif;margin:1em;background:#fafafa}
+.summary{background:#fff;border:1px solid #ccc;padding:.5em 1em}
+.card{background:#fff;border:1px solid #ccc;border-left:6px solid #3a3;margin:1em 0;padding:.5em 1em}
+.card.failed{border-left-color:#c33} .status{font-size:.7em;color:#555} .alarm{color:#fff;background:#c33;padding:.3em}
+.figures{display:flex;flex-wrap:wrap;gap:8px} figure{margin:0} img{width:240px;border:1px solid #ddd}
+.triple{display:flex;gap:8px;background:#fee;padding:4px;margin:4px 0} .changed{color:#c33}
+table{border-collapse:collapse;margin:.3em 0;font-size:.85em} td,th{border:1px solid #ddd;padding:1px 6px}
+video{width:480px}
+</style>)";
+
+// Writes into the page whether every image and movie loaded, for the reader
+// and for a headless browser's DOM dump.
+const char* kLoadCheck = R"(<script>
+window.addEventListener('load', function () {
+  var imgs = document.images, ok = 0, broken = [];
+  for (var i = 0; i < imgs.length; ++i)
+    if (imgs[i].complete && imgs[i].naturalWidth > 0) ++ok; else broken.push(imgs[i].getAttribute('src'));
+  var el = document.getElementById('load-check');
+  el.setAttribute('data-images-ok', ok);
+  el.setAttribute('data-images-broken', broken.length);
+  el.textContent = ok + ' image(s) loaded' + (broken.length ? ', broken: ' + broken.join(', ') : '');
+});
+(function () {
+  var vids = document.getElementsByTagName('video'), ok = 0, bad = 0;
+  function mark() {
+    var el = document.getElementById('load-check');
+    el.setAttribute('data-videos-ok', ok);
+    el.setAttribute('data-videos-broken', bad);
+  }
+  mark();
+  for (var i = 0; i < vids.length; ++i) {
+    if (vids[i].readyState >= 1) { ++ok; continue; }
+    vids[i].addEventListener('loadedmetadata', function () { ++ok; mark(); });
+    vids[i].addEventListener('error', function () { ++bad; mark(); });
+  }
+  mark();
+})();
+</script>)";
+
+}  // namespace
+
+json write_report_page(const NightlyPlan& plan, const json& summary) {
+  const fs::path& out = plan.out;
+  std::error_code ec;
+  fs::remove_all(page_dir(out), ec);
+  std::string cards;
+  json changes = {{"changed_figures", json::array()}, {"nondeterministic", json::array()}};
+  int runs = 0, failed = 0;
+  double seconds = 0;
+  for (const auto& c : summary["configs"]) {
+    if (!c.contains("runs")) {
+      ++failed;
+      cards += "<section class=\"card failed\"><h2>" + esc(c.value("config", "")) + " <span class=\"status\">" +
+               esc(c.value("status", "")) + "</span></h2></section>\n";
+      continue;
+    }
+    const fs::path cout = c.value("out", "");
+    const json sweep = read_or_null(cout / "sweep.json");
+    if (sweep.is_object() && !sweep.value("figures", json::array()).empty()) {
+      std::string figs;
+      for (const auto& f : sweep["figures"]) {
+        const FigureChange fc = compare_figure(out, fs::relative(cout / f.get<std::string>(), out).generic_string());
+        if (fc.state == "changed") changes["changed_figures"].push_back(fc.file);
+        figs += figure_cell(fc);
+      }
+      const std::string rel = fs::relative(cout, out).generic_string();
+      cards += "<section class=\"card sweep\"><h2>" + esc(rel) + " <span class=\"status\">sweep</span></h2>" +
+               "<p class=\"links\"><a href=\"" + esc(rel) + "/sweep.json\">sweep.json</a></p><div class=\"figures\">" +
+               figs + "</div></section>\n";
+    }
+    for (const auto& r : c["runs"]) {
+      ++runs;
+      failed += r.value("status", "") == "ok" ? 0 : 1;
+      const fs::path dir = r.value("folder", "");
+      seconds += stage_seconds(read_or_null(dir / "report.json"));
+      const Card card = run_card(out, r, dir);
+      cards += card.html;
+      for (const auto& f : card.changed) changes["changed_figures"].push_back(f);
+      if (card.nondeterministic) changes["nondeterministic"].push_back(r.value("run", ""));
+    }
+  }
+  std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>granfem nightly</title>" +
+                  std::string(kStyle) + "</head><body>\n<h1>granfem nightly</h1>\n<div class=\"summary\">\n";
+  if (!changes["nondeterministic"].empty()) {
+    std::string list;
+    for (const auto& n : changes["nondeterministic"]) list += (list.empty() ? "" : ", ") + n.get<std::string>();
+    h += "<p class=\"alarm\" id=\"nondeterminism\">Non-determinism: figures changed although neither config nor "
+         "granfem version changed: " +
+         esc(list) + "</p>\n";
+  }
+  h += "<p id=\"night\" data-runs=\"" + std::to_string(runs) + "\" data-failed=\"" + std::to_string(failed) +
+       "\" data-changed=\"" + std::to_string(changes["changed_figures"].size()) + "\">" + std::to_string(runs) +
+       " run(s): " + std::to_string(summary.value("solved", 0)) + " solved, " +
+       std::to_string(summary.value("solve_skipped", 0)) + " re-used, " + std::to_string(summary.value("rendered", 0)) +
+       " rendered, " + std::to_string(failed) + " failed; " + num(seconds) + " s of run time; granfem " +
+       esc(summary.value("granfem_version", "")) + "</p>\n";
+  h += "<p>figures changed since the previous night: " + std::to_string(changes["changed_figures"].size());
+  h += " (a pixel differs when a channel differs by more than " + std::to_string(kChannelTolerance) + "/255)</p>\n";
+  h += "<ul class=\"changed-list\">";
+  for (const auto& f : changes["changed_figures"])
+    h += "<li class=\"changed-figure\">" + esc(f.get<std::string>()) + "</li>";
+  h += "</ul>\n<p id=\"load-check\"></p>\n<p><a href=\"nightly.json\">nightly.json</a></p>\n</div>\n";
+  h += cards + kLoadCheck + "\n</body></html>\n";
+  output::write_file_atomic(out / "index.html", h);
+  return changes;
+}
+
+}  // namespace granfem::nightly
