@@ -67,6 +67,7 @@ void expect_same_outputs(const fs::path& a, const fs::path& b) {
   for (const auto& f : fa) {
     if (!fb.count(f)) continue;
     const std::string name = fs::path(f).filename().string();
+    if (name == "index.html") continue;  // the page shows the timings: a view of the files compared here
     if (name == "report.json" || name == "solve.json") {
       EXPECT_EQ(without_timings(read_json(a / f)), without_timings(read_json(b / f))) << f;
     } else if (name == "nightly.json" || name == "sweep.json") {
