@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "pipelines/config/bulk_viscosity_config.hpp"
 #include "pipelines/config/element_table.hpp"
 #include "pipelines/config/json_reader.hpp"
 #include "pipelines/config/material_table.hpp"
@@ -322,6 +323,7 @@ void read_solver(const JsonReader& s, SolverSettings& st) {
             "while no grain is active, one jump over the whole steps up to the next possible wake, sleep "
             "check or recording (the same results as without); false: every step is taken");
   a.reject_unknown_keys();
+  read_bulk_viscosity(s, st.bulk_viscosity);
   s.reject_unknown_keys();
 }
 

@@ -26,22 +26,24 @@ bool locate(const Model& m, int global, Index& block, Index& local) {
 
 }  // namespace
 
-HistorySampler::HistorySampler(const config::HistoriesSpec& spec, const Model& m) : spec_(spec) {
+HistorySampler::HistorySampler(const config::HistoriesSpec& spec, const Model& m, const bool bulk)
+    : spec_(spec), bulk_(bulk) {
   tables_.reserve(4);  // pointers into it stay valid
   using output::CsvColumn;
   using output::CsvTable;
   if (spec.energy) {
-    tables_.emplace_back("energy", CsvTable({{"time", "s"},
-                                             {"step", "-"},
-                                             {"kinetic", "J/m"},
-                                             {"internal", "J/m"},
-                                             {"hourglass", "J/m"},
-                                             {"contact", "J/m"},
-                                             {"friction_dissipated", "J/m"},
-                                             {"damping_dissipated", "J/m"},
-                                             {"deactivation", "J/m"},
-                                             {"external_work", "J/m"},
-                                             {"balance_error", "-"}}));
+    std::vector<CsvColumn> cols = {{"time", "s"},
+                                   {"step", "-"},
+                                   {"kinetic", "J/m"},
+                                   {"internal", "J/m"},
+                                   {"hourglass", "J/m"},
+                                   {"contact", "J/m"},
+                                   {"friction_dissipated", "J/m"},
+                                   {"damping_dissipated", "J/m"}};
+    if (bulk) cols.push_back({"bulk_viscosity_dissipated", "J/m"});
+    for (const char* c : {"deactivation", "external_work"}) cols.push_back({c, "J/m"});
+    cols.push_back({"balance_error", "-"});
+    tables_.emplace_back("energy", CsvTable(cols));
     energy_ = &tables_.back().second;
   }
   if (spec.cell_kinetic_energy) {
@@ -121,8 +123,17 @@ void HistorySampler::sample(ExplicitSolver& s) {
   if (energy_ || cell_ke_) s.update_energy();
   if (energy_) {
     const EnergyLedger& l = s.energy();
-    energy_->add_row({t, static_cast<Real>(s.step_count()), l.kinetic, l.internal, l.hourglass, l.contact,
-                      l.friction_dissipated, l.damping_dissipated, l.deactivation, l.external_work, l.balance_error()});
+    std::vector<Real> row = {t,
+                             static_cast<Real>(s.step_count()),
+                             l.kinetic,
+                             l.internal,
+                             l.hourglass,
+                             l.contact,
+                             l.friction_dissipated,
+                             l.damping_dissipated};
+    if (bulk_) row.push_back(l.bulk_viscosity_dissipated);
+    for (const Real v : {l.deactivation, l.external_work, l.balance_error()}) row.push_back(v);
+    energy_->add_row(row);
   }
   if (cell_ke_) {
     // Every deformable body of the model is a grain (walls are rigid), so the

@@ -19,7 +19,9 @@ class HistorySampler {
   // [in] spec: what to record; model: to resolve element ids, points and grains
   // (throws granfem::Error naming the /outputs/histories entry when one is
   // out of range).
-  HistorySampler(const config::HistoriesSpec& spec, const Model& model);
+  // bulk: the energy table has a bulk_viscosity_dissipated column (runs
+  // with bulk viscosity on; the others' tables keep their columns).
+  HistorySampler(const config::HistoriesSpec& spec, const Model& model, bool bulk = false);
 
   // Records one row of every table at the solver's current state (one ledger pass).
   void sample(ExplicitSolver& s);
@@ -39,6 +41,7 @@ class HistorySampler {
     Index block = 0, elem_begin = 0, elem_end = 0;  // [elem_begin, elem_end) of the block
   };
   config::HistoriesSpec spec_;
+  bool bulk_ = false;  // the bulk viscosity column
   std::vector<VmTarget> vm_;
   std::vector<std::pair<std::string, output::CsvTable>> tables_;
   output::CsvTable* energy_ = nullptr;

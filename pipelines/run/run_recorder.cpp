@@ -28,7 +28,7 @@ std::string numbered(const char* pattern, Step k) {
 RunRecorder::RunRecorder(const config::RunConfig& c, const Plan& plan, const fs::path& dir, std::string key,
                          ExplicitSolver& solver, std::vector<FrameEntry>& frames, std::vector<std::string>& outputs)
     : c_(c), plan_(plan), dir_(dir), key_(std::move(key)), solver_(solver), frames_(frames), outputs_(outputs) {
-  if (plan.histories.active) hist_.emplace(c.outputs.histories, solver.model());
+  if (plan.histories.active) hist_.emplace(c.outputs.histories, solver.model(), c.solver.bulk_viscosity.on());
   if (plan.profiles.active) prof_.emplace(c.outputs.profiles, solver.model());
   if (plan.any_frames) fs::create_directories(dir / "frames");
 }

@@ -82,19 +82,21 @@ json scene_report(const SceneReport& s) {
   return j;
 }
 
-json ledger_json(const EnergyLedger& l) {
-  return {{"kinetic", l.kinetic},
-          {"internal", l.internal},
-          {"hourglass", l.hourglass},
-          {"contact", l.contact},
-          {"friction_dissipated", l.friction_dissipated},
-          {"damping_dissipated", l.damping_dissipated},
-          {"deactivation", l.deactivation},
-          {"external_work", l.external_work},
-          {"initial_total", l.initial_total},
-          {"imbalance", l.imbalance()},
-          {"balance_error", l.balance_error()},
-          {"unit", "J/m"}};
+json ledger_json(const EnergyLedger& l, const bool bulk) {
+  json j = {{"kinetic", l.kinetic},
+            {"internal", l.internal},
+            {"hourglass", l.hourglass},
+            {"contact", l.contact},
+            {"friction_dissipated", l.friction_dissipated},
+            {"damping_dissipated", l.damping_dissipated},
+            {"deactivation", l.deactivation},
+            {"external_work", l.external_work},
+            {"initial_total", l.initial_total},
+            {"imbalance", l.imbalance()},
+            {"balance_error", l.balance_error()},
+            {"unit", "J/m"}};
+  if (bulk) j["bulk_viscosity_dissipated"] = l.bulk_viscosity_dissipated;
+  return j;
 }
 
 void solver_report(ExplicitSolver& solver, const config::RunConfig& c, const SolveTotals& t, json& solver_out,
@@ -120,7 +122,9 @@ void solver_report(ExplicitSolver& solver, const config::RunConfig& c, const Sol
                   {"steps_replayed", t.steps_replayed},
                   {"steps_solved", steps - t.steps0}}},
                 {"cpu", cpu_model()}};
-  energy = ledger_json(solver.energy());
+  const BulkViscosity& bv = c.solver.bulk_viscosity;
+  if (bv.on()) solver_out["bulk_viscosity"] = {{"quadratic", bv.quadratic}, {"linear", bv.linear}};
+  energy = ledger_json(solver.energy(), bv.on());
   contact = contact_report(solver);
   counters = counters_report(solver, t);
 }

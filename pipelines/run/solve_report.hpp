@@ -23,7 +23,9 @@ struct SolveTotals {
 };
 
 nlohmann::json scene_report(const SceneReport& s);
-nlohmann::json ledger_json(const EnergyLedger& l);
+// bulk: with the bulk viscosity term (runs that have it on; the others' reports
+// keep their keys).
+nlohmann::json ledger_json(const EnergyLedger& l, bool bulk = false);
 // The solver, energy, contact and counters sections of a finished run.
 void solver_report(ExplicitSolver& solver, const config::RunConfig& c, const SolveTotals& t, nlohmann::json& solver_out,
                    nlohmann::json& energy, nlohmann::json& contact, nlohmann::json& counters);

@@ -61,6 +61,19 @@ GRANFEM_AVX512 inline Real8 sqrt(Real8 a) { return {_mm512_mask_sqrt_pd(a.v, 0xF
 GRANFEM_AVX512 inline Real8 load8(const double* p) { return {_mm512_loadu_pd(p)}; }
 GRANFEM_AVX512 inline void store8(double* p, Real8 a) { _mm512_storeu_pd(p, a.v); }
 
+// p[idx[0]] .. p[idx[7]]: one gather (loads only, the bits of the scalar loads).
+GRANFEM_AVX512 inline Real8 gather8(const double* p, const std::int32_t* idx) {
+  const __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx));
+  return {_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xFF, i, p, 8)};  // masked: no undefined source
+}
+
+// min(a, 0) lane by lane: a where a < 0, else 0 (MINPD returns its second
+// operand unless the first is less), the bits of `a < 0.0 ? a : 0.0`.
+GRANFEM_AVX512 inline Real8 min0(Real8 a) {
+  const __m512d zero = _mm512_setzero_pd();
+  return {_mm512_mask_min_pd(zero, 0xFF, a.v, zero)};
+}
+
 // The (a, b) pairs at p[2 i], p[2 i + 1] of eight indices i = idx[0..7], split
 // into a = (a_0 .. a_7) and b = (b_0 .. b_7): four 16-byte loads per half and
 // one permute per output (a gather of eight doubles would be 8 loads per output).

@@ -75,15 +75,21 @@ class StateReader {
   // caller expects; what: the component's name for messages ("solver state").
   // Throws Error when the blob is not that component's or not this version.
   StateReader(const std::vector<char>& in, const char (&magic)[9], std::uint32_t version, std::string what)
+      : StateReader(in, magic, version, version, std::move(what)) {}
+  // As above, accepting the layout versions [oldest, version] (version() says which).
+  StateReader(const std::vector<char>& in, const char (&magic)[9], std::uint32_t oldest, std::uint32_t version,
+              std::string what)
       : in_(in), what_(std::move(what)) {
     if (in_.size() < 8 || std::memcmp(in_.data(), magic, 8) != 0)
       throw Error(what_ + ": not a " + std::string(magic, 8) + " blob (" + std::to_string(in_.size()) +
                   " bytes; another component's state or a corrupt checkpoint)");
     pos_ = 8;
     const auto v = get<std::uint32_t>();
-    if (v != version)
-      throw Error(what_ + ": layout version " + std::to_string(v) + ", this build reads version " +
-                  std::to_string(version));
+    if (v < oldest || v > version)
+      throw Error(
+          what_ + ": layout version " + std::to_string(v) + ", this build reads version " +
+          (oldest == version ? std::to_string(version) : std::to_string(oldest) + " to " + std::to_string(version)));
+    version_ = v;
     const auto n = get<std::uint64_t>();
     if (n != in_.size() - pos_)
       throw Error(what_ + ": payload of " + std::to_string(in_.size() - pos_) + " bytes, the header says " +
@@ -141,6 +147,8 @@ class StateReader {
       throw Error(what_ + ": " + std::to_string(in_.size() - pos_) + " bytes left unread (layout mismatch)");
   }
 
+  std::uint32_t version() const { return version_; }
+
  private:
   void need(std::size_t n) const {
     if (n > in_.size() - pos_) throw Error(what_ + ": truncated (needs " + std::to_string(n) + " more bytes)");
@@ -159,6 +167,7 @@ class StateReader {
   }
   const std::vector<char>& in_;
   std::size_t pos_ = 0;
+  std::uint32_t version_ = 0;
   std::string what_;
 };
 

@@ -23,6 +23,7 @@
 #include <cstddef>
 
 #include "solver/core/types.hpp"
+#include "solver/elements/bulk_viscosity.hpp"
 #include "solver/elements/element_reference.hpp"
 
 namespace granfem::corotational {
@@ -88,10 +89,13 @@ inline KernelView view_of(const ElementReference& r) {
   return {r.n, r.conn.data(), r.gx.data(), r.gy.data(), r.wt.data(), r.gamma.data(), r.k_hg.data(), r.lambda, 2 * r.mu};
 }
 
-template <int NPE, int NPT, bool Hourglass, bool Energy>
+// Bulk: bulk viscosity (bulk_viscosity.hpp) from b's velocities, with its
+// W_n into b.cur and its (W_n + W_{n-1}) : F_dot added to power [W].
+template <int NPE, int NPT, bool Hourglass, bool Energy, bool Bulk = false>
 [[gnu::always_inline]] inline int element_forces_one(const KernelView v, const Real* __restrict x,
                                                      const Real* __restrict y, Index e, Real* __restrict cf,
-                                                     Real& w_int, Real& w_hg) {
+                                                     Real& w_int, Real& w_hg, const BulkKernelView* b = nullptr,
+                                                     Real* power = nullptr) {
   const Index n = v.n;
   const Index* __restrict conn = v.conn;
   const Real* __restrict gx = v.gx;
@@ -99,13 +103,17 @@ template <int NPE, int NPT, bool Hourglass, bool Energy>
   const Real* __restrict wt = v.wt;
   const Real lambda = v.lambda, two_mu = v.two_mu;
   int bad = 0;
-  Real xa[NPE], ya[NPE], fxa[NPE], fya[NPE];
+  Real xa[NPE], ya[NPE], fxa[NPE], fya[NPE], ua[NPE], va[NPE];
 #pragma GCC unroll 4
   for (int a = 0; a < NPE; ++a) {
     xa[a] = x[conn[a * n + e]];
     ya[a] = y[conn[a * n + e]];
     fxa[a] = 0;
     fya[a] = 0;
+    if constexpr (Bulk) {
+      ua[a] = b->vx[conn[a * n + e]];
+      va[a] = b->vy[conn[a * n + e]];
+    }
   }
 #pragma GCC unroll 4
   for (int p = 0; p < NPT; ++p) {
@@ -118,9 +126,26 @@ template <int NPE, int NPT, bool Hourglass, bool Energy>
       f21 += ya[a] * gxa;
       f22 += ya[a] * gya;
     }
-    bad |= !(f11 * f22 - f12 * f21 > 0);  // inverted, degenerate or NaN
+    const Real det = f11 * f22 - f12 * f21;
+    bad |= !(det > 0);  // inverted, degenerate or NaN
     Real p11, p12, p21, p22;
     weighted_piola<Real, Energy>(f11, f12, f21, f22, lambda, two_mu, wt[p * n + e], w_int, p11, p12, p21, p22);
+    if constexpr (Bulk) {
+      Real d11 = 0, d12 = 0, d21 = 0, d22 = 0;
+#pragma GCC unroll 4
+      for (int a = 0; a < NPE; ++a) {
+        const Real gxa = gx[(p * NPE + a) * n + e], gya = gy[(p * NPE + a) * n + e];
+        d11 += ua[a] * gxa;
+        d12 += ua[a] * gya;
+        d21 += va[a] * gxa;
+        d22 += va[a] * gya;
+      }
+      Real prev[4], cur[4];
+      for (int k = 0; k < 4; ++k) prev[k] = b->prev[(p * 4 + k) * n + e];
+      *power += bulk_viscosity_point<Real>(f11, f12, f21, f22, d11, d12, d21, d22, det, b->area0[e], wt[p * n + e],
+                                           b->rho_q1sq, b->rho_q2c, prev, cur, p11, p12, p21, p22);
+      for (int k = 0; k < 4; ++k) b->cur[(p * 4 + k) * n + e] = cur[k];
+    }
 #pragma GCC unroll 4
     for (int a = 0; a < NPE; ++a) {
       const Real gxa = gx[(p * NPE + a) * n + e], gya = gy[(p * NPE + a) * n + e];
@@ -169,16 +194,36 @@ template <int NPE, int NPT, bool Hourglass, bool Energy>
 // coordinates and the element's reference data. [out] fx, fy: corner forces
 // [N]; det: det F (the caller flags det <= 0); w_int, w_hg: energies added
 // when Energy [J].
-template <class V, bool Energy>
+// Bulk: bulk viscosity from bp's corner velocities (bulk_viscosity_point:
+// bp->cur and bp->power are written).
+template <class V>
+struct BulkPoint {
+  V vx[4], vy[4];  // [in] corner velocities v^{n-1/2} [m/s]
+  V area0;         // [in] reference area [m^2]
+  V prev[4];       // [in] W_{n-1} [N m]
+  V cur[4];        // [out] W_n [N m]
+  V power;         // [out] (W_n + W_{n-1}) : F_dot [W]
+  Real rho_q1sq, rho_q2c;
+};
+
+template <class V, bool Energy, bool Bulk = false>
 [[gnu::always_inline]] inline void quad4_1pt_core(const V (&x)[4], const V (&y)[4], V bx0, V bx1, V by0, V by1, V w,
                                                   V g0, V g1, V k, Real lambda, Real two_mu, V (&fx)[4], V (&fy)[4],
-                                                  V& det, V& w_int, V& w_hg) {
+                                                  V& det, V& w_int, V& w_hg, BulkPoint<V>* bp = nullptr) {
   const V x02 = x[0] - x[2], x13 = x[1] - x[3], y02 = y[0] - y[2], y13 = y[1] - y[3];
   const V f11 = x02 * bx0 + x13 * bx1, f12 = x02 * by0 + x13 * by1;
   const V f21 = y02 * bx0 + y13 * bx1, f22 = y02 * by0 + y13 * by1;
   det = f11 * f22 - f12 * f21;
   V p11, p12, p21, p22;
   weighted_piola<V, Energy>(f11, f12, f21, f22, lambda, two_mu, w, w_int, p11, p12, p21, p22);
+  if constexpr (Bulk) {
+    const V u02 = bp->vx[0] - bp->vx[2], u13 = bp->vx[1] - bp->vx[3];
+    const V v02 = bp->vy[0] - bp->vy[2], v13 = bp->vy[1] - bp->vy[3];
+    const V d11 = u02 * bx0 + u13 * bx1, d12 = u02 * by0 + u13 * by1;
+    const V d21 = v02 * bx0 + v13 * bx1, d22 = v02 * by0 + v13 * by1;
+    bp->power = bulk_viscosity_point<V>(f11, f12, f21, f22, d11, d12, d21, d22, det, bp->area0, w, bp->rho_q1sq,
+                                        bp->rho_q2c, bp->prev, bp->cur, p11, p12, p21, p22);
+  }
   const V fx0 = p11 * bx0 + p12 * by0, fx1 = p11 * bx1 + p12 * by1;
   const V fy0 = p21 * bx0 + p22 * by0, fy1 = p21 * bx1 + p22 * by1;
   // Hourglass: H = sum_a gamma_a x_a = gamma_0 x02 + gamma_1 x13 + (x_2 - x_3) / 2.
@@ -199,10 +244,12 @@ template <class V, bool Energy>
 
 // Node i's coordinates are x[Stride i], y[Stride i]: Stride 1 for the separate
 // arrays, 2 for (x, y) pairs (x = xy, y = xy + 1: the AVX-512 kernel's tail).
-template <bool Energy, int Stride = 1>
+// Bulk: bulk viscosity from b (velocities at stride 1), power as in element_forces_one.
+template <bool Energy, int Stride = 1, bool Bulk = false>
 [[gnu::always_inline]] inline int quad4_1pt_forces_one(const KernelView v, const Real* __restrict x,
                                                        const Real* __restrict y, Index e, Real* __restrict cf,
-                                                       Real& w_int, Real& w_hg) {
+                                                       Real& w_int, Real& w_hg, const BulkKernelView* b = nullptr,
+                                                       Real* power = nullptr) {
   const Index n = v.n;
   const Index* __restrict conn = v.conn;
   const std::size_t i0 = Stride * static_cast<std::size_t>(conn[e]),
@@ -212,8 +259,23 @@ template <bool Energy, int Stride = 1>
   const Real xa[4] = {x[i0], x[i1], x[i2], x[i3]};
   const Real ya[4] = {y[i0], y[i1], y[i2], y[i3]};
   Real fx[4], fy[4], det;
-  quad4_1pt_core<Real, Energy>(xa, ya, v.gx[e], v.gx[n + e], v.gy[e], v.gy[n + e], v.wt[e], v.gamma[e], v.gamma[n + e],
-                               v.k_hg[e], v.lambda, v.two_mu, fx, fy, det, w_int, w_hg);
+  BulkPoint<Real> bp;
+  if constexpr (Bulk) {
+    for (int a = 0; a < 4; ++a) {
+      bp.vx[a] = b->vx[conn[a * n + e]];
+      bp.vy[a] = b->vy[conn[a * n + e]];
+      bp.prev[a] = b->prev[a * n + e];
+    }
+    bp.area0 = b->area0[e];
+    bp.rho_q1sq = b->rho_q1sq;
+    bp.rho_q2c = b->rho_q2c;
+  }
+  quad4_1pt_core<Real, Energy, Bulk>(xa, ya, v.gx[e], v.gx[n + e], v.gy[e], v.gy[n + e], v.wt[e], v.gamma[e],
+                                     v.gamma[n + e], v.k_hg[e], v.lambda, v.two_mu, fx, fy, det, w_int, w_hg, &bp);
+  if constexpr (Bulk) {
+    for (int a = 0; a < 4; ++a) b->cur[a * n + e] = bp.cur[a];
+    *power += bp.power;
+  }
 #pragma GCC unroll 4
   for (int a = 0; a < 4; ++a) {
     cf[2 * (a * n + e)] = fx[a];
@@ -242,22 +304,44 @@ template <int NPE, int NPT, bool Hourglass>
   return bad;
 }
 
-// As forces(), and adds the strain and hourglass energies of [begin, end) to
-// *en, summed serially in element order (deterministic; ledger steps only).
+// As forces(), with bulk viscosity (bulk_viscosity.hpp): W_n into b.cur, and
+// the sum over [begin, end) of (W_n + W_{n-1}) : F_dot in element order
+// (serial: the same bits on every clone) added to *power [W].
 template <int NPE, int NPT, bool Hourglass>
-inline int forces_with_energy(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* cf,
-                              Energies* en) {
+[[gnu::always_inline]] inline int forces_bulk(const ElementReference& r, const Real* x, const Real* y, Index begin,
+                                              Index end, Real* cf, const BulkKernelView& b, Real* power) {
   const KernelView v = view_of(r);
   int bad = 0;
-  Real w_int = 0, w_hg = 0;
+  Real pw = 0;
+  for (Index e = begin; e < end; ++e) {
+    Real unused_int = 0, unused_hg = 0;
+    if constexpr (NPE == 4 && NPT == 1 && Hourglass)
+      bad |= quad4_1pt_forces_one<false, 1, true>(v, x, y, e, cf, unused_int, unused_hg, &b, &pw);
+    else
+      bad |= element_forces_one<NPE, NPT, Hourglass, false, true>(v, x, y, e, cf, unused_int, unused_hg, &b, &pw);
+  }
+  *power += pw;
+  return bad;
+}
+
+// As forces(), and adds the strain and hourglass energies of [begin, end) to
+// *en, summed serially in element order (deterministic; ledger steps only).
+// With b (bulk viscosity) its power as in forces_bulk.
+template <int NPE, int NPT, bool Hourglass, bool Bulk = false>
+inline int forces_with_energy(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* cf,
+                              Energies* en, const BulkKernelView* b = nullptr, Real* power = nullptr) {
+  const KernelView v = view_of(r);
+  int bad = 0;
+  Real w_int = 0, w_hg = 0, pw = 0;
   for (Index e = begin; e < end; ++e) {
     if constexpr (NPE == 4 && NPT == 1 && Hourglass)
-      bad |= quad4_1pt_forces_one<true>(v, x, y, e, cf, w_int, w_hg);
+      bad |= quad4_1pt_forces_one<true, 1, Bulk>(v, x, y, e, cf, w_int, w_hg, b, &pw);
     else
-      bad |= element_forces_one<NPE, NPT, Hourglass, true>(v, x, y, e, cf, w_int, w_hg);
+      bad |= element_forces_one<NPE, NPT, Hourglass, true, Bulk>(v, x, y, e, cf, w_int, w_hg, b, &pw);
   }
   en->internal += w_int;
   en->hourglass += w_hg;
+  if constexpr (Bulk) *power += pw;
   return bad;
 }
 

@@ -4,14 +4,14 @@
 namespace granfem {
 
 int element_forces(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* cf,
-                   corotational::Energies* en) {
+                   corotational::Energies* en, const corotational::BulkKernelView* bulk, Real* bulk_power) {
   switch (r.kind) {
     case ElementKind::quad4_1pt:
-      return quad4_1pt_forces(r, x, y, begin, end, cf, en);
+      return quad4_1pt_forces(r, x, y, begin, end, cf, en, bulk, bulk_power);
     case ElementKind::quad4_full:
-      return quad4_full_forces(r, x, y, begin, end, cf, en);
+      return quad4_full_forces(r, x, y, begin, end, cf, en, bulk, bulk_power);
     case ElementKind::tri3:
-      return tri3_forces(r, x, y, begin, end, cf, en);
+      return tri3_forces(r, x, y, begin, end, cf, en, bulk, bulk_power);
   }
   return 0;
 }

@@ -20,10 +20,20 @@ int quad4_1pt_energy(const ElementReference& r, const Real* x, const Real* y, In
   return corotational::forces_with_energy<4, 1, true>(r, x, y, begin, end, cf, en);
 }
 
+// With bulk viscosity (bulk_viscosity.hpp): serial in element order on every
+// step, since its power is summed on every step.
+GRANFEM_KERNEL_CLONES
+int quad4_1pt_bulk(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* cf,
+                   corotational::Energies* en, const corotational::BulkKernelView& b, Real* power) {
+  return en ? corotational::forces_with_energy<4, 1, true, true>(r, x, y, begin, end, cf, en, &b, power)
+            : corotational::forces_bulk<4, 1, true>(r, x, y, begin, end, cf, b, power);
+}
+
 }  // namespace
 
 int quad4_1pt_forces(const ElementReference& r, const Real* x, const Real* y, Index begin, Index end, Real* cf,
-                     corotational::Energies* en) {
+                     corotational::Energies* en, const corotational::BulkKernelView* bulk, Real* bulk_power) {
+  if (bulk) return quad4_1pt_bulk(r, x, y, begin, end, cf, en, *bulk, bulk_power);
   return en ? quad4_1pt_energy(r, x, y, begin, end, cf, en) : quad4_1pt_fast(r, x, y, begin, end, cf);
 }
 

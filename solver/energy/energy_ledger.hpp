@@ -25,17 +25,20 @@ struct EnergyLedger {
   // central-difference (shadow) form (1/2) sum m v^{n-1/2}.v^{n+1/2}, which a
   // linear system conserves exactly even while it blows up; this one grows.
   Real kinetic_step_mean = 0;
+  // Cumulative, bulk viscosity (the elements' and the sleeping grains' modal
+  // damping) [J/m]. Last: a checkpoint of layout 2 holds the fields above it.
+  Real bulk_viscosity_dissipated = 0;
 
   // Sum of stored and dissipated energy minus work in, minus the start value.
   Real imbalance() const {
-    return kinetic + internal + hourglass + contact + friction_dissipated + damping_dissipated + deactivation -
-           external_work - initial_total;
+    return kinetic + internal + hourglass + contact + friction_dissipated + damping_dissipated +
+           bulk_viscosity_dissipated + deactivation - external_work - initial_total;
   }
   // |imbalance| relative to the largest energy seen (0 when nothing moved).
   Real balance_error() const { return max_energy_seen > 0 ? std::abs(imbalance()) / max_energy_seen : 0.0; }
   void note_magnitudes() {
-    for (Real e : {kinetic, internal, hourglass, contact, friction_dissipated, damping_dissipated, deactivation,
-                   std::abs(external_work), initial_total})
+    for (Real e : {kinetic, internal, hourglass, contact, friction_dissipated, damping_dissipated,
+                   bulk_viscosity_dissipated, deactivation, std::abs(external_work), initial_total})
       max_energy_seen = std::max(max_energy_seen, std::abs(e));
   }
 };

@@ -28,6 +28,7 @@ void EnergyAccumulators::record(Real kinetic, Real kinetic_mean, Real d_tail, Re
     damping_tail0 = d_tail;
     reaction_tail0 = r_tail;
     wall_tail0 = w_tail;
+    bulk_tail0 = bulk_sum;
   }
   EnergyLedger& l = ledger;
   l.deactivation = deactivation_sum;
@@ -38,10 +39,11 @@ void EnergyAccumulators::record(Real kinetic, Real kinetic_mean, Real d_tail, Re
   l.contact = contact_stored;
   l.friction_dissipated = contact_friction;
   l.damping_dissipated = damping_sum + d_tail - damping_tail0 + contact_damping;
+  l.bulk_viscosity_dissipated = bulk_sum - bulk_tail0;
   l.external_work = wall_work + w_tail - wall_tail0 + reaction_sum + r_tail - reaction_tail0;
   if (!ledger_started) {
     l.initial_total = l.kinetic + l.internal + l.hourglass + l.contact + l.friction_dissipated + l.damping_dissipated +
-                      l.deactivation - l.external_work;
+                      l.bulk_viscosity_dissipated + l.deactivation - l.external_work;
     ledger_started = true;
   }
   l.note_magnitudes();
@@ -50,9 +52,11 @@ void EnergyAccumulators::record(Real kinetic, Real kinetic_mean, Real d_tail, Re
 
 EnergyAccumulators::Alarm EnergyAccumulators::alarm(const SolverSettings& settings, Real dt) const {
   const EnergyLedger& l = ledger;
-  const Real terms[] = {l.kinetic, l.internal, l.hourglass, l.contact, l.damping_dissipated, l.external_work};
-  const char* names[] = {"kinetic", "internal", "hourglass", "contact", "damping", "external work"};
-  for (int k = 0; k < 6; ++k)
+  const Real terms[] = {l.kinetic,      l.internal,           l.hourglass,
+                        l.contact,      l.damping_dissipated, l.bulk_viscosity_dissipated,
+                        l.external_work};
+  const char* names[] = {"kinetic", "internal", "hourglass", "contact", "damping", "bulk viscosity", "external work"};
+  for (int k = 0; k < 7; ++k)
     if (!std::isfinite(terms[k])) return {std::string("energy ledger: ") + names[k] + " energy is not finite", false};
   // Growth: the energy stored now (with the step-mean kinetic energy, which an
   // unstable mode cannot hide the way the shadow form does) against the energy
@@ -60,7 +64,7 @@ EnergyAccumulators::Alarm EnergyAccumulators::alarm(const SolverSettings& settin
   // A stable run stays within a few times it; an unstable mode grows ~12x per step.
   const Real stored = l.kinetic_step_mean + l.internal + l.hourglass + l.contact;
   const Real budget = std::abs(l.initial_total) + std::abs(l.external_work) + std::abs(l.friction_dissipated) +
-                      std::abs(l.damping_dissipated) + std::abs(l.deactivation);
+                      std::abs(l.damping_dissipated) + std::abs(l.bulk_viscosity_dissipated) + std::abs(l.deactivation);
   if (settings.energy_growth_alarm > 0 && budget > 0 && stored > growth_floor &&
       stored > settings.energy_growth_alarm * budget)
     return {"energy balance: the stored energy " + format_printf("%.3e", stored) + " J is " +
@@ -78,7 +82,8 @@ EnergyAccumulators::Alarm EnergyAccumulators::alarm(const SolverSettings& settin
                 " J, E_int = " + format_printf("%.3e", l.internal) + " J, E_hg = " +
                 format_printf("%.3e", l.hourglass) + " J, E_contact = " + format_printf("%.3e", l.contact) +
                 " J, friction = " + format_printf("%.3e", l.friction_dissipated) +
-                " J, damping = " + format_printf("%.3e", l.damping_dissipated) + " J, deactivation = " +
+                " J, damping = " + format_printf("%.3e", l.damping_dissipated) +
+                " J, bulk viscosity = " + format_printf("%.3e", l.bulk_viscosity_dissipated) + " J, deactivation = " +
                 format_printf("%.3e", l.deactivation) + " J, W_ext = " + format_printf("%.3e", l.external_work) + " J)",
             true};
   return {};

@@ -26,6 +26,11 @@ struct EnergyAccumulators {
   Real wall_work_step = 0, wall_tail0 = 0;  // [J]
   Step last_ledger_step = -1;
   Real deactivation_sum = 0;  // elastic energy dropped by deactivations [J]
+  // Bulk viscosity's dissipation: the element kernels' central-difference
+  // work -dt/2 (W_n + W_{n-1}) : F_dot summed over the steps (its first
+  // step's v^{-1/2} half is the start tail), plus what the sleeping grains'
+  // modal damping took from their kept vibration [J].
+  Real bulk_sum = 0, bulk_tail0 = 0;
   // Below this stored energy the growth and balance alarms stay silent: 1e-18 M c^2, the
   // energy of a strain of ~1e-9 in the whole model. A run that starts at rest
   // (a jammed packing, a lone element) has a budget of round-off, and its

@@ -59,27 +59,37 @@ Real ExplicitSolver::Impl::sms_ledger_kinetic(const Real* ufx, const Real* ufy, 
 
 // The element forces of the active elements into the corner arrays (with
 // energy: the strain and hourglass energies, summed in chunk order); from the
-// coordinate mirror for the quad4_1pt blocks when it holds the positions.
+// coordinate mirror for the quad4_1pt blocks when it holds the positions. With
+// bulk viscosity its pressure is in the forces and the first pass of a step
+// books its work (bulk_viscosity_state.cpp).
 void ExplicitSolver::Impl::element_pass(bool with_energy, bool from_mirror) {
   const Real* x = model.nodes.x.data();
   const Real* y = model.nodes.y.data();
   const int T = threads;
   std::vector<int> bad(T, 0);
   std::vector<corotational::Energies> en(static_cast<size_t>(T));
+  bool book_bulk = false;
+  bulk_begin_pass(book_bulk);
+  std::vector<Real> bulk_power(T, 0);
   for_each_thread(T, [&](const int t) {
     for (size_t b = 0; b < refs.size(); ++b) {
       Real* block_cf = corner_forces(b);
+      corotational::BulkKernelView bv{};
+      if (!bulk.empty()) bv = bulk_view(b);
+      const corotational::BulkKernelView* bvp = bulk.empty() ? nullptr : &bv;
       for (const IndexRange& r : elem_ranges[b]) {
         Index begin, end;
         chunk(r.end - r.begin, t, T, begin, end);
         if (from_mirror && refs[b].kind == ElementKind::quad4_1pt)
-          bad[t] |= quad4_1pt_forces_from_pairs(refs[b], mirror.pairs(), r.begin + begin, r.begin + end, block_cf) != 0;
+          bad[t] |= quad4_1pt_forces_from_pairs(refs[b], mirror.pairs(), r.begin + begin, r.begin + end, block_cf, bvp,
+                                                &bulk_power[t]) != 0;
         else
-          bad[t] |=
-              element_forces(refs[b], x, y, r.begin + begin, r.begin + end, block_cf, with_energy ? &en[t] : nullptr);
+          bad[t] |= element_forces(refs[b], x, y, r.begin + begin, r.begin + end, block_cf,
+                                   with_energy ? &en[t] : nullptr, bvp, &bulk_power[t]) != 0;
       }
     }
   });
+  bulk_end_pass(book_bulk, bulk_power);
   counters.element_updates += n_active_elements;
   if (from_mirror) mirror.note_read();
   for (int t = 0; t < T; ++t)

@@ -63,7 +63,10 @@ void ExplicitSolver::Impl::build_masses() {
   assemble_lumped_mass(model, refs);
   inv_mass.resize(model.nodes.mass.size());
   for (size_t i = 0; i < inv_mass.size(); ++i) inv_mass[i] = 1.0 / model.nodes.mass[i];
-  control.set_element_limit(refs);
+  // Bulk viscosity's linear term lowers the elements' step to the damped
+  // central-difference limit (bulk_viscosity_step_factor).
+  control.set_element_limit(
+      refs, settings.bulk_viscosity.on() ? bulk_viscosity_step_factor(settings.bulk_viscosity.linear) : 1.0);
   control.scale_masses(model, settings, inv_mass);
 }
 
@@ -99,6 +102,7 @@ ExplicitSolver::ExplicitSolver(Model& model, const SolverSettings& settings,
   set_threads(settings.threads > 0 ? settings.threads
                                    : std::clamp(model.n_elements() / 2000, 1, omp_get_max_threads()));
   s.build_elements();
+  s.build_bulk_viscosity();
   s.build_masses();
   if (contact && contact->enabled) s.build_contact(*contact);
   s.control.choose_step(settings);

@@ -101,6 +101,11 @@ struct ExplicitSolver::Impl {
   std::vector<Real> sms_fx, sms_fy;    // effective forces M a_s [N] (selective mass scaling)
   Counters counters;
 
+  // ---- bulk viscosity (solver/elements/bulk_viscosity.hpp): one state per
+  // block, empty when off. cur holds W of the step bulk_step.
+  std::vector<BulkViscosityBlock> bulk;
+  Step bulk_step = -1;
+
   // ---- quiescent grains (solver/activity/). The loops run over the ranges of
   // active elements per block and of active nodes; with activity off there is
   // one range per block and one node range, which is exactly the all-active
@@ -127,6 +132,7 @@ struct ExplicitSolver::Impl {
   void build_masses();
   void build_contact(const ContactSettings& contact_settings);
   void build_activity();
+  void build_bulk_viscosity();  // bulk_viscosity_state.cpp
 
   // ---- the step (explicit_step.cpp): advance() runs the phases in order.
   void advance();
@@ -153,6 +159,11 @@ struct ExplicitSolver::Impl {
   void compute_forces(bool energy);
   void add_contact_forces();
   void ensure_forces(bool energy);
+  // ---- bulk viscosity's state (bulk_viscosity_state.cpp)
+  corotational::BulkKernelView bulk_view(size_t block);
+  void bulk_begin_pass(bool& book);
+  void bulk_end_pass(bool book, const std::vector<Real>& power);
+  void clear_bulk_of_inactive();
   void ledger_pass();
   void check_energy();
   std::string worst_body_text() const;

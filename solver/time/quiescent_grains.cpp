@@ -45,6 +45,7 @@ void ExplicitSolver::Impl::rebuild_active_ranges() {
     std::fill(nd.fx.begin() + body.node_begin, nd.fx.begin() + body.node_end, 0.0);
     std::fill(nd.fy.begin() + body.node_begin, nd.fy.begin() + body.node_end, 0.0);
   }
+  clear_bulk_of_inactive();
   activity_generation = activity->generation();
   mirror.invalidate();  // woken bodies were placed; their pairs are stale
   if (contact) contact->set_active_bodies(&activity->active_mask());

@@ -1,6 +1,9 @@
 // Checkpoints of the explicit solver (explicit_solver.hpp: save_state,
 // restore_state): everything the continuation depends on that is not public
 // in Model, in a fixed field order.
+#include <array>
+#include <cstddef>
+#include <cstring>
 #include <type_traits>
 
 #include "solver/core/errors.hpp"
@@ -10,12 +13,31 @@
 namespace granfem {
 namespace {
 constexpr char kSolverMagic[9] = "GFSOLVR1";
-constexpr std::uint32_t kSolverVersion = 2;  // 2: the walls' work tail (wall_work_step, wall_tail0)
+// 2: the walls' work tail (wall_work_step, wall_tail0); 3: bulk viscosity (its
+// ledger term, running sums and per-block W arrays). Layout 2 is still read:
+// its ledger lacks the last field, bulk_viscosity_dissipated (0 then).
+constexpr std::uint32_t kSolverVersion = 3;
+constexpr std::uint32_t kOldestSolverVersion = 2;
+static_assert(offsetof(EnergyLedger, bulk_viscosity_dissipated) + sizeof(Real) == sizeof(EnergyLedger),
+              "a layout-2 checkpoint's ledger is the ledger without its last field");
+
+// The ledger as layout `version` holds it.
+template <class F>
+void ledger_field(EnergyLedger& l, std::uint32_t version, F&& f) {
+  if (version >= 3) {
+    f(l);
+    return;
+  }
+  std::array<char, offsetof(EnergyLedger, bulk_viscosity_dissipated)> head;
+  f(head);
+  std::memcpy(static_cast<void*>(&l), head.data(), head.size());  // trivially copyable
+  l.bulk_viscosity_dissipated = 0;
+}
 
 // The state a checkpoint carries, in blob order: f(field) for each (flags as
 // one byte each). The same list writes and reads it.
 template <class State, class F>
-void for_each_saved(State& s, F&& f) {
+void for_each_saved(State& s, F&& f, std::uint32_t version = kSolverVersion) {
   // Time base and step.
   f(s.step);
   f(s.t_base);
@@ -30,7 +52,10 @@ void for_each_saved(State& s, F&& f) {
   f(s.elem_energy.hourglass);
   f(s.contact_stored);
   // Ledger and its running sums.
-  f(s.energy.ledger);
+  if constexpr (std::is_const_v<State>)
+    f(s.energy.ledger);
+  else
+    ledger_field(s.energy.ledger, version, f);
   f(s.energy.ledger_started);
   f(s.energy.damping_sum);
   f(s.energy.damping_tail0);
@@ -46,6 +71,11 @@ void for_each_saved(State& s, F&& f) {
   f(s.counters);
   f(s.quiescent_nodes_stale);
   f(s.activity_generation);
+  if (version >= 3) {  // bulk viscosity's running sums (its W arrays follow, per block)
+    f(s.energy.bulk_sum);
+    f(s.energy.bulk_tail0);
+    f(s.bulk_step);
+  }
 }
 
 }  // namespace
@@ -68,6 +98,10 @@ void ExplicitSolver::save_state(std::vector<char>& out) const {
     else
       w.put(v);
   });
+  for (const BulkViscosityBlock& b : s.bulk) {
+    w.put_vector(b.prev);
+    w.put_vector(b.cur);
+  }
   // The components' own sections.
   std::vector<char> part;
   if (s.activity) s.activity->save_state(part);
@@ -79,7 +113,7 @@ void ExplicitSolver::save_state(std::vector<char>& out) const {
 
 void ExplicitSolver::restore_state(const std::vector<char>& in) {
   Impl& s = *impl_;
-  StateReader r(in, kSolverMagic, kSolverVersion, "solver state");
+  StateReader r(in, kSolverMagic, kOldestSolverVersion, kSolverVersion, "solver state");
   r.expect(s.model.nodes.n_nodes(), "node count");
   r.expect(s.model.n_elements(), "element count");
   r.expect(s.model.n_bodies(), "body count");
@@ -90,12 +124,21 @@ void ExplicitSolver::restore_state(const std::vector<char>& in) {
   r.expect(s.control.dt, "time step dt [s]");
   // Read everything into locals first: a refused blob leaves the solver as it was.
   Impl t(s.model, s.settings);
-  for_each_saved(t, [&](auto& v) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, bool>)
-      v = r.get<std::uint8_t>() != 0;
-    else
-      r.get(v);
-  });
+  for_each_saved(
+      t,
+      [&](auto& v) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(v)>, bool>)
+          v = r.get<std::uint8_t>() != 0;
+        else
+          r.get(v);
+      },
+      r.version());
+  std::vector<BulkViscosityBlock> bulk = s.bulk;  // layout 2: no W (a run without bulk viscosity)
+  if (r.version() >= 3)
+    for (BulkViscosityBlock& b : bulk) {
+      r.get_vector(b.prev, "bulk viscosity W_{n-1}", static_cast<std::int64_t>(b.prev.size()));
+      r.get_vector(b.cur, "bulk viscosity W_n", static_cast<std::int64_t>(b.cur.size()));
+    }
   std::vector<char> activity_blob, contact_blob;
   r.get_bytes(activity_blob, "activity section");
   r.get_bytes(contact_blob, "contact section");
@@ -125,6 +168,8 @@ void ExplicitSolver::restore_state(const std::vector<char>& in) {
   s.counters = t.counters;
   s.quiescent_nodes_stale = t.quiescent_nodes_stale;
   s.activity_generation = t.activity_generation;
+  s.bulk = std::move(bulk);
+  s.bulk_step = r.version() >= 3 ? t.bulk_step : -1;
   s.mirror.invalidate();  // the restored positions are not in the mirror
   // Forces valid means f^n at x^n is in model.nodes.fx/fy: the caller restored
   // them with the positions (the corner forces are not needed: the next step

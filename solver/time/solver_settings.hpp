@@ -2,6 +2,7 @@
 #pragma once
 #include "solver/activity/activity_settings.hpp"
 #include "solver/core/types.hpp"
+#include "solver/elements/bulk_viscosity.hpp"
 
 namespace granfem {
 
@@ -51,6 +52,9 @@ struct SolverSettings {
   // corner instead of two gathers). The same bits either way (test
   // SolverMirror.GivesTheBitsOfTheSeparateArrays); off only for that comparison.
   bool coordinate_mirror = true;
+  // Bulk viscosity (solver/elements/bulk_viscosity.hpp): off unless a term is
+  // set; bulk_viscosity_lsdyna is LS-DYNA's default.
+  BulkViscosity bulk_viscosity;
 };
 
 }  // namespace granfem

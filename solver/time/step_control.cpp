@@ -10,12 +10,13 @@
 #include "solver/core/printf_format.hpp"
 
 namespace granfem {
-void StepControl::set_element_limit(const std::vector<ElementReference>& refs) {
+void StepControl::set_element_limit(const std::vector<ElementReference>& refs, const Real factor) {
   stable_dt = std::numeric_limits<Real>::infinity();
+  bulk_factor = factor;
   for (size_t b = 0; b < refs.size(); ++b) {
     Real dtb = std::numeric_limits<Real>::infinity();
     for (Index e = 0; e < refs[b].n; ++e) {
-      const Real dte = 2.0 / refs[b].omega_max[e];
+      const Real dte = factor == 1.0 ? 2.0 / refs[b].omega_max[e] : factor * (2.0 / refs[b].omega_max[e]);
       if (dte < dtb) dtb = dte;
       if (dte < stable_dt) {
         stable_dt = dte;
@@ -94,6 +95,9 @@ std::string StepControl::limited_by(const Model& model) const {
     if (bd.block == ctrl_block && ctrl_element >= bd.elem_begin && ctrl_element < bd.elem_end)
       who += " (body " + std::to_string(b) + (bd.shape.empty() ? "" : ", " + bd.shape) + ")";
   }
+  if (bulk_factor != 1.0)
+    return who + ": (2 / omega_max) x " + format_printf("%.4f", bulk_factor) +
+           " (bulk viscosity's damped limit) = " + format_printf("%.4e", elements_dt) + " s";
   return who + ": 2 / omega_max = " + format_printf("%.4e", elements_dt) + " s";
 }
 

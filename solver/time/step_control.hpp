@@ -30,8 +30,10 @@ struct StepControl {
   Real added_mass_fraction = 0;  // mass scaling: added mass / physical mass [-]
   std::unique_ptr<SelectiveMassScaling> sms;
 
-  // The elements' stable step, per block and overall, with its element.
-  void set_element_limit(const std::vector<ElementReference>& refs);
+  // The elements' stable step, per block and overall, with its element;
+  // factor: bulk viscosity's reduction of each element's step (1 without).
+  void set_element_limit(const std::vector<ElementReference>& refs, Real factor = 1.0);
+  Real bulk_factor = 1;  // that factor [-]
   // Uniform or selective mass scaling as the settings ask (masses and inverse
   // masses scaled in place). Throws Error for contradictory settings.
   void scale_masses(Model& model, const SolverSettings& settings, std::vector<Real>& inv_mass);
