@@ -30,8 +30,9 @@ TEST(CliBadInput, UnknownKey) {
   TempDir d;
   expect_refused(
       d, tiny_with(R"({"solver": {"t_edn": 1}})"),
-      "config error: /solver/t_edn = 1: unknown key (allowed: activity, damping_alpha, dt_fixed, dt_safety, "
-      "energy_alarm, energy_check_interval, hourglass_coefficient, mass_scaling, mass_scaling_dt, t_end, threads)",
+      "config error: /solver/t_edn = 1: unknown key (allowed: activity, bulk_viscosity, damping_alpha, dt_fixed, "
+      "dt_safety, energy_alarm, energy_check_interval, hourglass_coefficient, mass_scaling, mass_scaling_dt, t_end, "
+      "threads)",
       true);
 }
 

@@ -29,8 +29,9 @@ std::string error_of(const json& doc) {
 TEST(ConfigErrors, UnknownKeyNamesPathAndAllowedKeys) {
   EXPECT_EQ(
       error_of(json::parse(R"({"solver": {"t_ned": 1}})")),
-      "config error: /solver/t_ned = 1: unknown key (allowed: activity, damping_alpha, dt_fixed, dt_safety, "
-      "energy_alarm, energy_check_interval, hourglass_coefficient, mass_scaling, mass_scaling_dt, t_end, threads)");
+      "config error: /solver/t_ned = 1: unknown key (allowed: activity, bulk_viscosity, damping_alpha, dt_fixed, "
+      "dt_safety, energy_alarm, energy_check_interval, hourglass_coefficient, mass_scaling, mass_scaling_dt, t_end, "
+      "threads)");
   EXPECT_EQ(error_of(json::parse(R"({"scnee": {}})")).substr(0, 47), "config error: /scnee = {}: unknown key (allowed");
 }
 
