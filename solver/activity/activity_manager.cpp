@@ -209,7 +209,8 @@ Real ActivityManager::check(Model& model, Real t, Real dt, const std::function<R
       // back on waking (vibration_energy is invariant), so the term returns to
       // zero; what the ledger sees is the linearisation's mismatch only.
       vib_[b] = project_vibration(model, b, s, modes_[mode_set], dt);
-      dropped += vibration_energy(modes_[mode_set], vib_[b]);
+      vib_[b].energy0 = vibration_energy(modes_[mode_set], vib_[b]);
+      dropped += vib_[b].energy0;
       vibrating_[b] = 1;
       place_vibrating_body(model, b, s, modes_[mode_set], vib_[b], dt);
     } else {
@@ -249,7 +250,9 @@ Index ActivityManager::wake_due(Model& model, Real t, Real dt) {
     if (vibrating_[b]) {
       const GrainModes& modes = modes_[mode_of_body_[b]];
       place_vibrating_body(model, b, rigid_[b], modes, vib_[b], dt);
-      restored_energy_ += vibration_energy(modes, vib_[b]);
+      const Real e = vibration_energy(modes, vib_[b]);
+      restored_energy_ += e;
+      if (!vib_[b].decay.empty()) modal_dissipated_ += vib_[b].energy0 - e;  // damped while asleep
       vibrating_[b] = 0;
     } else {
       place_rigid_body(model, b, rigid_[b], 0.5 * dt);
@@ -338,6 +341,7 @@ Index ActivityManager::modes_of(const Model& model, Index b) {
     if (same) return mode_of_body_[b] = static_cast<Index>(m);
   }
   modes_.push_back(build_grain_modes(model, b, force_));
+  if (damping_) add_modal_damping(model, b, modes_.back(), damping_);
   mode_keys_.push_back(std::move(key));
   return mode_of_body_[b] = static_cast<Index>(modes_.size()) - 1;
 }
@@ -357,7 +361,10 @@ Real ActivityManager::quiescent_kinetic_energy() const {
 namespace granfem {
 namespace {
 constexpr char kActivityMagic[9] = "GFACTIV1";
-constexpr std::uint32_t kActivityVersion = 2;  // 2: kept vibrations, mode sets, static safe times
+// 2: kept vibrations, mode sets, static safe times; 3: their modal damping
+// (appended: each mode set's damping, each vibration's decay and energy0;
+// layout 2 is read as undamped).
+constexpr std::uint32_t kActivityVersion = 3;
 }  // namespace
 
 void ActivityManager::save_state(std::vector<char>& out) const {
@@ -405,10 +412,15 @@ void ActivityManager::save_state(std::vector<char>& out) const {
     w.put(q.dt);
     w.put(q.displacement_bound);
   }
+  for (const GrainModes& g : modes_) w.put_vector(g.damping);
+  for (const ModalState& q : vib_) {
+    w.put_vector(q.decay);
+    w.put(q.energy0);
+  }
 }
 
 void ActivityManager::restore_state(const std::vector<char>& in) {
-  StateReader r(in, kActivityMagic, kActivityVersion, "activity state");
+  StateReader r(in, kActivityMagic, 2, kActivityVersion, "activity state");
   r.expect(static_cast<std::int64_t>(active_.size()), "body count");
   std::vector<Real> radius;
   r.get_vector(radius, "bounding radii", static_cast<std::int64_t>(radius_.size()));
@@ -460,7 +472,15 @@ void ActivityManager::restore_state(const std::vector<char>& in) {
     r.get(q.dt);
     r.get(q.displacement_bound);
   }
+  if (r.version() >= 3) {
+    for (GrainModes& g : modes_) r.get_vector(g.damping, "modal damping");
+    for (ModalState& q : vib_) {
+      r.get_vector(q.decay, "modal decay rates");
+      r.get(q.energy0);
+    }
+  }
   restored_energy_ = 0;
+  modal_dissipated_ = 0;
   r.finish();
 }
 

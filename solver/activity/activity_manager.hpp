@@ -62,6 +62,18 @@ class ActivityManager {
   // build a grain's normal modes for Vibration::modal. Without it, modal
   // falls back to drop.
   void set_force_function(BodyForceFunction f) { force_ = std::move(f); }
+  // The viscous forces of a body's velocity field (bulk viscosity's linear
+  // term, solver/elements/bulk_viscosity.hpp): with it, kept vibrations are
+  // damped mode by mode as the element run damps them (grain_modes.hpp), and
+  // what that takes is booked when the grain wakes (take_modal_dissipation).
+  void set_damping_function(BodyForceFunction f) { damping_ = std::move(f); }
+  // The vibration energy modal damping took from grains woken since the last
+  // call [J/m] (it sat in the ledger's deactivation term), and resets it.
+  Real take_modal_dissipation() {
+    const Real e = modal_dissipated_;
+    modal_dissipated_ = 0;
+    return e;
+  }
   // Grains asleep with a kept vibration, and the mode sets built [-].
   Index n_vibrating() const;
   Index n_mode_sets() const { return static_cast<Index>(modes_.size()); }
@@ -134,7 +146,8 @@ class ActivityManager {
   // Largest dofs for which modes are built (a dense eigen-decomposition,
   // O(n^3): 1,500 dofs take about a second).
   static constexpr Index kMaxModalDofs = 1500;
-  BodyForceFunction force_;
+  BodyForceFunction force_, damping_;
+  Real modal_dissipated_ = 0;
   std::vector<GrainModes> modes_;
   std::vector<std::vector<Real>> mode_keys_;  // per mode set: arms and masses of its body
   std::vector<Index> mode_of_body_;           // -2 not yet looked up, -1 none

@@ -115,6 +115,9 @@ void amplitudes_at(const GrainModes& modes, const ModalState& q, Real tau, std::
   out.resize(n);
   for (Index j = 0; j < n; ++j)
     out[j] = q.w[j] == 0 ? q.a[j] : q.a[j] * std::cos(q.w[j] * tau) + q.c[j] * std::sin(q.w[j] * tau);
+  if (!q.decay.empty())
+    for (Index j = 0; j < n; ++j)
+      if (q.decay[j] != 0) out[j] *= std::exp(q.decay[j] * tau);
   precess_pairs(modes, q.spin, tau, out);
 }
 
@@ -177,9 +180,19 @@ ModalState project_vibration(const Model& model, Index b, const RigidState& s, c
   // by -Omega gyro dt (amplitudes_at turns it forward).
   precess_pairs(modes, s.omega, dt, qm);
   Real amp2 = 0;
+  if (!modes.damping.empty()) q.decay.assign(n, 0);
   for (Index j = 0; j < n; ++j) {
     const Real q0 = q.a[j];
-    if (modes.omega[j] > 0) {
+    if (modes.omega[j] > 0 && !modes.damping.empty() && modes.damping[j] > 0) {
+      // Damped recurrence (ModalState): roots r e^(+-i W dt), and c from
+      // q(-dt) = e^(-decay dt) (a cos(W dt) - c sin(W dt)) = qm.
+      const Real cdt = modes.damping[j] * dt, odt = modes.omega[j] * dt;
+      const Real r = std::sqrt(1 - cdt);
+      const Real wdt = std::acos(std::clamp<Real>((2 - cdt - odt * odt) / (2 * r), -1, 1));
+      q.w[j] = wdt / dt;
+      q.decay[j] = std::log(r) / dt;
+      q.c[j] = (q0 * std::cos(wdt) - qm[j] * r) / std::sin(wdt);
+    } else if (modes.omega[j] > 0) {
       // Discrete frequency of central differences, and c from q(-dt) = qm.
       const Real wdt = 2 * std::asin(std::min<Real>(1, 0.5 * modes.omega[j] * dt));
       q.w[j] = wdt / dt;
@@ -247,6 +260,25 @@ void place_vibrating_body(Model& model, Index b, const RigidState& s, const Grai
     const Real ax = cv * px - sv * py, ay = sv * px + cv * py;
     nd.vx[k] = s.vx - s.omega * ay + (cv * vbx - sv * vby);
     nd.vy[k] = s.vy + s.omega * ax + (sv * vbx + cv * vby);
+  }
+}
+
+void add_modal_damping(const Model& model, Index b, GrainModes& modes, const BodyForceFunction& damping) {
+  const Body& body = model.bodies[b];
+  const Index n = modes.n_dof(), nn = model.nodes.n_nodes();
+  std::vector<Real> vx(nn, 0.0), vy(nn, 0.0), gx(nn, 0.0), gy(nn, 0.0);
+  modes.damping.assign(n, 0);
+  for (Index j = 0; j < n; ++j) {
+    if (modes.omega[j] == 0) continue;  // rigid modes: no volume change, no damping
+    const Real* psi = modes.psi.data() + static_cast<size_t>(j) * n;
+    for (Index i = 0; i < modes.n_nodes; ++i) {  // phi_j = M^-1/2 psi_j
+      vx[body.node_begin + i] = psi[2 * i] / modes.sqrt_mass[2 * i];
+      vy[body.node_begin + i] = psi[2 * i + 1] / modes.sqrt_mass[2 * i + 1];
+    }
+    damping(b, vx.data(), vy.data(), gx.data(), gy.data());
+    Real c = 0;
+    for (Index i = body.node_begin; i < body.node_end; ++i) c -= vx[i] * gx[i] + vy[i] * gy[i];
+    modes.damping[j] = std::max<Real>(c, 0);
   }
 }
 

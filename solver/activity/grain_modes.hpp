@@ -52,6 +52,11 @@ struct GrainModes {
   // from the element run by 1 % of its stress history per 0.1 s.
   std::vector<Index> partner;
   std::vector<Real> gyro;
+  // Per mode, c_j = phi_j^T C phi_j [1/s]: the modal damping of the
+  // element run's linear viscous forces (bulk viscosity's linear term,
+  // solver/elements/bulk_viscosity.hpp), the diagonal of the modal damping
+  // matrix. Empty: undamped.
+  std::vector<Real> damping;
   Index n_dof() const { return 2 * n_nodes; }
 };
 
@@ -63,8 +68,18 @@ struct GrainModes {
 // below 1e-6 of the largest are the rigid modes and are set to 0.
 GrainModes build_grain_modes(const Model& model, Index b, const BodyForceFunction& force);
 
-// Vibration state of a sleeping grain: per mode, q(tau) = a cos(W tau) + c sin(W tau),
-// tau the time since it fell asleep.
+// Fills modes.damping: c_j = -phi_j . g(phi_j), g = damping(b, phi_j) the
+// viscous forces of a velocity field phi_j (linear in it) [N/m per m/s].
+void add_modal_damping(const Model& model, Index b, GrainModes& modes, const BodyForceFunction& damping);
+
+// Vibration state of a sleeping grain: per mode, q(tau) = e^(decay tau)
+// (a cos(W tau) + c sin(W tau)), tau the time since it fell asleep. Undamped,
+// decay = 0. Damped (modes.damping), central differences with the viscous
+// force from v^{n-1/2} give q_{k+1} = (2 - c dt - (omega dt)^2) q_k -
+// (1 - c dt) q_{k-1}, whose roots are r e^(+-i W dt): r = sqrt(1 - c dt),
+// cos(W dt) = (2 - c dt - (omega dt)^2) / (2 r), decay = ln(r) / dt, which the
+// element run follows mode by mode to the coupling of the modes through C's
+// off-diagonal terms.
 struct ModalState {
   std::vector<Real> a, c;       // [sqrt(kg/m) m]
   std::vector<Real> w;          // discrete frequencies W for the step in use [rad/s]
@@ -72,6 +87,8 @@ struct ModalState {
   Real spin = 0;                // the grain's angular velocity Omega [rad/s] (free: constant)
   Real dt = 0;                  // the step the discrete frequencies are for [s]
   Real displacement_bound = 0;  // bound on any node's vibration displacement [m]
+  std::vector<Real> decay;      // per mode [1/s] (<= 0); empty: undamped
+  Real energy0 = 0;             // vibration_energy at tau = 0 [J/m]
 };
 
 // Projects body b's current state (positions x^n, velocities v^{n-1/2}) onto

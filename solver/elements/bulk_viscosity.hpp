@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "solver/core/types.hpp"
+#include "solver/elements/element_reference.hpp"
 
 namespace granfem {
 
@@ -61,7 +62,7 @@ inline Real bulk_viscosity_step_factor(Real xi) { return std::sqrt(1 + xi * xi) 
 // which is Q2 at the element's highest frequency 2 c / l (Abaqus/Explicit's
 // "fraction of critical damping of the highest element frequency"). A grain's
 // modes have their own ratios from its element matrices
-// (bulk_viscosity_modal_rate, solver/activity/grain_modes.hpp).
+// (add_modal_damping, solver/activity/grain_modes.hpp).
 inline Real bulk_viscosity_damping_ratio(Real q2, Real omega, Real l, Real c) { return q2 * omega * l / (2 * c); }
 
 namespace corotational {
@@ -118,5 +119,14 @@ struct BulkViscosityBlock {
   std::vector<Real> prev, cur;  // [(p * 4 + k) * n + e] [N m]
   Real rho_q1sq = 0, rho_q2c = 0;
 };
+
+// The linear term's viscous forces g = -C v at the reference configuration
+// (F = I, l = sqrt(area0)) for the node velocities vx, vy [m/s], elements
+// [begin, end) of block r, added to the node arrays fx, fy [N]: v . C v is the
+// power the term takes from a small vibration with velocity v, which a grain
+// advanced in its normal modes turns into each mode's damping
+// (solver/activity/grain_modes.hpp).
+void bulk_viscosity_reference_forces(const ElementReference& r, const BulkViscosityBlock& b, Index begin, Index end,
+                                     const Real* vx, const Real* vy, Real* fx, Real* fy);
 
 }  // namespace granfem

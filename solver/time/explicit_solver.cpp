@@ -87,6 +87,14 @@ void ExplicitSolver::Impl::build_activity() {
   activity = std::make_unique<ActivityManager>(model, settings.activity);
   activity->set_force_function(
       [this](Index b, const Real* x, const Real* y, Real* fx, Real* fy) { body_internal_forces(b, x, y, fx, fy); });
+  if (!bulk.empty())  // kept vibrations damped as the element run damps them (bulk viscosity's linear term)
+    activity->set_damping_function([this](Index b, const Real* vx, const Real* vy, Real* fx, Real* fy) {
+      const Body& body = model.bodies[b];
+      std::fill(fx + body.node_begin, fx + body.node_end, 0.0);
+      std::fill(fy + body.node_begin, fy + body.node_end, 0.0);
+      bulk_viscosity_reference_forces(refs[body.block], bulk[body.block], body.elem_begin, body.elem_end, vx, vy, fx,
+                                      fy);
+    });
   for (const PrescribedVelocities::Fix& f : prescribed.fixes()) activity->pin(model.nodes.body[f.node]);
   rebuild_active_ranges();
 }

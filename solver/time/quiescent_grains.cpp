@@ -138,6 +138,13 @@ bool ExplicitSolver::Impl::try_jump() {
 void ExplicitSolver::Impl::wake_grains(Real t) {
   activity->wake_due(model, t, control.dt);
   energy.deactivation_sum -= activity->take_restored_energy();
+  // What modal damping took while they slept left the deactivation term
+  // into bulk viscosity's (bulk off: no modal damping, exactly 0).
+  const Real damped = activity->take_modal_dissipation();
+  if (damped != 0) {
+    energy.deactivation_sum -= damped;
+    energy.bulk_sum += damped;
+  }
 }
 
 // Internal forces of body b's elements at positions x, y into fx, fy (global
