@@ -97,6 +97,7 @@ struct Choice {
   Real penalty = 0.1;  // contact penalty scale [-]
   MassScalingKind mass = MassScalingKind::none;
   Real mass_factor = 1;          // target step / natural step [-]
+  bool bulk = false;             // bulk viscosity at LS-DYNA's defaults (Q1 1.5, Q2 0.06)
   std::string axis = "default";  // which axis this point varies
 };
 
@@ -169,6 +170,7 @@ SolverSettings solver_settings(const Choice& c) {
   SolverSettings s;
   s.dt_safety = c.safety;
   s.threads = 1;  // one quiet core: the figures compare choices, not threads
+  if (c.bulk) s.bulk_viscosity = bulk_viscosity_lsdyna;
   return s;
 }
 
@@ -677,6 +679,13 @@ std::vector<Choice> grain_grid(bool quick, bool with_refine4) {
         c.mass = k;
         c.mass_factor = f;
       });
+  // Bulk viscosity (LS-DYNA's defaults), at the default mesh and the finest.
+  add("bulk_viscosity", [&](Choice& c) { c.bulk = true; });
+  if (!quick)
+    add("bulk_viscosity", [&](Choice& c) {
+      c.bulk = true;
+      c.refine = 4;
+    });
   if (!quick) {  // combinations: a finer mesh bought back with selective mass scaling
     add("combination", [&](Choice& c) {
       c.refine = 2;
@@ -742,7 +751,7 @@ std::string choice_text(const Result& r) {
   std::ostringstream o;
   o << (r.resolution.empty() ? std::to_string(elements_per_grain(r.c.refine)) + " el/grain" : r.resolution) << ", "
     << element_kind_name(r.c.kind) << ", safety " << r.c.safety << ", penalty " << r.c.penalty << ", mass "
-    << mass_text(r.c);
+    << mass_text(r.c) << (r.c.bulk ? ", bulk viscosity lsdyna" : "");
   return o.str();
 }
 
@@ -966,6 +975,14 @@ int run_accuracy(const std::vector<std::string>& args) {
           c.mass = k;
           c.mass_factor = fct;
         });
+    // Bulk viscosity (LS-DYNA's defaults): at the default mesh, and at the
+    // reference's resolution (its error is then what bulk viscosity itself changes).
+    var("bulk_viscosity", [](Choice& c) { c.bulk = true; });
+    var("bulk_viscosity", [](Choice& c) {
+      c.bulk = true;
+      c.refine = 2;
+      c.safety = 0.5;
+    });
     if (!quick)  // a finer mesh bought back with selective mass scaling
       var("combination", [](Choice& c) {
         c.refine = 2;

@@ -5,7 +5,7 @@
 // largest penetration (absolute and relative to the local element size).
 // --out DIR writes DIR/stability.json and DIR/stability.md.
 //
-//   granfem-bench stability [--long-steps N] [--shapes-only] [--out DIR]
+//   granfem-bench stability [--long-steps N] [--shapes-only] [--bulk-viscosity lsdyna|off] [--out DIR]
 //
 // Cases:
 //  - step sweep 0.5 ... 1.5 x the stable step: a 64-element steel disk with a
@@ -20,7 +20,9 @@
 //    corner, edge on edge and corner into a rough wall's asperity, at
 //    0.01 ... 10 m/s and mu 0 ... 1 (bench_stability_shapes.cpp).
 //
-//   --shapes-only runs just the grain-shape cases.
+//   --shapes-only runs just the grain-shape cases; --bulk-viscosity lsdyna
+//   runs every case with LS-DYNA's default bulk viscosity (files
+//   stability_bulk_viscosity.*).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -49,6 +51,7 @@ Real outer_radius() { return round_outer_radius(kArea, 16); }
 SolverSettings base_settings() {
   SolverSettings ss;
   ss.threads = 1;
+  ss.bulk_viscosity = battery_bulk_viscosity();
   return ss;
 }
 
@@ -246,9 +249,11 @@ std::string to_json(const Outcome& o) {
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "{\"case\":\"%s\",\"parameter\":\"%s\",\"stable\":%s,\"non_finite_seen\":%s,\"balance_error\":%.3e,"
-                "\"max_penetration_m\":%.3e,\"max_penetration_rel\":%.3e,\"steps\":%lld,\"wall_s\":%.3f",
+                "\"max_penetration_m\":%.3e,\"max_penetration_rel\":%.3e,\"steps\":%lld,\"step_s\":%.6e,"
+                "\"wall_s\":%.3f",
                 o.name.c_str(), o.parameter.c_str(), o.stable ? "true" : "false", o.non_finite_seen ? "true" : "false",
-                o.balance_error, o.max_penetration, o.max_penetration_rel, static_cast<long long>(o.steps), o.wall_s);
+                o.balance_error, o.max_penetration, o.max_penetration_rel, static_cast<long long>(o.steps), o.dt,
+                o.wall_s);
   std::string s = buf;
   s += ",\"stopped_by\":\"" + json_escape(o.stopped_by) + "\"";
   if (!o.extra.empty()) s += "," + o.extra;
@@ -287,7 +292,14 @@ int bench_stability(const std::vector<std::string>& args) {
       out = next();
     else if (args[i] == "--shapes-only")
       shapes_only = true;
-    else if (args[i] == "--default-suite") {
+    else if (args[i] == "--bulk-viscosity") {
+      const std::string v = next();
+      if (v != "lsdyna" && v != "off") {
+        std::fprintf(stderr, "stability: --bulk-viscosity %s: must be lsdyna or off\n", v.c_str());
+        return 2;
+      }
+      battery_bulk_viscosity() = v == "lsdyna" ? bulk_viscosity_lsdyna : BulkViscosity{};
+    } else if (args[i] == "--default-suite") {
     } else {
       std::fprintf(stderr, "stability: unknown option %s\n", args[i].c_str());
       return 2;
@@ -308,25 +320,30 @@ int bench_stability(const std::vector<std::string>& args) {
                      "\",\"build\":\"" + build_kind() + "\",\"cases\":[\n";
   std::string md =
       "# Stability stress tests\n\nCPU: " + cpu_model() + "  \nDate: " + utc_date() +
-      "  \nCommand: `build/granfem-bench stability --out bench/results`\n\n"
-      "| case | parameter | stable | non-finite seen | balance error | max penetration / element | stopped by |\n"
-      "|---|---|---|---|---|---|---|\n";
+      "  \nCommand: `build/granfem-bench stability" + std::string(shapes_only ? " --shapes-only" : "") +
+      (battery_bulk_viscosity().on() ? " --bulk-viscosity lsdyna" : "") +
+      " --out bench/results`\n\n"
+      "| case | parameter | stable | non-finite seen | balance error | max penetration / element | dt [s] | stopped by "
+      "|\n|---|---|---|---|---|---|---|---|\n";
   for (size_t k = 0; k < all.size(); ++k) {
     const std::string line = to_json(all[k]);
     std::printf("%s\n", line.c_str());
     json += (k ? ",\n" : "") + line;
     char row[1024];
-    std::snprintf(row, sizeof row, "| %s | %s | %s | %s | %.2e | %.2e | %s |\n", all[k].name.c_str(),
+    std::snprintf(row, sizeof row, "| %s | %s | %s | %s | %.2e | %.2e | %.4e | %s |\n", all[k].name.c_str(),
                   all[k].parameter.c_str(), all[k].stable ? "yes" : "no", all[k].non_finite_seen ? "YES" : "no",
-                  all[k].balance_error, all[k].max_penetration_rel, all[k].stopped_by.substr(0, 160).c_str());
+                  all[k].balance_error, all[k].max_penetration_rel, all[k].dt,
+                  all[k].stopped_by.substr(0, 160).c_str());
     md += row;
   }
   json += "\n]}\n";
   md += shape_summary(all);
   if (!out.empty()) {
     std::filesystem::create_directories(out);
-    std::ofstream(std::filesystem::path(out) / "stability.json") << json;
-    std::ofstream(std::filesystem::path(out) / "stability.md") << md;
+    // With bulk viscosity the battery's own files stay: *_bulk_viscosity.
+    const std::string base = battery_bulk_viscosity().on() ? "stability_bulk_viscosity" : "stability";
+    std::ofstream(std::filesystem::path(out) / (base + ".json")) << json;
+    std::ofstream(std::filesystem::path(out) / (base + ".md")) << md;
   }
   return 0;
 }

@@ -16,6 +16,13 @@ namespace granfem::bench {
 
 inline constexpr Real kArea = 4.516e-5;  // 0.07 in^2 [m^2], the paper's grain area
 
+// Bulk viscosity of every case (--bulk-viscosity lsdyna; off by default): one
+// switch for the whole battery, set once from the command line before it runs.
+inline BulkViscosity& battery_bulk_viscosity() {
+  static BulkViscosity b;
+  return b;
+}
+
 struct Outcome {
   std::string name, parameter;
   bool stable = true;
@@ -23,6 +30,7 @@ struct Outcome {
   bool non_finite_seen = false;  // a NaN/inf reached the state (a guard failure)
   Real balance_error = 0, max_penetration = 0, max_penetration_rel = 0;
   Step steps = 0;
+  Real dt = 0;  // the step the case took [s]
   double wall_s = 0;
   std::string extra;  // case-specific JSON fields
 };
@@ -56,6 +64,7 @@ void drive_case(Outcome& o, const Model& m, ExplicitSolver& s, Run&& run) {
   }
   o.non_finite_seen = !state_finite(m);
   o.steps = s.step_count();
+  o.dt = s.dt();
   o.wall_s = seconds_since(t0);
   if (s.contact()) {
     o.max_penetration = s.contact()->stats().max_penetration;

@@ -253,6 +253,7 @@ std::string parameter(const Shape& s, Real v, Real mu) {
 SolverSettings one_thread() {
   SolverSettings ss;
   ss.threads = 1;  // a few hundred elements: far too few to share
+  ss.bulk_viscosity = battery_bulk_viscosity();
   return ss;
 }
 
