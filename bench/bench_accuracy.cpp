@@ -737,6 +737,7 @@ std::string to_json(const Result& r) {
     << "\",\"element\":\"" << element_kind_name(r.c.kind) << "\",\"dt_safety\":" << r.c.safety
     << ",\"penalty_scale\":" << r.c.penalty << ",\"mass_scaling\":\"" << mass_name(r.c.mass)
     << "\",\"mass_factor\":" << r.c.mass_factor << ",\"ok\":" << (r.ok ? "true" : "false");
+  if (r.c.bulk) o << ",\"bulk_viscosity\":\"lsdyna\"";
   if (!r.ok) o << ",\"failure\":\"" << json_escape(r.failure) << "\"";
   o << ",\"error\":" << r.error << ",\"pareto_front\":" << (r.front ? "true" : "false") << ",\"wall_s\":" << r.wall_s
     << ",\"cpu_s\":" << r.cpu_s << ",\"load_average\":" << r.load << ",\"steps\":" << r.steps << ",\"dt_s\":" << r.dt

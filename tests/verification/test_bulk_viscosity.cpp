@@ -11,6 +11,7 @@
 #include <cstring>
 #include <vector>
 
+#include "solver/activity/activity_manager.hpp"
 #include "solver/elements/element_kernels.hpp"
 #include "solver/mesh/structured_mesh.hpp"
 #include "tests/verification/contact_test_support.hpp"
@@ -247,6 +248,61 @@ TEST(BulkViscosity, LedgerClosesWithItsDissipationInAHeadOnImpact) {
   // It dissipates: restitution below the undamped run's.
   EXPECT_LT(on.restitution, off.restitution);
 }
+
+// N + M steps in one go against N steps, save, a new solver on a fresh model,
+// restore, M steps: bit for bit with bulk viscosity's W arrays and running
+// sums in the checkpoint (and, with activity, the sleeping grains' modal
+// damping). A ringing grain hits another at 1 m/s; a third rings alone and
+// sleeps with its kept, damped vibration.
+void restart_is_bitwise(bool activity) {
+  const Real R = round_outer_radius(grain_area, 16);
+  auto scene = [&] {
+    Model m = steel_model();
+    add_disk(m, -R - 1e-6, 0, 1.0, 0);
+    add_disk(m, R + 1e-6, 0, 0, 0);
+    add_disk(m, 10 * R, 0, 0, 0.01);
+    for (Index i = m.bodies[2].node_begin; i < m.bodies[2].node_end; ++i) m.nodes.vx[i] = 1e-3 * std::sin(1.0 * i);
+    return m;
+  };
+  SolverSettings ss;
+  ss.bulk_viscosity = bulk_viscosity_lsdyna;
+  ss.threads = 1;
+  ss.energy_check_interval = 37;  // the save lands between ledger passes
+  ss.activity.enabled = activity;
+  ss.activity.check_interval = 20;
+  const Step N = 301, M = 400;
+  Model a = scene();
+  ExplicitSolver sa(a, ss, ContactSettings{});
+  sa.run(N);
+  std::vector<char> blob;
+  sa.save_state(blob);
+  const Model saved = a;  // the checkpoint's model copy
+  sa.run(M);
+  Model c = scene();
+  ExplicitSolver sc(c, ss, ContactSettings{});
+  c.nodes.x = saved.nodes.x;
+  c.nodes.y = saved.nodes.y;
+  c.nodes.vx = saved.nodes.vx;
+  c.nodes.vy = saved.nodes.vy;
+  c.nodes.fx = saved.nodes.fx;
+  c.nodes.fy = saved.nodes.fy;
+  sc.restore_state(blob);
+  sc.run(M);
+  sa.sync_quiescent_nodes();
+  sc.sync_quiescent_nodes();
+  EXPECT_TRUE(same_bits(a.nodes.x, c.nodes.x));
+  EXPECT_TRUE(same_bits(a.nodes.vy, c.nodes.vy));
+  sa.update_energy();
+  sc.update_energy();
+  EXPECT_EQ(sa.energy().bulk_viscosity_dissipated, sc.energy().bulk_viscosity_dissipated);
+  EXPECT_GT(sa.energy().bulk_viscosity_dissipated, 0);  // the precondition: it worked
+  if (activity) {
+    EXPECT_GE(sa.activity()->n_deactivations(), 1);  // the ringing grain slept with its damped modes
+  }
+}
+
+TEST(BulkViscosity, RestartWithItsStateIsBitwise) { restart_is_bitwise(false); }
+TEST(BulkViscosity, RestartWithDampedSleepingModesIsBitwise) { restart_is_bitwise(true); }
 
 }  // namespace
 }  // namespace granfem
