@@ -54,7 +54,14 @@ inline constexpr BulkViscosity bulk_viscosity_lsdyna{1.5, 0.06};
 // dt / (l / c) = 1 / (xi + sqrt(1 + xi^2)) = sqrt(1 + xi^2) - xi, xi = Q / c.
 // It is the damped central-difference limit (2 / omega)(sqrt(1 + xi^2) - xi)
 // for the damping ratio xi (Belytschko, Liu & Moran, Nonlinear FE, 6.2.3).
-// [in] xi = Q2 + Q1^2 l |eps_v_dot| / c [-].
+// The solver applies it to each element's own 2 / omega_max with the linear
+// term's ratio of that mode, xi = Q2 omega_max l / (2 c)
+// (bulk_viscosity_damping_ratio, step_control.cpp): LS-DYNA's Q2 when
+// 2 c / omega_max = l, and larger for a slender element, whose l = sqrt(area)
+// is far above its thin size (a quad of aspect 1e-6 has xi ~ 60 and inverts at
+// the undamped step). The quadratic term's Q1^2 l |eps_v_dot| / c is ~1e-3 at
+// the grains' impact speeds and is not in the step.
+// [in] xi: the damping ratio [-].
 inline Real bulk_viscosity_step_factor(Real xi) { return std::sqrt(1 + xi * xi) - xi; }
 
 // The linear term's damping ratio of one element's uniaxial-strain mode

@@ -63,10 +63,9 @@ void ExplicitSolver::Impl::build_masses() {
   assemble_lumped_mass(model, refs);
   inv_mass.resize(model.nodes.mass.size());
   for (size_t i = 0; i < inv_mass.size(); ++i) inv_mass[i] = 1.0 / model.nodes.mass[i];
-  // Bulk viscosity's linear term lowers the elements' step to the damped
+  // Bulk viscosity's linear term lowers each element's step to its damped
   // central-difference limit (bulk_viscosity_step_factor).
-  control.set_element_limit(
-      refs, settings.bulk_viscosity.on() ? bulk_viscosity_step_factor(settings.bulk_viscosity.linear) : 1.0);
+  control.set_element_limit(refs, &bulk);
   control.scale_masses(model, settings, inv_mass);
 }
 

@@ -10,16 +10,29 @@
 #include "solver/core/printf_format.hpp"
 
 namespace granfem {
-void StepControl::set_element_limit(const std::vector<ElementReference>& refs, const Real factor) {
+void StepControl::set_element_limit(const std::vector<ElementReference>& refs,
+                                    const std::vector<BulkViscosityBlock>* bulk) {
   stable_dt = std::numeric_limits<Real>::infinity();
-  bulk_factor = factor;
+  const bool damped = bulk && !bulk->empty();
   for (size_t b = 0; b < refs.size(); ++b) {
     Real dtb = std::numeric_limits<Real>::infinity();
     for (Index e = 0; e < refs[b].n; ++e) {
+      Real factor = 1.0;
+      if (damped) {
+        // The linear term's damping ratio of the element's highest mode,
+        // xi = Q2 omega_max l / (2 c) = rho Q2 c omega_max l / (2 rho c^2)
+        // (bulk_viscosity_damping_ratio), l = sqrt(area): Q2 x sqrt(2) for a
+        // square quad, far more for a sliver, whose l is its long side.
+        const BulkViscosityBlock& bv = (*bulk)[b];
+        const Real xi =
+            bv.rho_q2c * refs[b].omega_max[e] * std::sqrt(bv.area0[e]) / (2 * (refs[b].lambda + 2 * refs[b].mu));
+        factor = bulk_viscosity_step_factor(xi);
+      }
       const Real dte = factor == 1.0 ? 2.0 / refs[b].omega_max[e] : factor * (2.0 / refs[b].omega_max[e]);
       if (dte < dtb) dtb = dte;
       if (dte < stable_dt) {
         stable_dt = dte;
+        bulk_factor = factor;
         ctrl_block = static_cast<Index>(b);
         ctrl_element = e;
       }

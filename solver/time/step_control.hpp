@@ -31,9 +31,11 @@ struct StepControl {
   std::unique_ptr<SelectiveMassScaling> sms;
 
   // The elements' stable step, per block and overall, with its element;
-  // factor: bulk viscosity's reduction of each element's step (1 without).
-  void set_element_limit(const std::vector<ElementReference>& refs, Real factor = 1.0);
-  Real bulk_factor = 1;  // that factor [-]
+  // bulk: bulk viscosity's per-block state (nullptr or empty: none), whose
+  // linear term lowers each element's step to its damped limit.
+  void set_element_limit(const std::vector<ElementReference>& refs,
+                         const std::vector<BulkViscosityBlock>* bulk = nullptr);
+  Real bulk_factor = 1;  // the controlling element's damped-limit factor [-]
   // Uniform or selective mass scaling as the settings ask (masses and inverse
   // masses scaled in place). Throws Error for contradictory settings.
   void scale_masses(Model& model, const SolverSettings& settings, std::vector<Real>& inv_mass);

@@ -110,31 +110,36 @@ TEST(BulkViscosityModes, RingingFreeGrainDecaysAtTheLinearTermsModalRates) {
   const Real rate_hi_long = element_decay_rate(d, hi, steps_hi, dt);
   // Lowest mode: 20,000 steps (1.5 ms, ~60 of its periods).
   const Real rate_lo = element_decay_rate(d, lo, 20000, dt);
+  // The damped central-difference recurrence's own energy decay per unit
+  // time, -ln(1 - c dt) / dt (grain_modes.hpp, ModalState): c (1 + c dt / 2 + ...),
+  // 8 % above c for the high mode (c dt = 0.15), the same as c for the lowest.
+  const auto discrete = [&](Real c) { return -std::log(1 - c * dt) / dt; };
+  const Real pred_hi = discrete(d.modes.damping[hi]), pred_lo = discrete(d.modes.damping[lo]);
   std::printf(
       "modes: highest damped omega %.4e rad/s zeta %.4f (c %.4e 1/s), element run's rate %.4e (%lld steps), "
       "%.4e (40 steps); lowest omega %.4e rad/s zeta %.3e (c %.4e 1/s), element run's rate %.4e, energy lost "
-      "per period %.3e (highest: %.3e)\n",
+      "per period %.3e (highest: %.3e); discrete predictions %.4e, %.4e (dt %.4e s)\n",
       d.modes.omega[hi], zeta_hi, d.modes.damping[hi], rate_hi_long, static_cast<long long>(steps_hi), rate_hi,
       d.modes.omega[lo], zeta_lo, d.modes.damping[lo], rate_lo,
       1 - std::exp(-rate_lo * 2 * 3.141592653589793 / d.modes.omega[lo]),
-      1 - std::exp(-rate_hi_long * 2 * 3.141592653589793 / d.modes.omega[hi]));
+      1 - std::exp(-rate_hi_long * 2 * 3.141592653589793 / d.modes.omega[hi]), pred_hi, pred_lo, dt);
   // The highest modes are damped at about Q2 = 0.06 (the element's
   // dilatational mode has exactly Q2; measured 0.069), the lowest at 1e-2 of
   // that or less (measured 1.4e-4, 2e-3 of it): the linear term's ratio grows
   // with the frequency.
   EXPECT_GT(zeta_hi, 0.03);
   EXPECT_LT(zeta_lo, 1e-2 * zeta_hi);
-  // The element run follows the predicted rate of the high mode: 15 % over
-  // its first two e-foldings (measured +10.7 %, 13 steps), 7 % over six
-  // (+5.2 %, 40 steps). The modal rate is the diagonal of the damping matrix;
+  // The element run follows the predicted rate of the high mode: 2 % over
+  // six e-foldings (measured -0.6 %, 40 steps), 8 % over its first two
+  // (+5.2 %, 14 steps). The modal rate is the diagonal of the damping matrix;
   // its off-diagonal terms hand part of the energy to neighbouring modes,
-  // which decay at their own rates.
-  EXPECT_NEAR(rate_hi_long / d.modes.damping[hi], 1.0, 0.15);
-  EXPECT_NEAR(rate_hi / d.modes.damping[hi], 1.0, 0.07);
-  // The lowest mode to 2 % (measured -0.6 %), and it is barely touched: it
+  // which decay at their own rates, most visibly at the start.
+  EXPECT_NEAR(rate_hi_long / pred_hi, 1.0, 0.08);
+  EXPECT_NEAR(rate_hi / pred_hi, 1.0, 0.02);
+  // The lowest mode to 1 % (measured -0.5 %), and it is barely touched: it
   // loses under 1 % of its energy per period (measured 0.18 %; the high
-  // mode: 58 % per period).
-  EXPECT_NEAR(rate_lo / d.modes.damping[lo], 1.0, 0.02);
+  // mode: 63 % per period).
+  EXPECT_NEAR(rate_lo / pred_lo, 1.0, 0.01);
   const Real period_lo = 2 * 3.141592653589793 / d.modes.omega[lo];
   EXPECT_LT(1 - std::exp(-rate_lo * period_lo), 1e-2);
 }
@@ -212,17 +217,17 @@ TEST(BulkViscosityModes, SleepingGrainWithKeptModesRingsDownAsTheAllActiveRun) {
       "sleeping ringing grain, lsdyna, 20000 steps: all-active von Mises last/first quarter rms %.3f; "
       "modal history error %.3e (%.3e after the first quarter; undamped modes: %.3e)\n",
       ring_down, err, err_late, err_undamped);
-  // Precondition: bulk viscosity visibly rings the grain down (0.29).
+  // Precondition: bulk viscosity visibly rings the grain down (0.32).
   ASSERT_LT(ring_down, 0.5);
-  // The damped modes follow it. 0.1 over the whole history, 0.04 after its
-  // first quarter (measured 0.088 and 0.030): the modal damping is the
+  // The damped modes follow it. 0.06 over the whole history, 0.035 after its
+  // first quarter (measured 0.047 and 0.026): the modal damping is the
   // diagonal of the damping matrix (the coupling it leaves out moves energy
-  // between the highest modes in their first few periods, as the 5-11 %
-  // rate difference of a single high mode shows), and the quadratic term is left
-  // out (1e-3 of the linear one at these rates). Kept undamped, the sleeping
-  // grain misses by 4.0, the bound's 40 times.
-  EXPECT_LT(err, 0.1);
-  EXPECT_LT(err_late, 0.04);
+  // between the highest modes in their first few periods, as the +5 % rate
+  // of a single high mode over its first two e-foldings shows), and the
+  // quadratic term is left out (1e-3 of the linear one at these rates). Kept
+  // undamped, the sleeping grain misses by 4.2, the bound's 70 times.
+  EXPECT_LT(err, 0.06);
+  EXPECT_LT(err_late, 0.035);
   EXPECT_GT(err_undamped, 1.0);
 }
 
