@@ -89,6 +89,33 @@ inline KernelView view_of(const ElementReference& r) {
   return {r.n, r.conn.data(), r.gx.data(), r.gy.data(), r.wt.data(), r.gamma.data(), r.k_hg.data(), r.lambda, 2 * r.mu};
 }
 
+// Bulk viscosity at integration point p of element e of a generic kernel:
+// F_dot from the corner velocities ua, va, W_{n-1} read and W_n written at
+// [(p * 4 + k) * n + e], p11..p22 (-w P) updated. Returns the point's
+// (W_n + W_{n-1}) : F_dot [W] (bulk_viscosity_point).
+template <int NPE>
+[[gnu::always_inline]] inline Real bulk_at_point(const KernelView& v, const BulkKernelView& b, Index e, int p,
+                                                 const Real (&ua)[NPE], const Real (&va)[NPE], Real f11, Real f12,
+                                                 Real f21, Real f22, Real det, Real& p11, Real& p12, Real& p21,
+                                                 Real& p22) {
+  const Index n = v.n;
+  Real d11 = 0, d12 = 0, d21 = 0, d22 = 0;
+#pragma GCC unroll 4
+  for (int a = 0; a < NPE; ++a) {
+    const Real gxa = v.gx[(p * NPE + a) * n + e], gya = v.gy[(p * NPE + a) * n + e];
+    d11 += ua[a] * gxa;
+    d12 += ua[a] * gya;
+    d21 += va[a] * gxa;
+    d22 += va[a] * gya;
+  }
+  Real prev[4], cur[4];
+  for (int k = 0; k < 4; ++k) prev[k] = b.prev[(p * 4 + k) * n + e];
+  const Real pw = bulk_viscosity_point<Real>(f11, f12, f21, f22, d11, d12, d21, d22, det, b.area0[e], v.wt[p * n + e],
+                                             b.rho_q1sq, b.rho_q2c, prev, cur, p11, p12, p21, p22);
+  for (int k = 0; k < 4; ++k) b.cur[(p * 4 + k) * n + e] = cur[k];
+  return pw;
+}
+
 // Bulk: bulk viscosity (bulk_viscosity.hpp) from b's velocities, with its
 // W_n into b.cur and its (W_n + W_{n-1}) : F_dot added to power [W].
 template <int NPE, int NPT, bool Hourglass, bool Energy, bool Bulk = false>
@@ -130,22 +157,7 @@ template <int NPE, int NPT, bool Hourglass, bool Energy, bool Bulk = false>
     bad |= !(det > 0);  // inverted, degenerate or NaN
     Real p11, p12, p21, p22;
     weighted_piola<Real, Energy>(f11, f12, f21, f22, lambda, two_mu, wt[p * n + e], w_int, p11, p12, p21, p22);
-    if constexpr (Bulk) {
-      Real d11 = 0, d12 = 0, d21 = 0, d22 = 0;
-#pragma GCC unroll 4
-      for (int a = 0; a < NPE; ++a) {
-        const Real gxa = gx[(p * NPE + a) * n + e], gya = gy[(p * NPE + a) * n + e];
-        d11 += ua[a] * gxa;
-        d12 += ua[a] * gya;
-        d21 += va[a] * gxa;
-        d22 += va[a] * gya;
-      }
-      Real prev[4], cur[4];
-      for (int k = 0; k < 4; ++k) prev[k] = b->prev[(p * 4 + k) * n + e];
-      *power += bulk_viscosity_point<Real>(f11, f12, f21, f22, d11, d12, d21, d22, det, b->area0[e], wt[p * n + e],
-                                           b->rho_q1sq, b->rho_q2c, prev, cur, p11, p12, p21, p22);
-      for (int k = 0; k < 4; ++k) b->cur[(p * 4 + k) * n + e] = cur[k];
-    }
+    if constexpr (Bulk) *power += bulk_at_point<NPE>(v, *b, e, p, ua, va, f11, f12, f21, f22, det, p11, p12, p21, p22);
 #pragma GCC unroll 4
     for (int a = 0; a < NPE; ++a) {
       const Real gxa = gx[(p * NPE + a) * n + e], gya = gy[(p * NPE + a) * n + e];
