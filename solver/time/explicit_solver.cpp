@@ -63,7 +63,9 @@ void ExplicitSolver::Impl::build_masses() {
   assemble_lumped_mass(model, refs);
   inv_mass.resize(model.nodes.mass.size());
   for (size_t i = 0; i < inv_mass.size(); ++i) inv_mass[i] = 1.0 / model.nodes.mass[i];
-  control.set_element_limit(refs);
+  // Bulk viscosity's linear term lowers each element's step to its damped
+  // central-difference limit (bulk_viscosity_step_factor).
+  control.set_element_limit(refs, &bulk);
   control.scale_masses(model, settings, inv_mass);
 }
 
@@ -84,6 +86,14 @@ void ExplicitSolver::Impl::build_activity() {
   activity = std::make_unique<ActivityManager>(model, settings.activity);
   activity->set_force_function(
       [this](Index b, const Real* x, const Real* y, Real* fx, Real* fy) { body_internal_forces(b, x, y, fx, fy); });
+  if (!bulk.empty())  // kept vibrations damped as the element run damps them (bulk viscosity's linear term)
+    activity->set_damping_function([this](Index b, const Real* vx, const Real* vy, Real* fx, Real* fy) {
+      const Body& body = model.bodies[b];
+      std::fill(fx + body.node_begin, fx + body.node_end, 0.0);
+      std::fill(fy + body.node_begin, fy + body.node_end, 0.0);
+      bulk_viscosity_reference_forces(refs[body.block], bulk[body.block], body.elem_begin, body.elem_end, vx, vy, fx,
+                                      fy);
+    });
   for (const PrescribedVelocities::Fix& f : prescribed.fixes()) activity->pin(model.nodes.body[f.node]);
   rebuild_active_ranges();
 }
@@ -99,6 +109,7 @@ ExplicitSolver::ExplicitSolver(Model& model, const SolverSettings& settings,
   set_threads(settings.threads > 0 ? settings.threads
                                    : std::clamp(model.n_elements() / 2000, 1, omp_get_max_threads()));
   s.build_elements();
+  s.build_bulk_viscosity();
   s.build_masses();
   if (contact && contact->enabled) s.build_contact(*contact);
   s.control.choose_step(settings);

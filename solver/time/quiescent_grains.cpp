@@ -45,6 +45,7 @@ void ExplicitSolver::Impl::rebuild_active_ranges() {
     std::fill(nd.fx.begin() + body.node_begin, nd.fx.begin() + body.node_end, 0.0);
     std::fill(nd.fy.begin() + body.node_begin, nd.fy.begin() + body.node_end, 0.0);
   }
+  clear_bulk_of_inactive();
   activity_generation = activity->generation();
   mirror.invalidate();  // woken bodies were placed; their pairs are stale
   if (contact) contact->set_active_bodies(&activity->active_mask());
@@ -137,6 +138,13 @@ bool ExplicitSolver::Impl::try_jump() {
 void ExplicitSolver::Impl::wake_grains(Real t) {
   activity->wake_due(model, t, control.dt);
   energy.deactivation_sum -= activity->take_restored_energy();
+  // What modal damping took while they slept left the deactivation term
+  // into bulk viscosity's (bulk off: no modal damping, exactly 0).
+  const Real damped = activity->take_modal_dissipation();
+  if (damped != 0) {
+    energy.deactivation_sum -= damped;
+    energy.bulk_sum += damped;
+  }
 }
 
 // Internal forces of body b's elements at positions x, y into fx, fy (global

@@ -10,15 +10,29 @@
 #include "solver/core/printf_format.hpp"
 
 namespace granfem {
-void StepControl::set_element_limit(const std::vector<ElementReference>& refs) {
+void StepControl::set_element_limit(const std::vector<ElementReference>& refs,
+                                    const std::vector<BulkViscosityBlock>* bulk) {
   stable_dt = std::numeric_limits<Real>::infinity();
+  const bool damped = bulk && !bulk->empty();
   for (size_t b = 0; b < refs.size(); ++b) {
     Real dtb = std::numeric_limits<Real>::infinity();
     for (Index e = 0; e < refs[b].n; ++e) {
-      const Real dte = 2.0 / refs[b].omega_max[e];
+      Real factor = 1.0;
+      if (damped) {
+        // The linear term's damping ratio of the element's highest mode,
+        // xi = Q2 omega_max l / (2 c) = rho Q2 c omega_max l / (2 rho c^2)
+        // (bulk_viscosity_damping_ratio), l = sqrt(area): Q2 x sqrt(2) for a
+        // square quad, far more for a sliver, whose l is its long side.
+        const BulkViscosityBlock& bv = (*bulk)[b];
+        const Real xi =
+            bv.rho_q2c * refs[b].omega_max[e] * std::sqrt(bv.area0[e]) / (2 * (refs[b].lambda + 2 * refs[b].mu));
+        factor = bulk_viscosity_step_factor(xi);
+      }
+      const Real dte = factor == 1.0 ? 2.0 / refs[b].omega_max[e] : factor * (2.0 / refs[b].omega_max[e]);
       if (dte < dtb) dtb = dte;
       if (dte < stable_dt) {
         stable_dt = dte;
+        bulk_factor = factor;
         ctrl_block = static_cast<Index>(b);
         ctrl_element = e;
       }
@@ -94,6 +108,9 @@ std::string StepControl::limited_by(const Model& model) const {
     if (bd.block == ctrl_block && ctrl_element >= bd.elem_begin && ctrl_element < bd.elem_end)
       who += " (body " + std::to_string(b) + (bd.shape.empty() ? "" : ", " + bd.shape) + ")";
   }
+  if (bulk_factor != 1.0)
+    return who + ": (2 / omega_max) x " + format_printf("%.4f", bulk_factor) +
+           " (bulk viscosity's damped limit) = " + format_printf("%.4e", elements_dt) + " s";
   return who + ": 2 / omega_max = " + format_printf("%.4e", elements_dt) + " s";
 }
 
