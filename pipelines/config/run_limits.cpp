@@ -8,6 +8,7 @@
 
 #include "pipelines/config/config_error.hpp"
 #include "pipelines/config/json_reader.hpp"
+#include "solver/scene/grain_shapes.hpp"
 
 namespace granfem::config {
 namespace {
@@ -108,6 +109,24 @@ void check_element_sizes(const RunConfig& c) {
   check("/scene/cell/top/element_size", c.scene.cell.top.element_size);
 }
 
+// Every grain kind's mesh, built as the scene builder will build it: a mesh
+// that cannot be run stably (an element angle or aspect outside the quality
+// limits, an inverted element) is refused here, with the kind and the reason,
+// before any folder is made.
+void check_grain_meshes(const RunConfig& c) {
+  for (std::size_t i = 0; i < c.scene.grains.size(); ++i) {
+    try {
+      (void)make_grain_mesh(c.scene.grains[i], c.scene.grain_area, static_cast<Index>(i), c.scene.mesh_quality);
+    } catch (const Error& e) {
+      const MeshQualityLimits& q = c.scene.mesh_quality;
+      throw ConfigError("/scene/grains/" + std::to_string(i) + ": its mesh cannot be run: " + e.what() +
+                        " (allowed: element angles in [" + format_number(q.min_angle_deg) + ", " +
+                        format_number(q.max_angle_deg) +
+                        "] deg, edge aspect ratio <= " + format_number(q.max_aspect_ratio) + ", no inverted element)");
+    }
+  }
+}
+
 // An upper bound on the run's step [s]: dt_fixed when set, else the safety
 // factor times the element bound, or a mass-scaling target above it.
 Real step_upper_bound(const RunConfig& c, Real element_dt) {
@@ -124,6 +143,7 @@ void check_run_limits(const RunConfig& c) {
   const Real element_dt = check_materials(c);
   check_cell(c);
   check_element_sizes(c);
+  check_grain_meshes(c);
   if (!std::isfinite(element_dt)) return;  // no grain material (documenting)
   const Real dt_hi = step_upper_bound(c, element_dt);
   const Real steps = c.solver.t_end / dt_hi;

@@ -29,6 +29,11 @@ TEST(CliRunLimits, ImpossibleRunsExitTwoWithTheirPointer) {
                  "config error: /scene/cell/length = 1e+308: must be <= 1e+06 grain diameters");
   expect_refused(d, R"({"scene": {"grain_area": 1e-300}})",
                  "config error: /scene/grain_area = 1e-300: must be in [1e-18, 1e+06] [m^2]");
+  // A 10 degree diamond: its rhombic elements' angles are below the quality
+  // limit (the scene builder's own refusal, now before anything is written).
+  expect_refused(d, R"({"scene": {"grains": [{"shape": "diamond", "diamond_angle": 0.17}]}})",
+                 "config error: /scene/grains/0: its mesh cannot be run: mesh quality: grain kind 0 (diamond): "
+                 "element 0 has minimum angle 9.74 deg < limit 15 deg");
 }
 
 // Each number of the tiny scene set to 1e308 and to 1e-300 (~1 s a run): the
