@@ -7,6 +7,7 @@
 #include "pipelines/nightly/figure_changes.hpp"
 #include "pipelines/nightly/night_snapshot.hpp"
 #include "pipelines/output/atomic_file.hpp"
+#include "pipelines/output/json_file.hpp"
 
 namespace granfem::nightly {
 
@@ -42,16 +43,6 @@ std::string num(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.6g", v);
   return b;
-}
-
-json read_or_null(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) return nullptr;
-  try {
-    return json::parse(in);
-  } catch (const json::exception&) {
-    return nullptr;
-  }
 }
 
 std::string text_of(const fs::path& p) {
@@ -116,8 +107,8 @@ std::string figure_cell(const FigureChange& f) {
 // One run's card. [in] entry: its nightly.json entry; dir: its folder.
 Card run_card(const fs::path& out, const json& entry, const fs::path& dir) {
   Card c;
-  const json rep = read_or_null(dir / "report.json");
-  const json prev = read_or_null(previous_dir(out) / fs::relative(dir, out) / "report.json");
+  const json rep = output::read_json_or_null(dir / "report.json");
+  const json prev = output::read_json_or_null(previous_dir(out) / fs::relative(dir, out) / "report.json");
   const std::string rel = fs::relative(dir, out).generic_string();
   const std::string status = entry.value("status", "?");
   std::string& h = c.html;
@@ -235,7 +226,7 @@ json write_report_page(const NightlyPlan& plan, const json& summary) {
       continue;
     }
     const fs::path cout = c.value("out", "");
-    const json sweep = read_or_null(cout / "sweep.json");
+    const json sweep = output::read_json_or_null(cout / "sweep.json");
     if (sweep.is_object() && !sweep.value("figures", json::array()).empty()) {
       std::string figs;
       for (const auto& f : sweep["figures"]) {
@@ -252,7 +243,7 @@ json write_report_page(const NightlyPlan& plan, const json& summary) {
       ++runs;
       failed += r.value("status", "") == "ok" ? 0 : 1;
       const fs::path dir = r.value("folder", "");
-      seconds += stage_seconds(read_or_null(dir / "report.json"));
+      seconds += stage_seconds(output::read_json_or_null(dir / "report.json"));
       const Card card = run_card(out, r, dir);
       cards += card.html;
       for (const auto& f : card.changed) changes["changed_figures"].push_back(f);

@@ -12,6 +12,7 @@
 #include "pipelines/nightly/nightly_collect.hpp"
 #include "pipelines/nightly/slurm_commands.hpp"
 #include "pipelines/output/atomic_file.hpp"
+#include "pipelines/output/json_file.hpp"
 #include "solver/core/errors.hpp"
 
 namespace granfem::nightly {
@@ -23,16 +24,6 @@ namespace {
 
 fs::path slurm_dir(const fs::path& out) { return state_dir(out) / "slurm"; }
 fs::path job_file(const fs::path& out) { return slurm_dir(out) / "job.json"; }
-
-json read_json_or_null(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) return nullptr;
-  try {
-    return json::parse(in);
-  } catch (const json::exception&) {
-    return nullptr;
-  }
-}
 
 // The script every array task runs: the planned run of its index.
 fs::path write_task_script(const NightlyPlan& plan) {
@@ -126,7 +117,7 @@ TaskResources estimate_resources(const NightlyPlan& plan, const SlurmOptions& op
   bool all_known = true;
   for (const auto& p : plan.runs) {
     r.cpus_per_task = std::max(r.cpus_per_task, p.threads);
-    const json rep = read_json_or_null(p.dir / "report.json");
+    const json rep = output::read_json_or_null(p.dir / "report.json");
     long long elements = 0;
     double seconds = -1;
     if (rep.is_object() && rep.contains("scene") && rep["scene"].is_object() && rep.contains("stages")) {
@@ -194,7 +185,7 @@ int slurm_night(const NightlyPlan& plan, const SlurmOptions& opt) {
 }
 
 int slurm_collect(const fs::path& out) {
-  const json job = read_json_or_null(job_file(out));
+  const json job = output::read_json_or_null(job_file(out));
   if (!fs::exists(plan_file(out))) {
     std::fprintf(stderr, "granfem nightly --collect: %s holds no planned night (%s missing)\n", out.string().c_str(),
                  plan_file(out).string().c_str());

@@ -3,25 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 #include <vector>
 
 #include "pipelines/run/block_statistics.hpp"
+#include "tests/support/gauss_samples.hpp"
 
 namespace granfem::run {
 namespace {
 
-// Gaussian samples from a fixed seed (Box-Muller on the 64-bit Mersenne
-// twister, whose sequence the standard fixes: the same numbers everywhere).
-struct Gauss {
-  std::mt19937_64 rng;
-  explicit Gauss(std::uint64_t seed) : rng(seed) {}
-  Real operator()() {
-    const Real u1 = (static_cast<Real>(rng() >> 11) + 0.5) * 0x1.0p-53;
-    const Real u2 = (static_cast<Real>(rng() >> 11) + 0.5) * 0x1.0p-53;
-    return std::sqrt(-2 * std::log(u1)) * std::cos(6.283185307179586 * u2);
-  }
-};
+using test_support::Gauss;
 
 TEST(BlockStatistics, IndependentSamplesGiveTheirMeanAndSigmaOverRootN) {
   const Real mu = 3, sigma = 2;

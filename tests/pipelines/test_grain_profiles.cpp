@@ -4,23 +4,15 @@
 
 #include <cmath>
 #include <filesystem>
-#include <random>
 
 #include "pipelines/output/csv_table.hpp"
 #include "pipelines/run/grain_profile_sampler.hpp"
+#include "tests/support/gauss_samples.hpp"
 
 namespace granfem::run {
 namespace {
 
-struct Gauss {  // Box-Muller on the standard's fixed mt19937_64 sequence
-  std::mt19937_64 rng;
-  explicit Gauss(std::uint64_t seed) : rng(seed) {}
-  Real operator()() {
-    const Real u1 = (static_cast<Real>(rng() >> 11) + 0.5) * 0x1.0p-53;
-    const Real u2 = (static_cast<Real>(rng() >> 11) + 0.5) * 0x1.0p-53;
-    return std::sqrt(-2 * std::log(u1)) * std::cos(6.283185307179586 * u2);
-  }
-};
+using test_support::Gauss;
 
 TEST(GrainProfiles, KnownMeansStandardErrorsAndAnEmptyBin) {
   // Gap H = 3 m in 3 bins, U = 2 m/s. Bin 0: 4 grains a sample with
