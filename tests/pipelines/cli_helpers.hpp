@@ -4,11 +4,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -75,6 +79,36 @@ inline std::string tiny_with(const std::string& overlay) {
   nlohmann::json base = nlohmann::json::parse(in);
   base.merge_patch(nlohmann::json::parse(overlay));
   return base.dump(2);
+}
+
+// Runs granfem with args as a child process and sends it sig as soon as a
+// checkpoint (*.ckpt) whose name sorts after `after` is in folder watch
+// (within 60 s). [out] sent: whether it was. Returns the child's wait status.
+inline int signal_at_checkpoint(const std::vector<std::string>& args, const std::filesystem::path& watch,
+                                const std::string& after, int sig, bool& sent) {
+  namespace fs = std::filesystem;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const std::string exe = granfem_exe();
+    std::vector<char*> argv{const_cast<char*>(exe.c_str())};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(exe.c_str(), argv.data());
+    ::_exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  sent = false;
+  while (!sent && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    std::error_code ec;
+    if (fs::is_directory(watch, ec))
+      for (const auto& e : fs::directory_iterator(watch, ec))
+        sent |= e.path().extension() == ".ckpt" && e.path().filename().string() > after;
+  }
+  if (sent) ::kill(pid, sig);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
 }
 
 }  // namespace granfem_test

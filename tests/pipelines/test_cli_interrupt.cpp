@@ -25,28 +25,7 @@ const char* long_run = R"({"solver": {"t_end": "5 ms", "threads": 1},
 // Starts `granfem ARGS...` as a child, sends `sig` as soon as a checkpoint
 // exists under `watch`, and returns the child's wait status.
 int run_and_signal(const std::vector<std::string>& args, const fs::path& watch, int sig, bool& sent) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const std::string exe = granfem_exe();
-    std::vector<char*> argv{const_cast<char*>(exe.c_str())};
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(exe.c_str(), argv.data());
-    ::_exit(127);
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  sent = false;
-  while (!sent && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    std::error_code ec;
-    if (fs::is_directory(watch, ec))
-      for (const auto& e : fs::directory_iterator(watch, ec))
-        if (e.path().extension() == ".ckpt") sent = true;
-  }
-  if (sent) ::kill(pid, sig);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return status;
+  return signal_at_checkpoint(args, watch, "", sig, sent);
 }
 
 }  // namespace

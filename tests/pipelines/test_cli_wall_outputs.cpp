@@ -151,25 +151,10 @@ TEST(CliWallOutputs, ResumeKeepsWallLoadsAndGrainProfilesBitForBit) {
   const fs::path ref = d.path / "ref", run = d.path / "run";
   ASSERT_EQ(
       granfem_test::granfem("run " + cfg.string() + " --out " + ref.string() + " --quiet", d.path / "log_ref").code, 0);
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const std::string exe = granfem_exe();
-    ::execl(exe.c_str(), exe.c_str(), "run", cfg.c_str(), "--out", run.c_str(), "--quiet", static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  const auto t0 = std::chrono::steady_clock::now();
+  // Kill it as soon as its second checkpoint is on disk.
   bool have = false;
-  while (!have && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(50)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    std::error_code ec;
-    if (fs::is_directory(run / "checkpoints", ec))
-      for (const auto& e : fs::directory_iterator(run / "checkpoints", ec))
-        have |= e.path().extension() == ".ckpt" && e.path().filename().string() > "checkpoint_000010000";
-  }
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
+  const int status = granfem_test::signal_at_checkpoint({"run", cfg.string(), "--out", run.string(), "--quiet"},
+                                                        run / "checkpoints", "checkpoint_000010000", SIGKILL, have);
   ASSERT_TRUE(have) << "no checkpoint appeared";
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed: the test proves nothing";
   const Result r =
