@@ -48,7 +48,9 @@ TEST(CliDamagedFiles, TruncatedNewestCheckpointResumesFromThePreviousOne) {
   EXPECT_EQ(rep["outputs"], rref["outputs"]);
   for (const auto& o : rref["outputs"]) {
     const std::string p = o;
-    if (p != "report.json") EXPECT_EQ(read_text(run / p), read_text(ref / p)) << p;  // the rewritten one too
+    if (p != "report.json") {
+      EXPECT_EQ(read_text(run / p), read_text(ref / p)) << p;  // the rewritten one too
+    }
   }
 }
 

@@ -3,6 +3,7 @@
 // its own executable).
 #pragma once
 #include <cmath>
+#include <random>
 
 #include "solver/mesh/grain_mesh.hpp"
 #include "solver/model/model.hpp"
@@ -57,6 +58,30 @@ inline Real body_mass(const Model& m, Index b) {
   Real s = 0;
   for (Index i = m.bodies[b].node_begin; i < m.bodies[b].node_end; ++i) s += m.nodes.mass[i];
   return s;
+}
+
+// A 64-element steel disk moving at the paper's wall speed, spinning at `spin`
+// (5 rad/s: the paper cell's U / R), with a random elastic velocity field of
+// `amplitude` m/s on top (the ringing a collision leaves: a 1.8 cm/s impact
+// with restitution 0.99 leaves vibration velocities of order 1e-3 m/s).
+inline void ringing_disk(Model& m, Real amplitude, Real spin = 5.0) {
+  add_disk(m, 0, 0, 0.01778, 0);
+  const Body& b = m.bodies[0];
+  Real cx = 0, cy = 0, n = 0;
+  for (Index i = b.node_begin; i < b.node_end; ++i) {
+    cx += m.nodes.x[i];
+    cy += m.nodes.y[i];
+    n += 1;
+  }
+  cx /= n;
+  cy /= n;
+  std::mt19937_64 rng(5);
+  for (Index i = b.node_begin; i < b.node_end; ++i) {
+    const Real rx = static_cast<Real>(rng() >> 11) * 0x1.0p-53 - 0.5;
+    const Real ry = static_cast<Real>(rng() >> 11) * 0x1.0p-53 - 0.5;
+    m.nodes.vx[i] += -spin * (m.nodes.y[i] - cy) + amplitude * rx;
+    m.nodes.vy[i] += spin * (m.nodes.x[i] - cx) + amplitude * ry;
+  }
 }
 
 }  // namespace granfem::contact_test

@@ -144,32 +144,10 @@ TEST(BulkViscosityModes, RingingFreeGrainDecaysAtTheLinearTermsModalRates) {
   EXPECT_LT(1 - std::exp(-rate_lo * period_lo), 1e-2);
 }
 
-// A 64-element disk moving at the paper's wall speed, spinning at 5 rad/s,
-// with a random elastic velocity field of 1e-3 m/s (as test_modal_sleep).
-void ringing_disk(Model& m) {
-  add_disk(m, 0, 0, 0.01778, 0);
-  const Body& b = m.bodies[0];
-  Real cx = 0, cy = 0, n = 0;
-  for (Index i = b.node_begin; i < b.node_end; ++i) {
-    cx += m.nodes.x[i];
-    cy += m.nodes.y[i];
-    n += 1;
-  }
-  cx /= n;
-  cy /= n;
-  std::mt19937_64 rng(5);
-  for (Index i = b.node_begin; i < b.node_end; ++i) {
-    const Real rx = static_cast<Real>(rng() >> 11) * 0x1.0p-53 - 0.5;
-    const Real ry = static_cast<Real>(rng() >> 11) * 0x1.0p-53 - 0.5;
-    m.nodes.vx[i] += -5.0 * (m.nodes.y[i] - cy) + 1e-3 * rx;
-    m.nodes.vy[i] += 5.0 * (m.nodes.x[i] - cx) + 1e-3 * ry;
-  }
-}
-
 // The grain's largest von Mises every `every` steps up to `steps`.
 std::vector<Real> vm_history(const BulkViscosity& bv, bool asleep, Step steps, Step every) {
   Model m = steel_model();
-  ringing_disk(m);
+  ringing_disk(m, 1e-3);  // contact_test_support.hpp (as test_modal_sleep)
   SolverSettings ss;
   ss.bulk_viscosity = bv;
   ss.activity.enabled = asleep;
