@@ -313,36 +313,15 @@ Index ActivityManager::n_vibrating() const {
 
 Index ActivityManager::modes_of(const Model& model, Index b) {
   if (mode_of_body_[b] != -2) return mode_of_body_[b];
-  const Nodes& nd = model.nodes;
   const Body& body = model.bodies[b];
   const Index nn = body.node_end - body.node_begin;
   if (2 * nn > kMaxModalDofs) return mode_of_body_[b] = -1;
-  // Key: element block (its kind and material decide the stiffness), then per node the arm from the mass
-  // centre and the mass. Equal keys (to 1e-12 of the size: the same mesh
-  // translated) share one mode set, as all round grains of a scene do.
-  const RigidState s = fit_rigid_motion(model, b);
-  std::vector<Real> key;
-  key.reserve(3 * nn + 1);
-  key.push_back(static_cast<Real>(body.block));
-  for (Index k = body.node_begin; k < body.node_end; ++k) {
-    key.push_back(nd.x0[k] - s.cx0);
-    key.push_back(nd.y0[k] - s.cy0);
-    key.push_back(nd.mass[k]);
-  }
-  const Real tol = 1e-12 * s.radius;
-  for (size_t m = 0; m < mode_keys_.size(); ++m) {
-    const std::vector<Real>& o = mode_keys_[m];
-    if (o.size() != key.size() || o[0] != key[0]) continue;
-    bool same = true;
-    for (size_t i = 1; i < key.size() && same; ++i) {
-      const bool is_mass = (i - 1) % 3 == 2;
-      same = std::abs(o[i] - key[i]) <= (is_mass ? 1e-12 * std::abs(key[i]) : tol);
-    }
-    if (same) return mode_of_body_[b] = static_cast<Index>(m);
-  }
+  const std::vector<Real> key = grain_mode_key(model, b);
+  for (size_t m = 0; m < mode_keys_.size(); ++m)
+    if (same_grain_mode_key(mode_keys_[m], key)) return mode_of_body_[b] = static_cast<Index>(m);
   modes_.push_back(build_grain_modes(model, b, force_));
   if (damping_) add_modal_damping(model, b, modes_.back(), damping_);
-  mode_keys_.push_back(std::move(key));
+  mode_keys_.push_back(key);
   return mode_of_body_[b] = static_cast<Index>(modes_.size()) - 1;
 }
 

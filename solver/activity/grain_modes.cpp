@@ -183,7 +183,13 @@ ModalState project_vibration(const Model& model, Index b, const RigidState& s, c
   if (!modes.damping.empty()) q.decay.assign(n, 0);
   for (Index j = 0; j < n; ++j) {
     const Real q0 = q.a[j];
-    if (modes.omega[j] > 0 && !modes.damping.empty() && modes.damping[j] > 0) {
+    if (modes.omega[j] > 0 && modes.omega[j] * dt >= 2) {
+      // A mode above the step's stability limit (a reduced-order grain's step
+      // exceeds its elements' 2 / omega_max): the grain does not carry it, and
+      // what the projection finds there is round-off, which the closed form
+      // (sin(W dt) = 0) would turn into an unbounded amplitude. Dropped.
+      q.a[j] = q.c[j] = q.w[j] = 0;
+    } else if (modes.omega[j] > 0 && !modes.damping.empty() && modes.damping[j] > 0) {
       // Damped recurrence (ModalState): roots r e^(+-i W dt), and c from
       // q(-dt) = e^(-decay dt) (a cos(W dt) - c sin(W dt)) = qm.
       const Real cdt = modes.damping[j] * dt, odt = modes.omega[j] * dt;
@@ -280,6 +286,33 @@ void add_modal_damping(const Model& model, Index b, GrainModes& modes, const Bod
     for (Index i = body.node_begin; i < body.node_end; ++i) c -= vx[i] * gx[i] + vy[i] * gy[i];
     modes.damping[j] = std::max<Real>(c, 0);
   }
+}
+
+std::vector<Real> grain_mode_key(const Model& model, Index b) {
+  const Nodes& nd = model.nodes;
+  const Body& body = model.bodies[b];
+  const RigidState s = fit_rigid_motion(model, b);
+  std::vector<Real> key;
+  key.reserve(3 * static_cast<size_t>(body.node_end - body.node_begin) + 2);
+  key.push_back(static_cast<Real>(body.block));
+  key.push_back(s.radius);
+  for (Index k = body.node_begin; k < body.node_end; ++k) {
+    key.push_back(nd.x0[k] - s.cx0);
+    key.push_back(nd.y0[k] - s.cy0);
+    key.push_back(nd.mass[k]);
+  }
+  return key;
+}
+
+bool same_grain_mode_key(const std::vector<Real>& a, const std::vector<Real>& b) {
+  if (a.size() != b.size() || a.size() < 2 || a[0] != b[0]) return false;
+  const Real tol = 1e-12 * b[1];
+  if (std::abs(a[1] - b[1]) > tol) return false;
+  for (size_t i = 2; i < b.size(); ++i) {
+    const bool is_mass = (i - 2) % 3 == 2;
+    if (std::abs(a[i] - b[i]) > (is_mass ? 1e-12 * std::abs(b[i]) : tol)) return false;
+  }
+  return true;
 }
 
 }  // namespace granfem

@@ -68,6 +68,14 @@ struct GrainModes {
 // below 1e-6 of the largest are the rigid modes and are set to 0.
 GrainModes build_grain_modes(const Model& model, Index b, const BodyForceFunction& force);
 
+// The identity of a body's mode set: its element block (kind and material
+// decide the stiffness), its bounding radius, then per node the arm from the
+// reference mass centre and the mass. Bodies of equal keys (to 1e-12 of the
+// size: the same mesh translated) share one mode set, as all round grains of
+// a scene do.
+std::vector<Real> grain_mode_key(const Model& model, Index b);
+bool same_grain_mode_key(const std::vector<Real>& a, const std::vector<Real>& b);
+
 // Fills modes.damping: c_j = -phi_j . g(phi_j), g = damping(b, phi_j) the
 // viscous forces of a velocity field phi_j (linear in it) [N/m per m/s].
 void add_modal_damping(const Model& model, Index b, GrainModes& modes, const BodyForceFunction& damping);
