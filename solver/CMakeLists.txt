@@ -9,7 +9,8 @@ file(GLOB_RECURSE GRANFEM_SOLVER_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/energy/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/contact/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/activity/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/activity/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fidelity/*.cpp)
 add_library(granfem_solver STATIC ${GRANFEM_SOLVER_SOURCES})
 granfem_layer_include_root(granfem_solver solver)
 granfem_forbid_pipeline_headers(granfem_solver)

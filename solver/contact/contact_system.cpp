@@ -321,7 +321,8 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
   I.gather(model, dt, stored_energy, friction_dissipated, damping_dissipated, wall_work);
 }
 
-Real ContactSystem::stable_step_limit(const Model& model) const {
+Real ContactSystem::stable_step_limit(const Model& model, const std::vector<Real>* node_mass,
+                                      const std::vector<Real>* node_omega) const {
   // The penalty springs add to the stiffness; by Weyl's inequality the highest
   // frequency of the assembled system obeys omega^2 <= omega_e^2 + omega_c^2,
   // with omega_e the largest element bound at the node (the same bound the
@@ -352,10 +353,12 @@ Real ContactSystem::stable_step_limit(const Model& model) const {
   Real dt = 1e30;
   for (Index bn = 0; bn < S.n_nodes(); ++bn) {
     const Index nd = S.node[bn];
-    const Real m = model.nodes.mass[nd];
+    const bool replaced = node_mass && (*node_mass)[nd] > 0;
+    const Real m = replaced ? (*node_mass)[nd] : model.nodes.mass[nd];
+    const Real w = replaced ? (*node_omega)[nd] : we[nd];
     if (!(m > 0)) continue;  // masses not assembled yet: no bound from this node
     const Real wc2 = 2 * (1 + smooth_segment_motion_weight) * kscale * S.node_stiffness[bn] / m;
-    dt = std::min(dt, 2 / std::sqrt(we[nd] * we[nd] + wc2));
+    dt = std::min(dt, 2 / std::sqrt(w * w + wc2));
   }
   return dt;
 }

@@ -64,8 +64,12 @@ class ContactSystem {
                   Real& wall_work);
 
   // Largest step the penalty springs allow [s] (so contact stiffness never
-  // silently breaks stability).
-  Real stable_step_limit(const Model& model) const;
+  // silently breaks stability). node_mass, node_omega (optional, per node):
+  // where node_mass > 0 it replaces the node's lumped mass and node_omega the
+  // elements' bound there (a reduced-order grain's effective mass and its
+  // highest retained mode).
+  Real stable_step_limit(const Model& model, const std::vector<Real>* node_mass = nullptr,
+                         const std::vector<Real>* node_omega = nullptr) const;
 
   // Only bodies whose mask entry is non-zero take part (quiescent grains are
   // out of reach of everything by construction, and their nodes are not kept

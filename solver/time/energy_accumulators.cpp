@@ -22,13 +22,14 @@ void EnergyAccumulators::set_scales(const Model& model) {
 }
 
 void EnergyAccumulators::record(Real kinetic, Real kinetic_mean, Real d_tail, Real r_tail,
-                                const corotational::Energies& elements, Real contact_stored, Step n) {
+                                const corotational::Energies& elements, Real contact_stored, Step n,
+                                Real bulk_tail) {
   const Real w_tail = -0.5 * wall_work_step;
   if (!ledger_started) {
     damping_tail0 = d_tail;
     reaction_tail0 = r_tail;
     wall_tail0 = w_tail;
-    bulk_tail0 = bulk_sum;
+    bulk_tail0 = bulk_sum + bulk_tail;
   }
   EnergyLedger& l = ledger;
   l.deactivation = deactivation_sum;
@@ -39,7 +40,7 @@ void EnergyAccumulators::record(Real kinetic, Real kinetic_mean, Real d_tail, Re
   l.contact = contact_stored;
   l.friction_dissipated = contact_friction;
   l.damping_dissipated = damping_sum + d_tail - damping_tail0 + contact_damping;
-  l.bulk_viscosity_dissipated = bulk_sum - bulk_tail0;
+  l.bulk_viscosity_dissipated = bulk_sum + bulk_tail - bulk_tail0;
   l.external_work = wall_work + w_tail - wall_tail0 + reaction_sum + r_tail - reaction_tail0;
   if (!ledger_started) {
     l.initial_total = l.kinetic + l.internal + l.hourglass + l.contact + l.friction_dissipated + l.damping_dissipated +

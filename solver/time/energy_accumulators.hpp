@@ -53,8 +53,10 @@ struct EnergyAccumulators {
   // difference form) and its step-mean form, the damping and reaction tails
   // dt/2 g_n . v^{n-1/2} [J], the element energies and the contact energy
   // stored now. The first pass fixes the start tails and the initial total.
+  // bulk_tail: the tail dt/2 g_n . v^{n-1/2} of a viscous force averaged
+  // over the half steps that books in bulk_sum (reduced grains' modal damping).
   void record(Real kinetic, Real kinetic_mean, Real damping_tail, Real reaction_tail,
-              const corotational::Energies& elements, Real contact_stored, Step n);
+              const corotational::Energies& elements, Real contact_stored, Step n, Real bulk_tail = 0);
 
   // An alarm of the ledger as it stands: a term not finite, unstable growth,
   // or a balance error above the alarm (SolverSettings). Empty when none;

@@ -142,10 +142,11 @@ void ExplicitSolver::Impl::add_contact_forces() {
   // Only the active nodes: contact touches no quiescent grain, whose forces
   // were zeroed when it went to sleep (rebuild_active_ranges), so the
   // whole-array fill (8 % of a skipping step, perf) is not needed.
-  for (const IndexRange& r : node_ranges) {
-    std::fill(nd.fx.begin() + r.begin, nd.fx.begin() + r.end, 0.0);
-    std::fill(nd.fy.begin() + r.begin, nd.fy.begin() + r.end, 0.0);
-  }
+  for (const std::vector<IndexRange>* ranges : {&node_ranges, &reduced_node_ranges})
+    for (const IndexRange& r : *ranges) {
+      std::fill(nd.fx.begin() + r.begin, nd.fx.begin() + r.end, 0.0);
+      std::fill(nd.fy.begin() + r.begin, nd.fy.begin() + r.end, 0.0);
+    }
   Real stored = 0, fric = 0, damp = 0, work = 0;
   contact->add_forces(model, control.dt, stored, fric, damp, work);
   contact_stored = stored;
@@ -208,9 +209,19 @@ void ExplicitSolver::Impl::ledger_pass() {
     kinetic += q;
     kinetic_mean += q;
   }
+  corotational::Energies elements = elem_energy;
+  Real modal_tail = 0;
+  if (reduced) {  // the reduced grains' own coordinates (reduced_grains.hpp)
+    const ReducedLedgerTerms rt = reduced->ledger_terms(model, cd, alpha);
+    kinetic += rt.kinetic;
+    kinetic_mean += rt.kinetic_mean;
+    d_tail += rt.damping_tail;
+    elements.internal += rt.strain;
+    modal_tail = rt.modal_tail;
+  }
   Real r_tail = 0;
   prescribed.ledger_terms(nd, cd, inv_mass, alpha, kinetic, d_tail, r_tail);
-  energy.record(kinetic, kinetic_mean, d_tail, r_tail, elem_energy, contact_stored, step);
+  energy.record(kinetic, kinetic_mean, d_tail, r_tail, elements, contact_stored, step, modal_tail);
   ++counters.ledger_passes;
 }
 

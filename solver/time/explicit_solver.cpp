@@ -72,7 +72,7 @@ void ExplicitSolver::Impl::build_masses() {
 void ExplicitSolver::Impl::build_contact(const ContactSettings& contact_settings) {
   contact = std::make_unique<ContactSystem>(model, contact_settings);
   contact->set_threads(threads);
-  control.add_contact_limit(model, *contact);
+  control.add_contact_limit(model, *contact, reduced.get(), settings.fidelity.engaged_nodes);
 }
 
 void ExplicitSolver::Impl::build_activity() {
@@ -88,11 +88,7 @@ void ExplicitSolver::Impl::build_activity() {
       [this](Index b, const Real* x, const Real* y, Real* fx, Real* fy) { body_internal_forces(b, x, y, fx, fy); });
   if (!bulk.empty())  // kept vibrations damped as the element run damps them (bulk viscosity's linear term)
     activity->set_damping_function([this](Index b, const Real* vx, const Real* vy, Real* fx, Real* fy) {
-      const Body& body = model.bodies[b];
-      std::fill(fx + body.node_begin, fx + body.node_end, 0.0);
-      std::fill(fy + body.node_begin, fy + body.node_end, 0.0);
-      bulk_viscosity_reference_forces(refs[body.block], bulk[body.block], body.elem_begin, body.elem_end, vx, vy, fx,
-                                      fy);
+      body_viscous_forces(b, vx, vy, fx, fy);
     });
   for (const PrescribedVelocities::Fix& f : prescribed.fixes()) activity->pin(model.nodes.body[f.node]);
   rebuild_active_ranges();
@@ -111,6 +107,15 @@ ExplicitSolver::ExplicitSolver(Model& model, const SolverSettings& settings,
   s.build_elements();
   s.build_bulk_viscosity();
   s.build_masses();
+  s.build_reduced();
+  if (settings.threads <= 0 && s.reduced) {
+    // The same rule over the elements the step updates: the reduced grains'
+    // are none of them (a team that only shares contact spins at its barrier).
+    Index fem_elements = 0;
+    for (Index b = 0; b < model.n_bodies(); ++b)
+      if (!s.reduced->reduced(b)) fem_elements += model.bodies[b].elem_end - model.bodies[b].elem_begin;
+    set_threads(std::clamp(fem_elements / 2000, 1, omp_get_max_threads()));
+  }
   if (contact && contact->enabled) s.build_contact(*contact);
   s.control.choose_step(settings);
   s.prescribed.merge(model);
@@ -190,6 +195,16 @@ void ExplicitSolver::update_stresses() {
       element_stresses(s.refs[b], x, y, begin, end, s.model.blocks[b]);
     }
   });
+  // Rigid grains carry no stress: exactly 0, not the round-off of a rigid placement.
+  if (!s.reduced) return;
+  for (Index b = 0; b < s.model.n_bodies(); ++b) {
+    if (s.reduced->model_of(b) != GrainModelKind::rigid) continue;
+    const Body& body = s.model.bodies[b];
+    ElementBlock& blk = s.model.blocks[body.block];
+    const auto np = static_cast<std::ptrdiff_t>(points_per_element(blk.kind));
+    for (std::vector<Real>* v : {&blk.sxx, &blk.syy, &blk.sxy, &blk.szz})
+      std::fill(v->begin() + body.elem_begin * np, v->begin() + body.elem_end * np, 0.0);
+  }
 }
 
 void ExplicitSolver::von_mises(std::vector<Real>& out) const {
@@ -219,6 +234,7 @@ Real ExplicitSolver::von_mises_of(Index block, Index element) const {
   Impl& s = *impl_;
   s.sync_quiescent_nodes();
   ElementBlock& blk = s.model.blocks.at(block);
+  if (s.reduced && !blk.body.empty() && s.reduced->model_of(blk.body.at(element)) == GrainModelKind::rigid) return 0;
   element_stresses(s.refs.at(block), s.model.nodes.x.data(), s.model.nodes.y.data(), element, element + 1, blk);
   const int np = points_per_element(blk.kind);
   Real a = 0, b = 0, c = 0, d = 0;
@@ -299,8 +315,34 @@ void ExplicitSolver::wall_loads(std::vector<WallLoad>& out) const {
     out.push_back(resolve_wall_load(s.name, true, rx, ry, s.nx, s.ny, m.thickness, s.length));
   }
 }
+void ExplicitSolver::wall_impulses(std::vector<WallLoad>& out) const {
+  const Model& m = impl_->model;
+  out.clear();
+  for (std::size_t w = 0; w < m.walls.size(); ++w) {
+    const RigidWall& wall = m.walls[w];
+    const WallResultant g = w < impl_->wall_impulse.size() ? impl_->wall_impulse[w] : WallResultant{};
+    out.push_back(resolve_wall_load(wall.name, false, g.fx, g.fy, wall.nx, wall.ny, m.thickness, wall.length));
+  }
+}
 const Model& ExplicitSolver::model() const { return impl_->model; }
 const ExplicitSolver::Counters& ExplicitSolver::counters() const { return impl_->counters; }
+
+GrainModelKind ExplicitSolver::grain_model(Index body) const {
+  return impl_->reduced ? impl_->reduced->model_of(body) : GrainModelKind::fem;
+}
+Index ExplicitSolver::grain_modes(Index body) const { return impl_->reduced ? impl_->reduced->modes_of(body) : 0; }
+ExplicitSolver::FidelityCounts ExplicitSolver::fidelity_counts() const {
+  const Impl& s = *impl_;
+  FidelityCounts c;
+  c.fem_grain_steps = s.fem_grain_steps;
+  if (s.reduced) {
+    c.modal_grain_steps = s.reduced->grain_steps(GrainModelKind::modal);
+    c.rigid_grain_steps = s.reduced->grain_steps(GrainModelKind::rigid);
+    c.max_engaged_nodes = s.reduced->max_engaged_nodes();
+    c.projection_dropped = s.reduced->dropped_energy();
+  }
+  return c;
+}
 Step ExplicitSolver::mirror_element_passes() const { return impl_->mirror.reads(); }
 
 }  // namespace granfem

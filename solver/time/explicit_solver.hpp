@@ -129,6 +129,11 @@ class ExplicitSolver {
   // the current state) and then every deformable wall strip (Model::wall_strips
   // order, the face reaction of the last step) (wall_loads.hpp). [out] out.
   void wall_loads(std::vector<WallLoad>& out) const;
+  // The same walls' impulse on the grains since the start, sum over the
+  // steps of G^n dt, resolved like a load (fn, ft [N s/m]; sigma, tau
+  // [Pa s]): the difference of two readings over their time span is the
+  // wall's mean load over that window. Rigid walls only. [out] out.
+  void wall_impulses(std::vector<WallLoad>& out) const;
 
   ContactSystem* contact();  // nullptr when contact is off
   const Model& model() const;
@@ -143,6 +148,18 @@ class ExplicitSolver {
                              // each over a whole number of steps
   };
   const Counters& counters() const;
+
+  // The fidelity ladder (SolverSettings::fidelity): the model of each body
+  // and what each model did. Grain-steps count the steps each body was
+  // advanced by its model (a sleeping grain's steps count for none).
+  GrainModelKind grain_model(Index body) const;
+  Index grain_modes(Index body) const;  // K of a modal grain (0 otherwise)
+  struct FidelityCounts {
+    Step fem_grain_steps = 0, modal_grain_steps = 0, rigid_grain_steps = 0;
+    Index max_engaged_nodes = 0;  // most boundary nodes of one reduced grain loaded in one step
+    Real projection_dropped = 0;  // kinetic energy outside the retained modes at projections [J/m]
+  };
+  FidelityCounts fidelity_counts() const;
   // Element passes whose quad4_1pt blocks read the coordinate mirror
   // (SolverSettings::coordinate_mirror; since construction or restore, not saved).
   Step mirror_element_passes() const;

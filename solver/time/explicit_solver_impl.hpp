@@ -25,6 +25,7 @@
 #include "solver/contact/contact_system.hpp"
 #include "solver/elements/corotational_kernel.hpp"
 #include "solver/elements/element_reference.hpp"
+#include "solver/fidelity/reduced_grains.hpp"
 #include "solver/model/node_corner_map.hpp"
 #include "solver/time/central_difference.hpp"
 #include "solver/time/coordinate_mirror.hpp"
@@ -94,6 +95,11 @@ struct ExplicitSolver::Impl {
   bool forces_valid = false, forces_have_energy = false;
   corotational::Energies elem_energy;
   Real contact_stored = 0;
+  // Per rigid wall, the impulse it gave the grains since the start, sum of
+  // G^n dt over the steps [N s per thickness b]: the time average of a
+  // wall's load over any window, which a sample of the force at one instant
+  // (contacts last microseconds) does not resolve.
+  std::vector<WallResultant> wall_impulse;
   // Per-step scratch of the node update, kept to avoid allocating every step.
   std::vector<int> step_bad;
   std::vector<Real> step_mvv;
@@ -115,6 +121,14 @@ struct ExplicitSolver::Impl {
   std::vector<std::vector<IndexRange>> elem_ranges;  // per block
   std::vector<IndexRange> node_ranges;
   Index n_active_elements = 0;
+  Index n_active_fem_bodies = 0;  // grains the element update advances this step
+
+  // ---- reduced-order grains (solver/fidelity/): null when every grain is
+  // fem. Their elements and nodes are in none of the ranges above; their
+  // nodes' contact forces are cleared over reduced_node_ranges.
+  std::unique_ptr<ReducedGrains> reduced;
+  std::vector<IndexRange> reduced_node_ranges;
+  Step fem_grain_steps = 0;
   bool quiescent_nodes_stale = false;
   // Time: t_base + (step - step_base) dt; a jump between contacts moves the base.
   Real t_base = 0;
@@ -134,6 +148,7 @@ struct ExplicitSolver::Impl {
   void build_contact(const ContactSettings& contact_settings);
   void build_activity();
   void build_bulk_viscosity();  // bulk_viscosity_state.cpp
+  void build_reduced();         // reduced_grain_phase.cpp
 
   // ---- the step (explicit_step.cpp): advance() runs the phases in order.
   void advance();
@@ -147,6 +162,8 @@ struct ExplicitSolver::Impl {
   void added_mass_damping(Real& mvv);
   void check_node_pass() const;
   void advance_quiescent_grains();
+  void advance_reduced_grains();  // reduced_grain_phase.cpp
+  void ranges_from_mask(const std::vector<std::uint8_t>* active);
   void advance_boundaries(const StepPlan& p);
   void wrap_periodic(bool patch_xy);
   void end_step(const StepPlan& p);
@@ -178,6 +195,7 @@ struct ExplicitSolver::Impl {
   bool try_jump();
   void wake_grains(Real t);
   void body_internal_forces(Index b, const Real* x, const Real* y, Real* fx, Real* fy);
+  void body_viscous_forces(Index b, const Real* vx, const Real* vy, Real* fx, Real* fy);  // reduced_grain_phase.cpp
   void sync_quiescent_nodes();
 };
 

@@ -9,7 +9,9 @@
 //                       element forces and the contact forces
 //   advance_grains      each kind of grain moves: the deformable (finite-
 //                       element) grains by the node update with the prescribed
-//                       motion, the quiescent ones by their exact rigid flight
+//                       motion, the reduced-order (modal, rigid) ones in their
+//                       own coordinates, the quiescent ones by their exact
+//                       rigid flight
 //   advance_boundaries  the walls move, bodies wrap across the periodic seam
 //   end_step            the step count, the forces marked stale
 #include <algorithm>
@@ -66,10 +68,12 @@ void ExplicitSolver::Impl::step_forces(const StepPlan& p) {
 // (a reduced-order grain) adds its advance here, over its own grains.
 void ExplicitSolver::Impl::advance_grains(const StepPlan& p) {
   update_deformable_grains(p);
+  advance_reduced_grains();
   advance_quiescent_grains();
 }
 
 void ExplicitSolver::Impl::update_deformable_grains(const StepPlan& p) {
+  fem_grain_steps += n_active_fem_bodies;
   prescribed.save(model.nodes);  // x^n, v^{n-1/2} for the reaction work
   Real mvv = update_nodes(p);
   prescribed_motion(p, mvv);
@@ -161,11 +165,22 @@ void ExplicitSolver::Impl::advance_quiescent_grains() {
 }
 
 void ExplicitSolver::Impl::advance_boundaries(const StepPlan& p) {
+  if (contact) {  // the walls' impulse over this step: G^n dt
+    const std::vector<WallResultant>& g = contact->wall_resultants();
+    wall_impulse.resize(model.walls.size());
+    for (size_t w = 0; w < g.size() && w < wall_impulse.size(); ++w) {
+      wall_impulse[w].fx += g[w].fx * control.dt;
+      wall_impulse[w].fy += g[w].fy * control.dt;
+    }
+  }
   for (RigidWall& w : model.walls) {
     w.ux += w.vx * control.dt;
     w.uy += w.vy * control.dt;
   }
-  if (model.periodic_x) wrap_periodic(p.write_xy);
+  if (model.periodic_x) {
+    wrap_periodic(p.write_xy);
+    if (reduced) reduced->wrap_periodic(model);
+  }
 }
 
 void ExplicitSolver::Impl::end_step(const StepPlan& p) {
@@ -186,6 +201,7 @@ void ExplicitSolver::Impl::wrap_periodic(bool patch_xy) {
     const Body& b = model.bodies[id];
     if (b.node_end <= b.node_begin) continue;
     if (activity && !activity->active(id)) continue;  // wraps its own rigid state
+    if (reduced && reduced->reduced(id)) continue;      // wraps its own mass centre
     Real m = 0, mx = 0;
     for (Index i = b.node_begin; i < b.node_end; ++i) {
       m += nd.mass[i];

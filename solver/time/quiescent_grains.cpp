@@ -11,31 +11,53 @@
 namespace granfem {
 
 void ExplicitSolver::Impl::all_active_ranges() {
+  if (reduced) {
+    ranges_from_mask(nullptr);
+    return;
+  }
+  n_active_fem_bodies = model.n_bodies();
   elem_ranges.assign(refs.size(), {});
   for (size_t b = 0; b < refs.size(); ++b) elem_ranges[b].push_back({0, refs[b].n});
   node_ranges.assign(1, {0, model.nodes.n_nodes()});
   n_active_elements = model.n_elements();
 }
 
-// Active bodies' element and node ranges, adjacent bodies merged.
-void ExplicitSolver::Impl::rebuild_active_ranges() {
+// The active bodies' element and node ranges (active: nullptr = every body),
+// adjacent bodies merged; reduced grains' nodes in reduced_node_ranges (their
+// elements in no range), and the reduced grains told which are advanced.
+void ExplicitSolver::Impl::ranges_from_mask(const std::vector<std::uint8_t>* active) {
   elem_ranges.assign(refs.size(), {});
   node_ranges.clear();
+  reduced_node_ranges.clear();
   n_active_elements = 0;
+  n_active_fem_bodies = 0;
+  const auto add_nodes = [](std::vector<IndexRange>& ranges, const Body& body) {
+    if (!ranges.empty() && ranges.back().end == body.node_begin)
+      ranges.back().end = body.node_end;
+    else
+      ranges.push_back({body.node_begin, body.node_end});
+  };
   for (Index b = 0; b < model.n_bodies(); ++b) {
-    if (!activity->active(b)) continue;
+    if (active && !(*active)[b]) continue;
     const Body& body = model.bodies[b];
+    if (reduced && reduced->reduced(b)) {
+      add_nodes(reduced_node_ranges, body);
+      continue;
+    }
+    ++n_active_fem_bodies;
     auto& er = elem_ranges[body.block];
     if (!er.empty() && er.back().end == body.elem_begin)
       er.back().end = body.elem_end;
     else
       er.push_back({body.elem_begin, body.elem_end});
-    if (!node_ranges.empty() && node_ranges.back().end == body.node_begin)
-      node_ranges.back().end = body.node_end;
-    else
-      node_ranges.push_back({body.node_begin, body.node_end});
+    add_nodes(node_ranges, body);
     n_active_elements += body.elem_end - body.elem_begin;
   }
+  if (reduced) reduced->set_live(model, active, control.dt);
+}
+
+void ExplicitSolver::Impl::rebuild_active_ranges() {
+  ranges_from_mask(&activity->active_mask());
   // Quiescent nodes carry no force (add_contact_forces clears only the
   // active ranges; outputs may read nodes.fx/fy of every node).
   Nodes& nd = model.nodes;
@@ -69,8 +91,9 @@ void ExplicitSolver::Impl::activity_pre_step() {
   wake_grains(t);
   const Step interval = std::max<Step>(1, settings.activity.check_interval);
   if (step % interval == 0) {
+    if (reduced) reduced->place_all(model, control.dt);  // the check reads whole grains
     const Nodes& nd = model.nodes;
-    Real ke = activity->quiescent_kinetic_energy();
+    Real ke = activity->quiescent_kinetic_energy() + (reduced ? reduced->kinetic_energy() : 0.0);
     for (const IndexRange& r : node_ranges)
       for (Index i = r.begin; i < r.end; ++i) ke += 0.5 * nd.mass[i] * (nd.vx[i] * nd.vx[i] + nd.vy[i] * nd.vy[i]);
     const Real cell = ke + elem_energy.internal + elem_energy.hourglass + contact_stored;
@@ -136,6 +159,9 @@ bool ExplicitSolver::Impl::try_jump() {
 // Wakes the grains due at t; the vibration energy they bring back leaves the
 // ledger's deactivation term (it entered it when they fell asleep).
 void ExplicitSolver::Impl::wake_grains(Real t) {
+  // A wake refreshes the safe times from every active body's nodes: the
+  // reduced grains' interiors must be where their coordinates say.
+  if (reduced && reduced->interior_stale() && activity->next_wake_time() <= t) reduced->place_all(model, control.dt);
   activity->wake_due(model, t, control.dt);
   energy.deactivation_sum -= activity->take_restored_energy();
   // What modal damping took while they slept left the deactivation term
@@ -159,6 +185,7 @@ void ExplicitSolver::Impl::body_internal_forces(Index b, const Real* x, const Re
 }
 
 void ExplicitSolver::Impl::sync_quiescent_nodes() {
+  if (reduced && reduced->interior_stale()) reduced->place_all(model, control.dt);
   if (!activity || !quiescent_nodes_stale) return;
   activity->place_all(model, control.dt);
   quiescent_nodes_stale = false;

@@ -14,9 +14,10 @@ namespace granfem {
 namespace {
 constexpr char kSolverMagic[9] = "GFSOLVR1";
 // 2: the walls' work tail (wall_work_step, wall_tail0); 3: bulk viscosity (its
-// ledger term, running sums and per-block W arrays). Layout 2 is still read:
-// its ledger lacks the last field, bulk_viscosity_dissipated (0 then).
-constexpr std::uint32_t kSolverVersion = 3;
+// ledger term, running sums and per-block W arrays); 4: the reduced-order
+// grains' section and the element grains' grain-step count. Layout 2 is
+// still read: its ledger lacks the last field, bulk_viscosity_dissipated (0 then).
+constexpr std::uint32_t kSolverVersion = 4;
 constexpr std::uint32_t kOldestSolverVersion = 2;
 static_assert(offsetof(EnergyLedger, bulk_viscosity_dissipated) + sizeof(Real) == sizeof(EnergyLedger),
               "a layout-2 checkpoint's ledger is the ledger without its last field");
@@ -76,6 +77,7 @@ void for_each_saved(State& s, F&& f, std::uint32_t version = kSolverVersion) {
     f(s.energy.bulk_tail0);
     f(s.bulk_step);
   }
+  if (version >= 4) f(s.fem_grain_steps);
 }
 
 }  // namespace
@@ -109,6 +111,10 @@ void ExplicitSolver::save_state(std::vector<char>& out) const {
   part.clear();
   if (s.contact) s.contact->save_state(part);
   w.put_bytes(part);
+  part.clear();
+  if (s.reduced) s.reduced->save_state(part);
+  w.put_bytes(part);
+  w.put_vector(s.wall_impulse);
 }
 
 void ExplicitSolver::restore_state(const std::vector<char>& in) {
@@ -139,9 +145,16 @@ void ExplicitSolver::restore_state(const std::vector<char>& in) {
       r.get_vector(b.prev, "bulk viscosity W_{n-1}", static_cast<std::int64_t>(b.prev.size()));
       r.get_vector(b.cur, "bulk viscosity W_n", static_cast<std::int64_t>(b.cur.size()));
     }
-  std::vector<char> activity_blob, contact_blob;
+  std::vector<char> activity_blob, contact_blob, reduced_blob;
   r.get_bytes(activity_blob, "activity section");
   r.get_bytes(contact_blob, "contact section");
+  std::vector<WallResultant> wall_impulse;
+  if (r.version() >= 4) {
+    r.get_bytes(reduced_blob, "reduced-grain section");
+    r.get_vector(wall_impulse, "wall impulses");
+  }
+  if (s.reduced && reduced_blob.empty())
+    throw Error("solver state: the checkpoint has no reduced-grain section, but this run has reduced grains");
   r.finish();
   if (t.step < 0 || t.step_base > t.step) throw Error("solver state: step counters out of order (corrupt)");
 
@@ -153,6 +166,7 @@ void ExplicitSolver::restore_state(const std::vector<char>& in) {
     s.rebuild_active_ranges();
   }
   if (s.contact) s.contact->restore_state(contact_blob);
+  if (s.reduced) s.reduced->restore_state(reduced_blob);
 
   s.step = t.step;
   s.t_base = t.t_base;
@@ -166,6 +180,8 @@ void ExplicitSolver::restore_state(const std::vector<char>& in) {
   t.energy.drive_energy = s.energy.drive_energy;
   s.energy = t.energy;
   s.counters = t.counters;
+  s.fem_grain_steps = t.fem_grain_steps;
+  s.wall_impulse = std::move(wall_impulse);
   s.quiescent_nodes_stale = t.quiescent_nodes_stale;
   s.activity_generation = t.activity_generation;
   s.bulk = std::move(bulk);

@@ -3,6 +3,7 @@
 #include "solver/activity/activity_settings.hpp"
 #include "solver/core/types.hpp"
 #include "solver/elements/bulk_viscosity.hpp"
+#include "solver/fidelity/fidelity_settings.hpp"
 
 namespace granfem {
 
@@ -55,6 +56,9 @@ struct SolverSettings {
   // Bulk viscosity (solver/elements/bulk_viscosity.hpp): off unless a term is
   // set; bulk_viscosity_lsdyna is LS-DYNA's default.
   BulkViscosity bulk_viscosity;
+  // Which model advances each grain (solver/fidelity/): fem (every element,
+  // the default), modal or rigid (reduced_grains.hpp).
+  FidelitySettings fidelity;
 };
 
 }  // namespace granfem

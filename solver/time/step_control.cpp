@@ -11,12 +11,16 @@
 
 namespace granfem {
 void StepControl::set_element_limit(const std::vector<ElementReference>& refs,
-                                    const std::vector<BulkViscosityBlock>* bulk) {
+                                    const std::vector<BulkViscosityBlock>* bulk,
+                                    const std::vector<std::vector<std::uint8_t>>* skip) {
   stable_dt = std::numeric_limits<Real>::infinity();
+  block_dt.clear();
+  ctrl_block = ctrl_element = -1;
   const bool damped = bulk && !bulk->empty();
   for (size_t b = 0; b < refs.size(); ++b) {
     Real dtb = std::numeric_limits<Real>::infinity();
     for (Index e = 0; e < refs[b].n; ++e) {
+      if (skip && (*skip)[b][e]) continue;
       Real factor = 1.0;
       if (damped) {
         // The linear term's damping ratio of the element's highest mode,
@@ -39,6 +43,13 @@ void StepControl::set_element_limit(const std::vector<ElementReference>& refs,
     }
     block_dt.push_back(dtb);
   }
+  elements_dt = stable_dt;
+}
+
+void StepControl::add_mode_limit(Real d) {
+  modes_dt = d;
+  if (d < stable_dt) stable_dt = d;
+  elements_dt = stable_dt;
 }
 
 void StepControl::scale_masses(Model& model, const SolverSettings& settings, std::vector<Real>& inv_mass) {
@@ -80,7 +91,14 @@ void StepControl::scale_masses(Model& model, const SolverSettings& settings, std
   elements_dt = stable_dt;
 }
 
-void StepControl::add_contact_limit(const Model& model, const ContactSystem& contact) {
+void StepControl::add_contact_limit(const Model& model, const ContactSystem& contact, const ReducedGrains* reduced,
+                                    Real engaged_nodes) {
+  if (reduced) {  // no mass scaling with reduced grains (build_reduced refuses it)
+    std::vector<Real> mass, omega;
+    reduced->contact_bound_inputs(model.nodes.n_nodes(), engaged_nodes, mass, omega);
+    stable_dt = std::min(stable_dt, contact.stable_step_limit(model, &mass, &omega));
+    return;
+  }
   const Real mass_factor = sms ? sms->beta() : 1 + added_mass_fraction;
   if (mass_factor > 1) {
     // The penalty's bound (omega_e^2 + omega_c^2 per node) of the scaled
@@ -98,6 +116,8 @@ void StepControl::add_contact_limit(const Model& model, const ContactSystem& con
 }
 
 std::string StepControl::limited_by(const Model& model) const {
+  if (stable_dt >= elements_dt && elements_dt == modes_dt)
+    return "retained modes of the reduced grains: 2 / omega_K = " + format_printf("%.4e", modes_dt) + " s";
   if (stable_dt < elements_dt)
     return "contact penalty: " + format_printf("%.4e", stable_dt) +
            " s = 2 / sqrt(omega_e^2 + omega_c^2) at a boundary node, below the elements' " +
@@ -127,6 +147,10 @@ void StepControl::choose_step(const SolverSettings& settings) {
     }
     dt = settings.dt_fixed;
   } else {
+    if (!std::isfinite(stable_dt))
+      throw Error(
+          "nothing bounds the time step (no element grain, no retained mode and no contact): set "
+          "solver.dt_fixed");
     dt = settings.dt_safety * stable_dt;
   }
   if (!(dt > 0 && std::isfinite(dt))) throw Error("time step is not positive and finite");

@@ -7,12 +7,15 @@
 // towards a target: uniformly (every nodal mass times f) or selectively (the
 // deformation modes only, selective_mass_scaling.hpp).
 #pragma once
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
 #include "solver/contact/contact_system.hpp"
 #include "solver/core/types.hpp"
 #include "solver/elements/element_reference.hpp"
+#include "solver/fidelity/reduced_grains.hpp"
 #include "solver/model/model.hpp"
 #include "solver/time/central_difference.hpp"
 #include "solver/time/selective_mass_scaling.hpp"
@@ -33,14 +36,23 @@ struct StepControl {
   // The elements' stable step, per block and overall, with its element;
   // bulk: bulk viscosity's per-block state (nullptr or empty: none), whose
   // linear term lowers each element's step to its damped limit.
+  // skip (per block, per element; nullptr: none): elements left out (those
+  // of reduced-order grains, whose step is the retained modes').
   void set_element_limit(const std::vector<ElementReference>& refs,
-                         const std::vector<BulkViscosityBlock>* bulk = nullptr);
+                         const std::vector<BulkViscosityBlock>* bulk = nullptr,
+                         const std::vector<std::vector<std::uint8_t>>* skip = nullptr);
+  // The reduced grains' retained modes, 2 / omega_K [s] (infinity: none).
+  void add_mode_limit(Real modes_stable_dt);
+  Real modes_dt = std::numeric_limits<Real>::infinity();
   Real bulk_factor = 1;  // the controlling element's damped-limit factor [-]
   // Uniform or selective mass scaling as the settings ask (masses and inverse
   // masses scaled in place). Throws Error for contradictory settings.
   void scale_masses(Model& model, const SolverSettings& settings, std::vector<Real>& inv_mass);
   // The contact penalty's limit, of the scaled system when masses are scaled.
-  void add_contact_limit(const Model& model, const ContactSystem& contact);
+  // reduced (nullptr: none): its grains' boundary nodes count with the
+  // effective mass of their few coordinates, engaged_nodes of them at once.
+  void add_contact_limit(const Model& model, const ContactSystem& contact, const ReducedGrains* reduced = nullptr,
+                         Real engaged_nodes = 1);
   // dt: dt_fixed (refused above the stable step unless allowed) or
   // dt_safety x stable; and the update's coefficients. Throws StabilityError, Error.
   void choose_step(const SolverSettings& settings);
