@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "pipelines/config/bulk_viscosity_config.hpp"
+#include "pipelines/config/fidelity_config.hpp"
 #include "pipelines/config/element_table.hpp"
 #include "pipelines/config/json_reader.hpp"
 #include "pipelines/config/material_table.hpp"
@@ -330,6 +331,7 @@ void read_solver(const JsonReader& s, SolverSettings& st) {
             "check or recording (the same results as without); false: every step is taken");
   a.reject_unknown_keys();
   read_bulk_viscosity(s, st.bulk_viscosity);
+  read_fidelity(s, st.fidelity);
   s.reject_unknown_keys();
 }
 

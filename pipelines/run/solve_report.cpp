@@ -107,6 +107,33 @@ json ledger_json(const EnergyLedger& l, const bool bulk) {
   return j;
 }
 
+namespace {
+
+// The fidelity ladder: grains and grain-steps per model, the modes kept, the
+// contact bound's check and what stress output means for each model.
+json fidelity_report(const ExplicitSolver& solver, const FidelitySettings& settings) {
+  const Model& m = solver.model();
+  Index n[3] = {0, 0, 0};
+  json modes = json::object();
+  for (Index b = 0; b < m.n_bodies(); ++b) {
+    const GrainModelKind k = solver.grain_model(b);
+    ++n[static_cast<int>(k)];
+    if (k == GrainModelKind::modal) modes[m.bodies[b].shape] = solver.grain_modes(b);
+  }
+  const ExplicitSolver::FidelityCounts f = solver.fidelity_counts();
+  json j = {{"grains", {{"fem", n[0]}, {"modal", n[1]}, {"rigid", n[2]}}},
+            {"grain_steps", {{"fem", f.fem_grain_steps}, {"modal", f.modal_grain_steps}, {"rigid", f.rigid_grain_steps}}},
+            {"modes_by_shape", modes},
+            {"max_engaged_nodes", f.max_engaged_nodes},
+            {"engaged_nodes_assumed", settings.engaged_nodes},
+            {"projection_dropped_kinetic", f.projection_dropped}};
+  if (n[2] > 0)
+    j["stress"] = "rigid grains carry no stress: their von Mises field is 0 (absent), only fem and modal grains' is computed";
+  return j;
+}
+
+}  // namespace
+
 void solver_report(ExplicitSolver& solver, const config::RunConfig& c, const SolveTotals& t, json& solver_out,
                    json& energy, json& contact, json& counters) {
   const Step steps = solver.step_count();
@@ -132,6 +159,7 @@ void solver_report(ExplicitSolver& solver, const config::RunConfig& c, const Sol
                 {"cpu", cpu_model()}};
   const BulkViscosity& bv = c.solver.bulk_viscosity;
   if (bv.on()) solver_out["bulk_viscosity"] = {{"quadratic", bv.quadratic}, {"linear", bv.linear}};
+  solver_out["fidelity"] = fidelity_report(solver, c.solver.fidelity);
   energy = ledger_json(solver.energy(), bv.on());
   contact = contact_report(solver);
   counters = counters_report(solver, t);

@@ -31,7 +31,7 @@ TEST(CliBadInput, UnknownKey) {
   expect_refused(
       d, tiny_with(R"({"solver": {"t_edn": 1}})"),
       "config error: /solver/t_edn = 1: unknown key (allowed: activity, bulk_viscosity, damping_alpha, dt_fixed, "
-      "dt_safety, energy_alarm, energy_check_interval, hourglass_coefficient, mass_scaling, mass_scaling_dt, t_end, "
+      "dt_safety, energy_alarm, energy_check_interval, fidelity, hourglass_coefficient, mass_scaling, mass_scaling_dt, t_end, "
       "threads)",
       true);
 }

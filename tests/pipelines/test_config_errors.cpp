@@ -30,7 +30,7 @@ TEST(ConfigErrors, UnknownKeyNamesPathAndAllowedKeys) {
   EXPECT_EQ(
       error_of(json::parse(R"({"solver": {"t_ned": 1}})")),
       "config error: /solver/t_ned = 1: unknown key (allowed: activity, bulk_viscosity, damping_alpha, dt_fixed, "
-      "dt_safety, energy_alarm, energy_check_interval, hourglass_coefficient, mass_scaling, mass_scaling_dt, t_end, "
+      "dt_safety, energy_alarm, energy_check_interval, fidelity, hourglass_coefficient, mass_scaling, mass_scaling_dt, t_end, "
       "threads)");
   EXPECT_EQ(error_of(json::parse(R"({"scnee": {}})")).substr(0, 47), "config error: /scnee = {}: unknown key (allowed");
 }
@@ -141,4 +141,19 @@ TEST(ConfigErrors, ValidDefaultsReadCleanly) {
   EXPECT_EQ(c.contact.friction[1].group_b, 1);
   EXPECT_DOUBLE_EQ(c.contact.friction[1].law.mu_static, 0.5);
   EXPECT_DOUBLE_EQ(c.contact.friction[1].law.mu_dynamic, 0.4);
+}
+
+TEST(ConfigErrors, FidelityModelsModesAndShapes) {
+  EXPECT_EQ(error_of(json::parse(R"({"solver": {"fidelity": {"model": "dem"}}})")),
+            "config error: /solver/fidelity/model = \"dem\": must be one of fem, modal, rigid");
+  EXPECT_EQ(error_of(json::parse(R"({"solver": {"fidelity": {"modes": 0}}})")),
+            "config error: /solver/fidelity/modes = 0: must be in [1, 63]");
+  EXPECT_EQ(error_of(json::parse(R"({"solver": {"fidelity": {"shapes": {"oval": {"model": "rigid"}}}}})")),
+            "config error: /solver/fidelity/shapes/oval = {\"model\":\"rigid\"}: is not a grain shape (round, "
+            "diamond, triangle, rectangle, polygon, outline)");
+  const RunConfig c = read_run_config(
+      json::parse(R"({"solver": {"fidelity": {"model": "modal", "modes": 12, "shapes": {"diamond": {"model": "fem"}}}}})"));
+  EXPECT_EQ(c.solver.fidelity.choice_for("round").model, granfem::GrainModelKind::modal);
+  EXPECT_EQ(c.solver.fidelity.choice_for("round").modes, 12);
+  EXPECT_EQ(c.solver.fidelity.choice_for("diamond").model, granfem::GrainModelKind::fem);
 }

@@ -45,6 +45,8 @@ Model scene(int n_grains = 4) {
 struct Case {
   bool activity;        // quiescent grains on (damping must be off then)
   bool ledger_at_save;  // a ledger pass just before the save (forces of step N valid)
+  GrainModelKind model = GrainModelKind::fem;  // every grain's (solver/fidelity/)
+  Step n_save = 40;                            // the save's step: mid-contact
 };
 
 SolverSettings settings(const Case& c) {
@@ -55,6 +57,7 @@ SolverSettings settings(const Case& c) {
   ss.activity.enabled = c.activity;
   ss.activity.check_interval = 20;
   ss.damping_alpha = c.activity ? 0.0 : 200.0;  // [1/s]: exercises the damping sums
+  ss.fidelity.grains = {c.model, 6};
   return ss;
 }
 
@@ -100,8 +103,8 @@ void expect_same_ledger(const EnergyLedger& a, const EnergyLedger& b) {
 
 void run_case(const Case& c) {
   SCOPED_TRACE(std::string("activity ") + (c.activity ? "on" : "off") + ", ledger pass at save " +
-               (c.ledger_at_save ? "yes" : "no"));
-  constexpr Step N = 40, M = 960;  // N: mid-contact
+               (c.ledger_at_save ? "yes" : "no") + ", grains " + grain_model_name(c.model));
+  const Step N = c.n_save, M = 960;
   // Uninterrupted run (saved at N on the way).
   Model ma = scene();
   ExplicitSolver a(ma, settings(c), contact());
@@ -152,6 +155,10 @@ void run_case(const Case& c) {
   EXPECT_EQ(a.counters().ledger_passes, b.counters().ledger_passes);
   EXPECT_EQ(a.counters().jumps, b.counters().jumps);
   EXPECT_EQ(a.counters().von_mises_evaluations, b.counters().von_mises_evaluations);
+  EXPECT_EQ(a.fidelity_counts().fem_grain_steps, b.fidelity_counts().fem_grain_steps);
+  EXPECT_EQ(a.fidelity_counts().modal_grain_steps, b.fidelity_counts().modal_grain_steps);
+  EXPECT_EQ(a.fidelity_counts().rigid_grain_steps, b.fidelity_counts().rigid_grain_steps);
+  if (c.model != GrainModelKind::fem) EXPECT_GT(a.fidelity_counts().modal_grain_steps + a.fidelity_counts().rigid_grain_steps, 0);
   const ContactStats &sa = a.contact()->stats(), &sb = b.contact()->stats();
   EXPECT_EQ(sa.max_penetration, sb.max_penetration);
   EXPECT_EQ(sa.broad_phase_rebuilds, sb.broad_phase_rebuilds);
@@ -173,6 +180,21 @@ TEST(SolverState, RestartContinuesBitwiseWithoutActivity) {
 TEST(SolverState, RestartContinuesBitwiseWithQuiescentGrains) {
   run_case({true, false});
   run_case({true, true});
+}
+
+// Reduced-order grains (modal K = 6, rigid): their coordinates, live flags,
+// stale interiors and counters are in the blob; with activity on they also
+// sleep and are projected again on waking.
+TEST(SolverState, RestartContinuesBitwiseWithReducedGrains) {
+  for (const GrainModelKind k : {GrainModelKind::modal, GrainModelKind::rigid}) {
+    // Their steps are 2.6x (modal K = 6) and 6.5x (rigid) fem's: the
+    // contacts start and end that much sooner.
+    const Step n = k == GrainModelKind::rigid ? 6 : 14;
+    run_case({false, false, k, n});
+    run_case({false, true, k, n});
+    run_case({true, false, k, n});
+    run_case({true, true, k, n});
+  }
 }
 
 // The blob is refused, with a message that says why, when it belongs to

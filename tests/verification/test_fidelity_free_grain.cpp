@@ -1,0 +1,120 @@
+// Free reduced-order grains (solver/fidelity/reduced_grains.hpp) against the
+// full element update, and their momenta.
+//
+// A free disk whose motion lies in its retained modes: the element run of the
+// same state at the same step stays in them to the order of the strain (the
+// modes are the co-rotational kernel's small-strain eigenvectors, the scheme
+// is the same central difference per mode), so the two runs agree to a few
+// parts in 1e6 of the vibration's displacement -- the co-rotational kernel's
+// nonlinearity at a strain of ~1e-7 -- where a single dropped mode would
+// differ at order one.
+//
+// A spinning, ringing modal grain: the modes carry no momentum (exactly
+// M-orthogonal to the rigid modes), so the nodes' linear momentum is M V to
+// round-off, and their angular momentum about the mass centre is I omega plus
+// the vibration's own second-order part sum m u x u'.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <optional>
+
+#include "solver/time/explicit_solver.hpp"
+#include "tests/verification/contact_test_support.hpp"
+
+namespace granfem {
+namespace {
+
+using namespace contact_test;
+
+Real fem_step(const Model& m) {
+  Model copy = m;
+  SolverSettings ss;
+  return ExplicitSolver(copy, ss).dt();
+}
+
+TEST(FidelityFreeGrain, MotionInsideTheRetainedModesMatchesFem) {
+  Model m1 = steel_model();
+  ringing_disk(m1, 1e-3, 0.0);
+  SolverSettings ss;
+  ss.dt_fixed = fem_step(m1);
+  ss.fidelity.grains = {GrainModelKind::modal, 8};
+  ExplicitSolver modal(m1, ss);  // projects the ringing onto K = 8 modes and places the nodes there
+  (void)modal.current_nodes();
+  Model m2 = m1;  // the projected state, for the element run
+  SolverSettings sf = ss;
+  sf.fidelity = {};
+  ExplicitSolver fem(m2, sf);
+  ASSERT_EQ(fem.dt(), modal.dt());
+  // Vibration displacement scale: the largest node excursion from the mean
+  // translation over the run.
+  Real worst = 0, amplitude = 0;
+  Real c0x, c0y;
+  fem.body_centroid(0, c0x, c0y);  // x^0 = the reference positions (ringing starts undisplaced)
+  for (Step n = 0; n < 4000; ++n) {
+    modal.step();
+    fem.step();
+    if (n % 40 != 0) continue;
+    const Nodes& a = modal.current_nodes();
+    const Nodes& b = fem.current_nodes();
+    Real cx, cy;
+    fem.body_centroid(0, cx, cy);
+    for (Index i = 0; i < a.n_nodes(); ++i) {
+      worst = std::max(worst, std::hypot(a.x[i] - b.x[i], a.y[i] - b.y[i]));
+      amplitude = std::max(amplitude, std::hypot(b.x[i] - b.x0[i] - (cx - c0x), b.y[i] - b.y0[i] - (cy - c0y)));
+    }
+  }
+  std::printf("worst node distance %.3e m, vibration amplitude %.3e m, ratio %.3e\n", worst, amplitude,
+              worst / amplitude);
+  EXPECT_GT(amplitude, 1e-9);  // measured 1.6e-8 m: the ringing is there to compare
+  // Measured 7.2e-9 of the amplitude (1.2e-16 m): the kernel's nonlinearity
+  // at this strain (~4e-6) and round-off; 3e-8 leaves a factor of 4.
+  EXPECT_LT(worst / amplitude, 3e-8);
+}
+
+// Nodes' linear momentum (against M V) and angular momentum about the mass
+// centre (against I omega) of a spinning, ringing free grain over 20,000
+// steps, modal K = 16 and rigid.
+TEST(FidelityFreeGrain, SpinningGrainKeepsItsMomenta) {
+  for (const GrainModelKind kind : {GrainModelKind::modal, GrainModelKind::rigid}) {
+    Model m = steel_model();
+    ringing_disk(m, 1e-3, 5.0);
+    SolverSettings ss;
+    ss.fidelity.grains = {kind, 16};
+    // A free rigid grain has no step limit of its own; K = 16's modes allow 1.47e-7 s.
+    ss.dt_fixed = kind == GrainModelKind::rigid ? 2e-7 : 1e-7;
+    ExplicitSolver s(m, ss);
+    const auto momenta = [&](Real& px, Real& py, Real& l) {
+      const Nodes& nd = s.current_nodes();
+      Real cx, cy;
+      s.body_centroid(0, cx, cy);
+      px = py = l = 0;
+      for (Index i = 0; i < nd.n_nodes(); ++i) {
+        px += nd.mass[i] * nd.vx[i];
+        py += nd.mass[i] * nd.vy[i];
+        l += nd.mass[i] * ((nd.x[i] - cx) * nd.vy[i] - (nd.y[i] - cy) * nd.vx[i]);
+      }
+    };
+    Real px0, py0, l0;
+    momenta(px0, py0, l0);
+    Real worst_p = 0, worst_l = 0;
+    for (Step n = 0; n < 20000; ++n) {
+      s.step();
+      if (n % 500 != 0) continue;
+      Real px, py, l;
+      momenta(px, py, l);
+      worst_p = std::max(worst_p, std::hypot(px - px0, py - py0) / std::hypot(px0, py0));
+      worst_l = std::max(worst_l, std::abs(l - l0) / std::abs(l0));
+    }
+    std::printf("%s: linear momentum drift %.2e, angular %.2e (relative)\n", grain_model_name(kind), worst_p, worst_l);
+    // Linear: measured <= 8.3e-16 (round-off of the sums over 162 nodes).
+    EXPECT_LT(worst_p, 1e-14);
+    // Angular, nodes about the mass centre, with v at t - dt/2 and x at t: the
+    // rigid part is I omega at every step; the vibration adds its own
+    // sum m u x u', second order in an amplitude of 1e-3 m/s against the spin's
+    // 0.02 m/s at the rim. Measured: rigid 5e-16, modal 1.6e-8.
+    EXPECT_LT(worst_l, kind == GrainModelKind::rigid ? 1e-14 : 1e-7);
+  }
+}
+
+}  // namespace
+}  // namespace granfem

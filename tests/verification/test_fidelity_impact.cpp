@@ -1,0 +1,179 @@
+// The fidelity ladder's reduced grains (solver/fidelity/reduced_grains.hpp)
+// against full FEM in impacts of two of the paper's steel disks (0.07 in^2,
+// 64 quads), frictionless and undamped, each model at its own stable step
+// (dt_safety 0.9), closing at 1 m/s, head-on and with the line of centres
+// offset by R/2 (oblique). Measured on this build:
+//
+//   head-on      e       duration [us]  peak [N/m]  vm at peak [MPa]  step [s]
+//   fem          0.9909  7.13           8.03e4      35.0              7.67e-8
+//   rigid        0.9999  4.46           1.21e5       0                4.96e-7
+//   modal K=4    0.9672  5.08           1.05e5      14.6              2.67e-7
+//   modal K=8    0.9630  5.62           9.71e4      23.2              2.01e-7
+//   modal K=16   0.9869  6.49           9.39e4      26.0              1.32e-7
+//   modal K=32   0.9865  6.66           8.45e4      29.2              1.07e-7
+//   oblique
+//   fem          0.9450  6.13           8.67e4      28.9              7.67e-8
+//   rigid        0.9662  4.46           1.18e5       0                4.96e-7
+//   modal K=4    0.9370  4.81           1.02e5      14.8              2.67e-7
+//   modal K=8    0.9448  5.22           9.94e4      21.0              2.01e-7
+//   modal K=16   0.9458  5.69           9.21e4      20.0              1.32e-7
+//   modal K=32   0.9437  5.69           9.07e4      24.2              1.07e-7
+//
+// (K counts the modes asked for; K = 4 keeps 5, the fifth completing a pair
+// of equal frequency.) The contact stiffens as modes are dropped -- the grain's
+// own compliance in series with the penalty spring is what the truncated
+// modes miss -- so the duration grows and the peak force falls towards fem's
+// as K grows; rigid grains collide on the penalty spring alone. The step
+// grows as K falls: the retained modes' 2 / omega_K, and for rigid grains the
+// contact bound with the grain's whole mass behind a boundary node.
+//
+// Checks: the nodes' momentum is conserved to round-off (the modes carry no
+// momentum, and contact forces are equal and opposite); the ledger closes;
+// every reduced model takes a larger step than fem; the duration does not
+// shrink as K grows; at K = 32 restitution, duration and peak force are
+// within the bounds below of fem's.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "solver/contact/contact_system.hpp"
+#include "solver/time/explicit_solver.hpp"
+#include "tests/verification/contact_test_support.hpp"
+
+namespace granfem {
+namespace {
+
+using namespace contact_test;
+
+struct ImpactResult {
+  Real restitution = 0;  // -(normal relative velocity after) / (before) [-]
+  Real duration = 0;     // time with an active contact [s]
+  Real peak_force = 0;   // largest |M dV/dt| of disk 1 [N/m]
+  Real dt = 0;
+  Real momentum_error = 0;  // worst |P - P0| / |P0| over the run, nodes' momentum [-]
+  Real balance_error = 0;
+  Real peak_von_mises = 0;  // largest element von Mises at the peak force [Pa]
+};
+
+// Two disks closing at v_close along x; disk 1 offset by `offset` in y
+// (0: head-on). model: fem, modal (K) or rigid.
+ImpactResult impact(GrainModelKind model, Index K, Real v_close, Real offset) {
+  Model m = steel_model();
+  const Real R = round_outer_radius(grain_area, 16);
+  const Real gap = 1e-6;
+  add_disk(m, -R - gap / 2, 0, v_close / 2, 0);
+  add_disk(m, R + gap / 2, offset, -v_close / 2, 0);
+  SolverSettings ss;
+  ss.fidelity.grains = {model, K};
+  ContactSettings cs;
+  ExplicitSolver solver(m, ss, cs);
+  ImpactResult r;
+  r.dt = solver.dt();
+  const Real M = body_mass(m, 1);
+  const auto momentum = [&](Real& px, Real& py) {
+    const Nodes& nd = solver.current_nodes();
+    px = py = 0;
+    for (Index i = 0; i < nd.n_nodes(); ++i) {
+      px += nd.mass[i] * nd.vx[i];
+      py += nd.mass[i] * nd.vy[i];
+    }
+  };
+  Real px0, py0, vx0, vy0, ux0, uy0;
+  momentum(px0, py0);
+  const Real p_scale = M * v_close / 2;
+  solver.body_mean_velocity(1, vx0, vy0);
+  solver.body_mean_velocity(0, ux0, uy0);
+  Real vprev_x = vx0, vprev_y = vy0;
+  bool started = false;
+  Step n_touch = 0, after = 0;
+  for (Step n = 0; n < 400000 && after < 200; ++n) {
+    solver.step();
+    Real vx, vy;
+    solver.body_mean_velocity(1, vx, vy);
+    const Real f = M * std::hypot(vx - vprev_x, vy - vprev_y) / r.dt;
+    vprev_x = vx;
+    vprev_y = vy;
+    const bool touching = solver.contact()->stats().active_contacts > 0;
+    if (touching) {
+      started = true;
+      ++n_touch;
+      if (f > r.peak_force) {
+        r.peak_force = f;
+        std::vector<Real> vm;
+        solver.von_mises(vm);
+        r.peak_von_mises = 0;
+        for (const Real s : vm) r.peak_von_mises = std::max(r.peak_von_mises, s);
+      }
+    } else if (started) {
+      ++after;
+    }
+    if (n % 50 == 0) {
+      Real px, py;
+      momentum(px, py);
+      r.momentum_error = std::max(r.momentum_error, std::hypot(px - px0, py - py0) / p_scale);
+    }
+  }
+  EXPECT_TRUE(started) << "the disks never met";
+  r.duration = static_cast<Real>(n_touch) * r.dt;
+  // Normal: the line of centres at the end (disks nearly at their first
+  // contact's position; the rotation of the line over the impact is O(v t / R)).
+  Real ax, ay, bx, by;
+  solver.body_centroid(0, ax, ay);
+  solver.body_centroid(1, bx, by);
+  const Real nx = (bx - ax) / std::hypot(bx - ax, by - ay), ny = (by - ay) / std::hypot(bx - ax, by - ay);
+  Real v1x, v1y, v0x, v0y;
+  solver.body_mean_velocity(1, v1x, v1y);
+  solver.body_mean_velocity(0, v0x, v0y);
+  const Real before = (vx0 - ux0) * nx + (vy0 - uy0) * ny;
+  const Real after_n = (v1x - v0x) * nx + (v1y - v0y) * ny;
+  r.restitution = -after_n / before;
+  solver.update_energy();
+  r.balance_error = solver.energy().balance_error();
+  return r;
+}
+
+TEST(FidelityImpact, ReducedGrainsAgainstFem) {
+  const Real v = 1.0;  // closing speed [m/s]
+  const Real R = round_outer_radius(grain_area, 16);
+  for (const Real offset : {0.0, 0.5 * R}) {
+    const ImpactResult fem = impact(GrainModelKind::fem, 0, v, offset);
+    std::printf("offset %.2f R  %-6s K=%2d  e %.4f  duration %.3e s  peak %.4e N/m  vm %.4e Pa  dt %.3e s  "
+                "momentum %.1e  balance %.1e\n",
+                offset / R, "fem", 0, fem.restitution, fem.duration, fem.peak_force, fem.peak_von_mises, fem.dt,
+                fem.momentum_error, fem.balance_error);
+    Real previous_duration = 0;
+    for (const Index K : {0, 4, 8, 16, 32}) {
+      const GrainModelKind kind = K == 0 ? GrainModelKind::rigid : GrainModelKind::modal;
+      const ImpactResult r = impact(kind, K, v, offset);
+      std::printf("offset %.2f R  %-6s K=%2d  e %.4f  duration %.3e s  peak %.4e N/m  vm %.4e Pa  dt %.3e s  "
+                  "momentum %.1e  balance %.1e\n",
+                  offset / R, grain_model_name(kind), static_cast<int>(K), r.restitution, r.duration, r.peak_force,
+                  r.peak_von_mises, r.dt, r.momentum_error, r.balance_error);
+      // Momentum: measured <= 2.1e-15 of one disk's momentum; 1e-14 leaves
+      // round-off over 1e5 steps of sums of 162 nodes.
+      EXPECT_LT(r.momentum_error, 1e-14);
+      // Ledger: measured <= 6.5e-3 (K = 4 oblique); each contact onset costs
+      // O(k (v dt)^2), and the reduced steps are up to 6.5x fem's (fem: 5e-4).
+      EXPECT_LT(r.balance_error, 1e-2);
+      EXPECT_GT(r.dt, 1.3 * fem.dt);  // measured >= 1.40x (K = 32)
+      // Measured non-decreasing (K = 16 -> 32 oblique: 5.692 -> 5.693 us);
+      // one step of slack for the count of contact steps.
+      EXPECT_GE(r.duration, previous_duration - r.dt) << "K = " << K;
+      previous_duration = r.duration;
+      if (K == 32) {
+        // Measured: e within 0.0044 (head-on) and 0.0013; duration 6.6 % and
+        // 7.2 % short; peak force 5.2 % and 4.6 % high.
+        EXPECT_NEAR(r.restitution, fem.restitution, 0.006);
+        EXPECT_NEAR(r.duration / fem.duration, 1.0, 0.09);
+        EXPECT_NEAR(r.peak_force / fem.peak_force, 1.0, 0.07);
+      }
+      if (kind == GrainModelKind::rigid) EXPECT_EQ(r.peak_von_mises, 0.0);  // rigid grains carry no stress
+      else EXPECT_GT(r.peak_von_mises, 0.4 * fem.peak_von_mises);  // measured >= 0.41 (K = 4)
+    }
+  }
+}
+
+}  // namespace
+}  // namespace granfem
