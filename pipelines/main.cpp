@@ -87,6 +87,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1 << 30));
   nightly->add_option("--sbatch-arg", nopt.slurm.sbatch_args, "slurm: extra sbatch option, e.g. --partition=long")
       ->allow_extra_args(false);
+  nightly
+      ->add_option("--jobs", nopt.jobs,
+                   "local: runs side by side, each a process of its own (default: cores / threads per run)")
+      ->check(CLI::Range(1, 4096));
   bool no_wait = false;
   nightly->add_flag("--no-wait", no_wait, "slurm: return once submitted; gather with --collect OUT");
   nightly->add_option("--collect", collect, "gather a submitted night's results into OUT (no DIR)");
@@ -102,6 +106,8 @@ int main(int argc, char** argv) {
   task->group("");  // internal: not in the help
   task->add_option("PLAN", task_plan, "OUT/.nightly/plan.json")->required();
   task->add_option("INDEX", task_index, "the run's index in the plan")->required();
+  bool task_resume = false;
+  task->add_flag("--resume", task_resume, "continue from the run's last checkpoint (a retried task)");
 
   std::string init_dir;
   CLI::App* init = app.add_subcommand(
@@ -128,7 +134,9 @@ int main(int argc, char** argv) {
   }
   opt.out = out;
   try {
-    if (*run || *nightly) granfem::run::install_interrupt_handlers();
+    // nightly-task too: Slurm stops a task (time limit, scancel, node
+    // failure) with SIGTERM, and the run then leaves its checkpoint.
+    if (*run || *nightly || *task) granfem::run::install_interrupt_handlers();
     if (*run) return granfem::run::run_command(config, opt);
     if (*validate) return granfem::run::validate_command(config, validate_sets);
     if (*nightly) {
@@ -147,7 +155,7 @@ int main(int argc, char** argv) {
       nopt.slurm.wait = !no_wait;
       return granfem::nightly::nightly_command(dir, nopt);
     }
-    if (*task) return granfem::nightly::nightly_task_command(task_plan, task_index);
+    if (*task) return granfem::nightly::nightly_task_command(task_plan, task_index, task_resume);
     if (*init) return granfem::run::init_command(init_dir);
     std::cout << (schema ? granfem::config::config_schema_json() : granfem::config::keys_markdown());
     return 0;

@@ -7,6 +7,7 @@
 #include "pipelines/config/config_error.hpp"
 #include "pipelines/nightly/report_page.hpp"
 #include "pipelines/output/atomic_file.hpp"
+#include "pipelines/output/json_file.hpp"
 #include "pipelines/run/interrupt.hpp"
 #include "pipelines/run/prepare.hpp"
 #include "pipelines/run/sweep_outputs.hpp"
@@ -18,44 +19,48 @@ using nlohmann::json;
 
 namespace {
 
-// The task's entry, or a failed one saying why there is none.
+json not_run(const PlannedRun& r, const std::string& status) {
+  return {{"run", r.label}, {"folder", r.dir.string()}, {"status", status}, {"solved", false},
+          {"solve", ""},    {"rendered", false},         {"render", ""}};
+}
+
+// The task's entry, or a failed one saying why there is none. [out] code:
+// the run's exit code.
 json task_entry(const NightlyPlan& plan, std::size_t i, const std::map<std::size_t, std::string>& unfinished,
-                int& code) {
-  std::ifstream in(task_result_file(plan.out, i));
-  json e;
-  if (in) {
-    try {
-      e = json::parse(in);
-    } catch (const json::exception&) {
-      e = json();
-    }
+                const NightStop& stop, int& code) {
+  if (stop.not_started.count(i)) {
+    code = 0;  // the night's code is exit_interrupted: nothing failed
+    return not_run(plan.runs[i], "not started");
   }
-  if (!e.is_object()) {
-    const auto u = unfinished.find(i);
+  json e = output::read_json_or_null(task_result_file(plan.out, i));
+  const auto u = unfinished.find(i);
+  // A task stopped by a signal the night did not get (Slurm's time limit,
+  // a failed node) did not finish: the run failed, for the reason recorded.
+  const bool stopped_outside = u != unfinished.end() && !stop.signal && e.is_object() &&
+                               e.value("exit_code", 0) == run::exit_interrupted;
+  if (!e.is_object() || stopped_outside) {
     const std::string why = u != unfinished.end() ? u->second : "no result (the task did not finish)";
-    e = {{"run", plan.runs[i].label},
-         {"folder", plan.runs[i].dir.string()},
-         {"status", "not run: " + why},
-         {"solved", false},
-         {"solve", ""},
-         {"rendered", false},
-         {"render", ""},
-         {"exit_code", 1}};
+    e = not_run(plan.runs[i], "not run: " + why);
+    e["exit_code"] = 1;
   }
   code = e.at("exit_code").get<int>();
   e.erase("exit_code");
   return e;
 }
 
-// Which runs the signal stopped (each resumable with --resume) and which
-// configs it kept from starting.
-json interruption(const json& summary, const NightStop& stop, const json& not_started) {
-  json stopped = json::array();
+// Which runs the signal stopped (each resumable with --resume), which it
+// kept from starting, and the configs none of whose runs started.
+json interruption(const NightlyPlan& plan, const json& summary, const NightStop& stop, const json& not_started) {
+  json stopped = json::array(), waiting = json::array();
   for (const auto& c : summary["configs"])
     if (c.contains("runs"))
       for (const auto& r : c["runs"])
         if (r.value("status", "") == "interrupted") stopped.push_back(r["run"]);
-  return {{"signal", run::signal_name(stop.signal)}, {"runs", stopped}, {"not_started", not_started}};
+  for (const std::size_t i : stop.not_started) waiting.push_back(plan.runs[i].label);
+  return {{"signal", run::signal_name(stop.signal)},
+          {"runs", stopped},
+          {"runs_not_started", waiting},
+          {"not_started", not_started}};
 }
 
 }  // namespace
@@ -67,7 +72,9 @@ int collect_night(const NightlyPlan& plan, const std::map<std::size_t, std::stri
   std::vector<std::string> failed;
   json summary = {{"granfem_version", GRANFEM_VERSION}, {"configs", json::array()}};
   for (const auto& c : plan.configs) {
-    if (stop.signal && !c.runs.empty() && c.runs.front() >= stop.first_not_started) {
+    const bool none_started = std::all_of(c.runs.begin(), c.runs.end(),
+                                          [&](std::size_t i) { return stop.not_started.count(i) > 0; });
+    if (stop.signal && !c.runs.empty() && none_started) {
       not_started.push_back(c.config);
       continue;
     }
@@ -85,11 +92,11 @@ int collect_night(const NightlyPlan& plan, const std::map<std::size_t, std::stri
     std::vector<std::pair<std::string, fs::path>> ok_runs;
     for (const std::size_t i : c.runs) {
       int code = 0;
-      runs.push_back(task_entry(plan, i, unfinished, code));
-      if (code == 0)
-        ok_runs.push_back({plan.runs[i].legend, plan.runs[i].dir});
-      else
+      runs.push_back(task_entry(plan, i, unfinished, stop, code));
+      if (code != 0 && !(stop.signal && code == run::exit_interrupted))
         failed.push_back(plan.runs[i].label);
+      else if (!stop.not_started.count(i))
+        ok_runs.push_back({plan.runs[i].legend, plan.runs[i].dir});
       config_code = std::max(config_code, code);
     }
     if (c.sweep) {
@@ -103,7 +110,8 @@ int collect_night(const NightlyPlan& plan, const std::map<std::size_t, std::stri
     }
     entry["runs"] = runs;
     bool interrupted = false;
-    for (const auto& r : runs) interrupted = interrupted || r.value("status", "") == "interrupted";
+    for (const auto& r : runs)
+      interrupted = interrupted || r.value("status", "") == "interrupted" || r.value("status", "") == "not started";
     entry["status"] = interrupted ? "interrupted" : config_code == 0 ? "ok" : "failed";
     exit_code = std::max(exit_code, config_code);
     summary["configs"].push_back(entry);
@@ -112,7 +120,8 @@ int collect_night(const NightlyPlan& plan, const std::map<std::size_t, std::stri
   for (const auto& c : summary["configs"])
     if (c.contains("runs"))
       for (const auto& r : c["runs"]) {
-        if (r.value("status", "") == "interrupted") continue;  // neither solved nor reused
+        const std::string st = r.value("status", "");
+        if (st == "interrupted" || st == "not started") continue;  // neither solved nor reused
         (r["solved"].get<bool>() ? solved : reused) += 1;
         rendered += r["rendered"].get<bool>() ? 1 : 0;
       }
@@ -120,7 +129,7 @@ int collect_night(const NightlyPlan& plan, const std::map<std::size_t, std::stri
   summary["solve_skipped"] = reused;
   summary["rendered"] = rendered;
   if (stop.signal) {
-    summary["interrupted"] = interruption(summary, stop, not_started);
+    summary["interrupted"] = interruption(plan, summary, stop, not_started);
     exit_code = run::exit_interrupted;
   }
   output::write_file_atomic(plan.out / "nightly.json", summary.dump(2) + "\n");
@@ -138,6 +147,14 @@ int collect_night(const NightlyPlan& plan, const std::map<std::size_t, std::stri
       stderr,
       "granfem nightly: %zu config(s): %d run(s) solved, %d re-solve(s) skipped (cache current), %d rendered -> %s\n",
       plan.configs.size(), solved, reused, rendered, (plan.out / "nightly.json").string().c_str());
+  if (stop.signal) {
+    std::string stopped, waiting;
+    for (const auto& r : summary["interrupted"]["runs"]) stopped += " " + r.get<std::string>();
+    for (const auto& r : summary["interrupted"]["runs_not_started"]) waiting += " " + r.get<std::string>();
+    std::fprintf(stderr, "granfem nightly: interrupted by %s; stopped (resumable):%s; not started:%s\n",
+                 run::signal_name(stop.signal).c_str(), stopped.empty() ? " none" : stopped.c_str(),
+                 waiting.empty() ? " none" : waiting.c_str());
+  }
   if (!failed.empty()) {
     std::string list;
     for (const auto& f : failed) list += (list.empty() ? "" : ", ") + f;

@@ -2,11 +2,9 @@
 
 #include <cstdio>
 
+#include "pipelines/nightly/local_scheduler.hpp"
 #include "pipelines/nightly/night_snapshot.hpp"
-#include "pipelines/nightly/nightly_collect.hpp"
-#include "pipelines/nightly/nightly_task.hpp"
 #include "pipelines/output/atomic_file.hpp"
-#include "pipelines/run/interrupt.hpp"
 
 namespace granfem::nightly {
 
@@ -29,14 +27,7 @@ int nightly_command(const fs::path& config_dir, const NightlyOptions& opt) {
   snapshot_previous_night(plan);  // for the page's "what changed"
   output::write_file_atomic(plan_file(plan.out), to_json(plan).dump(2) + "\n");
   if (opt.scheduler == "slurm") return slurm_night(plan, opt.slurm);
-  // A signal (even one that came after a run's solve) ends the night: the
-  // run it reached keeps its checkpoint and "interrupted" report, and no
-  // other run starts.
-  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
-    run_task(plan, i, opt.run);
-    if (run::interrupt_signal() != 0) return collect_night(plan, {}, {run::interrupt_signal(), i + 1});
-  }
-  return collect_night(plan, {});
+  return local_night(plan, opt.run, opt.jobs > 0 ? opt.jobs : default_jobs(plan));
 }
 
 int nightly_collect_command(const fs::path& out) { return slurm_collect(out); }

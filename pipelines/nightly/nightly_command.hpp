@@ -16,10 +16,13 @@ namespace granfem::nightly {
 struct NightlyOptions {
   run::RunOptions run;              // out, threads, steps, force, quiet
   std::string scheduler = "local";  // "local" or "slurm"
+  int jobs = 0;                     // local: runs side by side (--jobs); 0 = default_jobs(plan)
   SlurmOptions slurm;
 };
 
-// Exit codes: 0 ok, 1 a run failed (named on stderr), 2 bad input.
+// Exit codes: 0 ok, 1 a run failed (named on stderr), 2 bad input, 3
+// interrupted by SIGTERM/SIGINT (run::exit_interrupted; nightly.json's
+// "interrupted" names the runs it stopped and those it kept from starting).
 int nightly_command(const std::filesystem::path& config_dir, const NightlyOptions& opt);
 
 // `granfem nightly --collect OUT`.

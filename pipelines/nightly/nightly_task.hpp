@@ -22,7 +22,10 @@ namespace granfem::nightly {
 // cannot be written.
 nlohmann::json run_task(const NightlyPlan& plan, std::size_t index, const run::RunOptions& opt);
 
-// `granfem nightly-task PLAN INDEX`: exit code of the run.
-int nightly_task_command(const std::filesystem::path& plan, long long index);
+// `granfem nightly-task PLAN INDEX [--resume]`: exit code of the run. A
+// retried task resumes from the checkpoint its first attempt left (a time
+// limit's SIGTERM stops a run with one; checkpoint.hpp): a resumed run gives
+// the bytes of an uninterrupted one.
+int nightly_task_command(const std::filesystem::path& plan, long long index, bool resume = false);
 
 }  // namespace granfem::nightly

@@ -168,6 +168,20 @@ Card run_card(const fs::path& out, const json& entry, const fs::path& dir) {
   return c;
 }
 
+// A night a signal ended: which runs it stopped (each resumable from its
+// checkpoint) and which it kept from starting.
+std::string interruption_notice(const json& in) {
+  std::string h = "<div class=\"alarm\" id=\"interrupted\" data-signal=\"" + esc(in.value("signal", "")) +
+                  "\">The night was interrupted by " + esc(in.value("signal", "")) +
+                  " (exit code 3). Runs stopped, each with a checkpoint (granfem run --resume continues it):<ul>";
+  for (const auto& r : in.value("runs", json::array()))
+    h += "<li class=\"interrupted-run\">" + esc(r.get<std::string>()) + "</li>";
+  h += "</ul>Runs not started:<ul>";
+  for (const auto& r : in.value("runs_not_started", json::array()))
+    h += "<li class=\"not-started-run\">" + esc(r.get<std::string>()) + "</li>";
+  return h + "</ul></div>\n";
+}
+
 const char* kStyle = R"(<style>
 body{font-family:DejaVu Sans,sans-serif;margin:1em;background:#fafafa}
 .summary{background:#fff;border:1px solid #ccc;padding:.5em 1em}
@@ -259,6 +273,7 @@ json write_report_page(const NightlyPlan& plan, const json& summary) {
          "granfem version changed: " +
          esc(list) + "</p>\n";
   }
+  if (summary.contains("interrupted")) h += interruption_notice(summary["interrupted"]);
   h += "<p id=\"night\" data-runs=\"" + std::to_string(runs) + "\" data-failed=\"" + std::to_string(failed) +
        "\" data-changed=\"" + std::to_string(changes["changed_figures"].size()) + "\">" + std::to_string(runs) +
        " run(s): " + std::to_string(summary.value("solved", 0)) + " solved, " +

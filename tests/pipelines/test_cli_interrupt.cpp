@@ -75,13 +75,14 @@ TEST(CliInterrupt, SigtermWritesACheckpointAndResumeGivesTheSameBytes) {
   EXPECT_GE(compared, 10 + 2 + 4);  // 10 checkpoints, 2 VTU files, histories and profiles at least
 }
 
+// One run after another (--jobs 1; side by side: test_nightly_jobs).
 TEST(CliInterrupt, NightlyStopsAndRecordsTheInterruptedRun) {
   TempDir d;
   d.write("configs/a.json", tiny_with(long_run));
   d.write("configs/b.json", tiny_with(R"({"solver": {"t_end": "0.1 ms"}})"));
   const fs::path out = d.path / "out";
   bool sent = false;
-  const int status = run_and_signal({"nightly", (d.path / "configs").string(), "--out", out.string(), "--quiet"},
+  const int status = run_and_signal({"nightly", (d.path / "configs").string(), "--out", out.string(), "--quiet", "--jobs", "1"},
                                     out / "a" / "checkpoints", SIGINT, sent);
   ASSERT_TRUE(sent) << "no checkpoint appeared";
   ASSERT_TRUE(WIFEXITED(status));

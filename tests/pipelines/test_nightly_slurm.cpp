@@ -4,12 +4,14 @@
 // array of three tasks, its outputs the bytes of `--scheduler local` (timing
 // fields aside), a second night re-solves nothing, and a failing run is named
 // with a non-zero exit code. Where the cluster cannot start the test fails
-// with the script's reason: it never skips.
-#include <cstdlib>
-#include <regex>
-#include <set>
+// with the script's reason: it never skips. A task whose node fails is
+// retried once and resumes to the same bytes; a signal to a nightly waiting
+// on Slurm cancels the array and names the runs it stopped.
+#include <unistd.h>
 
-#include "cli_helpers.hpp"
+#include <cstdlib>
+
+#include "nightly_helpers.hpp"
 
 using namespace granfem_test;
 using nlohmann::json;
@@ -31,55 +33,18 @@ struct SlurmCluster {
     conf = (d / "slurm.conf").string();
     if (up) ::setenv("SLURM_CONF", conf.c_str(), 1);
   }
+  // This machine's node name (slurm_local.sh: `hostname -s`).
+  static std::string node() {
+    char h[256] = {};
+    ::gethostname(h, sizeof h - 1);
+    const std::string s = h;
+    return s.substr(0, s.find('.'));
+  }
   ~SlurmCluster() {
     const std::string cmd = std::string(GRANFEM_SOURCE_DIR) + "/scripts/slurm_local.sh stop " + dir.string();
     [[maybe_unused]] const int rc = std::system(cmd.c_str());
   }
 };
-
-// report.json and solve.json with their timing fields removed: every key that
-// measures time ("*seconds*", "ns_per_element_step") differs between any two
-// runs; everything else must not.
-json without_timings(json j) {
-  if (j.is_object()) {
-    json o = json::object();
-    for (auto& [k, v] : j.items())
-      if (k.find("seconds") == std::string::npos && k != "ns_per_element_step") o[k] = without_timings(v);
-    return o;
-  }
-  if (j.is_array())
-    for (auto& v : j) v = without_timings(v);
-  return j;
-}
-
-// Every file under `a` (bookkeeping in .nightly aside) has the same bytes
-// under `b`; JSON files that hold times or the output folder's name are
-// compared with those taken out.
-void expect_same_outputs(const fs::path& a, const fs::path& b) {
-  std::set<std::string> fa, fb;
-  for (const auto& e : fs::recursive_directory_iterator(a))
-    if (e.is_regular_file() && fs::relative(e.path(), a).generic_string().rfind(".nightly", 0) != 0)
-      fa.insert(fs::relative(e.path(), a).generic_string());
-  for (const auto& e : fs::recursive_directory_iterator(b))
-    if (e.is_regular_file() && fs::relative(e.path(), b).generic_string().rfind(".nightly", 0) != 0)
-      fb.insert(fs::relative(e.path(), b).generic_string());
-  EXPECT_EQ(fa, fb);
-  for (const auto& f : fa) {
-    if (!fb.count(f)) continue;
-    const std::string name = fs::path(f).filename().string();
-    if (name == "index.html") continue;  // the page shows the timings: a view of the files compared here
-    if (name == "report.json" || name == "solve.json") {
-      EXPECT_EQ(without_timings(read_json(a / f)), without_timings(read_json(b / f))) << f;
-    } else if (name == "nightly.json" || name == "sweep.json") {
-      // They name the output folder (a or b): equal once it is replaced.
-      const std::string ta = std::regex_replace(read_text(a / f), std::regex(a.string()), "OUT");
-      const std::string tb = std::regex_replace(read_text(b / f), std::regex(b.string()), "OUT");
-      EXPECT_EQ(ta, tb) << f;
-    } else {
-      EXPECT_TRUE(read_text(a / f) == read_text(b / f)) << f << " differs";
-    }
-  }
-}
 
 }  // namespace
 
@@ -132,8 +97,9 @@ TEST(NightlySlurm, OneJobArrayOfThreeTasksGivesTheLocalBytesReSolvesNothingTheSe
   EXPECT_EQ(n2["solve_skipped"], 3);
   EXPECT_EQ(n2["rendered"], 0);
 
-  // A run that fails (a requested step far above the stable one): named, and
-  // the night's exit code is 1; the other runs stay current.
+  // A run that fails by itself (a requested step far above the stable one):
+  // named, the night's exit code is 1, not retried (its task left a result:
+  // the run ended, not its node); the other runs stay current.
   d.write("cfg/c.json", R"({"extends": "_base.json", "description": "c", "solver": {"dt_fixed": "1 s"}})");
   r = granfem("nightly " + args + " --out " + slurm.string() + " --scheduler slurm", d.path / "log_3");
   EXPECT_EQ(r.code, 1) << r.err;
@@ -145,4 +111,112 @@ TEST(NightlySlurm, OneJobArrayOfThreeTasksGivesTheLocalBytesReSolvesNothingTheSe
             std::string::npos);
   EXPECT_EQ(n3["configs"][0]["status"], "ok");
   EXPECT_EQ(n3["solved"], 0);
+  const json job3 = read_json(slurm / ".nightly/slurm/job.json");
+  EXPECT_EQ(job3["job_ids"].size(), 1u) << job3.dump();
+  EXPECT_FALSE(job3["retried"].get<bool>());
+  EXPECT_EQ(r.err.find("submitting them once more"), std::string::npos) << r.err;
+}
+
+TEST(NightlySlurm, ATaskWhoseNodeFailsIsRetriedOnceAndResumesToTheBytesOfTheLocalNight) {
+  TempDir d;
+  const SlurmCluster cluster(d.path / "cluster");
+  ASSERT_TRUE(cluster.up) << "the single-node Slurm cluster did not start: " << cluster.start_log;
+  d.write("cfg/long.json", tiny_with(kLongRun));
+  const fs::path local = d.path / "local", slurm = d.path / "slurm";
+  Result r = granfem("nightly " + (d.path / "cfg").string() + " --out " + local.string() + " --quiet",
+                     d.path / "log_local");
+  ASSERT_EQ(r.code, 0) << r.err;
+
+  // The node fails under the running task (its first checkpoint is on disk):
+  // `scontrol update State=DOWN` is what slurmctld does to a node that stops
+  // answering, and the task ends NODE_FAIL, its run stopped mid-way. The node
+  // comes back (slurm_local.sh's ReturnToService=2 returns it once slurmd
+  // registers; RESUME where it is still down) for the retry to run on.
+  const pid_t night = start_granfem({"nightly", (d.path / "cfg").string(), "--out", slurm.string(), "--scheduler",
+                                     "slurm", "--quiet"},
+                                    d.path / "log_slurm");
+  const bool running = wait_until([&] { return has_checkpoint(slurm / "long/checkpoints"); }, 120);
+  const std::string node = SlurmCluster::node();
+  if (running) shell_output("scontrol update NodeName=" + node + " State=DOWN Reason=granfem-test");
+  const bool failed = running && wait_until(
+                                     [&] {
+                                       return shell_output("scontrol -o show job").find("JobState=NODE_FAIL") !=
+                                              std::string::npos;
+                                     },
+                                     60);
+  if (shell_output("sinfo -h -n " + node + " -o %T").find("down") != std::string::npos)
+    shell_output("scontrol update NodeName=" + node + " State=RESUME");
+  const int code = exit_code_of(night);
+  r.err = read_text(d.path / "log_slurm");
+  ASSERT_TRUE(running) << "no checkpoint of the task appeared: " << r.err;
+  ASSERT_TRUE(failed) << "the task did not end NODE_FAIL: " << shell_output("scontrol -o show job");
+  ASSERT_EQ(code, 0) << r.err;
+
+  // Two arrays: the night's and the retry's, the retry resuming.
+  const json job = read_json(slurm / ".nightly/slurm/job.json");
+  ASSERT_EQ(job["job_ids"].size(), 2u) << job.dump();
+  EXPECT_TRUE(job["retried"].get<bool>());
+  EXPECT_EQ(job["indices"][1], json::array({0}));
+  EXPECT_NE(r.err.find("1 task(s) ended outside their run (node failure, time limit): submitting them once more"),
+            std::string::npos)
+      << r.err;
+  const std::string retry_log =
+      read_text(slurm / ".nightly/slurm" / (job["job_ids"][1].get<std::string>() + "_0.log"));
+  EXPECT_NE(retry_log.find("long: ok; solved (--resume)"), std::string::npos) << retry_log;
+  const json n = read_json(slurm / "nightly.json");
+  EXPECT_EQ(n["configs"][0]["status"], "ok");
+  EXPECT_EQ(n["solved"], 1);
+  // The resumed run wrote the bytes of the uninterrupted one (checkpoints,
+  // histories, report and solve stamp, the resume bookkeeping aside). One
+  // file more: the checkpoint the first attempt wrote at the step Slurm's
+  // SIGTERM stopped it, between two scheduled ones.
+  EXPECT_GT(read_json(slurm / "long/report.json")["solver"]["resumed_from_step"].get<long long>(), 0);
+  std::vector<fs::path> extra;
+  for (const auto& e : fs::directory_iterator(slurm / "long/checkpoints"))
+    if (!fs::exists(local / "long/checkpoints" / e.path().filename())) extra.push_back(e.path());
+  ASSERT_EQ(extra.size(), 1u);
+  EXPECT_EQ(extra[0].extension(), ".ckpt");
+  fs::remove(extra[0]);
+  expect_same_outputs(local, slurm, true);
+}
+
+TEST(NightlySlurm, ASignalToTheNightlyCancelsTheArrayAndNamesTheRunsItStoppedAndThoseItKeptFromStarting) {
+  TempDir d;
+  const SlurmCluster cluster(d.path / "cluster");
+  ASSERT_TRUE(cluster.up) << "the single-node Slurm cluster did not start: " << cluster.start_log;
+  d.write("cfg/a.json", tiny_with(kLongRun));
+  d.write("cfg/b.json", tiny_with(kLongRun));
+  const fs::path out = d.path / "night";
+  // Each task asks for every core of the node: a runs, b waits for it.
+  const std::string cores = std::to_string(::sysconf(_SC_NPROCESSORS_ONLN));
+  const pid_t night = start_granfem({"nightly", (d.path / "cfg").string(), "--out", out.string(), "--scheduler",
+                                     "slurm", "--cpus-per-task", cores, "--quiet"},
+                                    d.path / "log");
+  const bool running = wait_until([&] { return has_checkpoint(out / "a/checkpoints"); }, 120);
+  if (running) ::kill(night, SIGTERM);
+  const int code = exit_code_of(night);
+  const std::string err = read_text(d.path / "log");
+  ASSERT_TRUE(running) << err;
+  EXPECT_EQ(code, 3) << err;  // run::exit_interrupted
+  EXPECT_NE(err.find("granfem nightly: SIGTERM: cancelled Slurm job(s)"), std::string::npos) << err;
+  const json job = read_json(out / ".nightly/slurm/job.json");
+  // No task of the array is left queued or running.
+  EXPECT_EQ(shell_output("squeue -h -j " + job["job_ids"][0].get<std::string>()), "");
+  const json n = read_json(out / "nightly.json");
+  EXPECT_EQ(n["interrupted"]["signal"], "SIGTERM");
+  EXPECT_EQ(n["interrupted"]["runs"], json::array({"a"}));
+  EXPECT_EQ(n["interrupted"]["runs_not_started"], json::array({"b"}));
+  ASSERT_EQ(n["interrupted"]["not_started"].size(), 1u);
+  EXPECT_EQ(fs::path(n["interrupted"]["not_started"][0].get<std::string>()).filename(), "b.json");
+  EXPECT_EQ(n["configs"][0]["status"], "interrupted");
+  // a stopped with a checkpoint (Slurm passed SIGTERM on): --resume continues it.
+  const json rep = read_json(out / "a/report.json");
+  EXPECT_EQ(rep["status"], "interrupted");
+  EXPECT_EQ(rep["interrupted"]["signal"], "SIGTERM");
+  EXPECT_FALSE(fs::exists(out / "b/report.json"));
+  // The page says so at the top.
+  const std::string page = read_text(out / "index.html");
+  EXPECT_NE(page.find("id=\"interrupted\""), std::string::npos);
+  EXPECT_NE(page.find("<li class=\"interrupted-run\">a</li>"), std::string::npos);
+  EXPECT_NE(page.find("<li class=\"not-started-run\">b</li>"), std::string::npos);
 }
