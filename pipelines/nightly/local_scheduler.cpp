@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <map>
 #include <string>
 #include <thread>
@@ -61,10 +62,11 @@ pid_t spawn_task(const NightlyPlan& plan, std::size_t index) {
 }
 
 int side_by_side(const NightlyPlan& plan, int jobs) {
+  std::fprintf(stderr, "granfem nightly: %zu run(s), up to %d side by side (--jobs)\n", plan.runs.size(), jobs);
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0;
   int sig = 0;
-  while (next < plan.runs.size() || !running.empty()) {
+  while ((!sig && next < plan.runs.size()) || !running.empty()) {
     while (!sig && next < plan.runs.size() && running.size() < static_cast<std::size_t>(jobs)) {
       running[spawn_task(plan, next)] = next;
       ++next;
