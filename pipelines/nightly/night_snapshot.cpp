@@ -40,7 +40,8 @@ void snapshot_previous_night(const NightlyPlan& plan) {
       if (!it->is_regular_file()) continue;
       const fs::path& p = it->path();
       const std::string name = p.filename().string();
-      if (p.extension() == ".png" || name == "config.json" || name == "report.json") keep(plan.out, p);
+      if (p.extension() == ".png" || name == "config.json" || name == "report.json" || name == "profiles.csv")
+        keep(plan.out, p);
     }
   }
 }

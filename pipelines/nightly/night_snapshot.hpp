@@ -1,5 +1,6 @@
 // Last night, kept for the comparison on the report page: before a night
-// runs, every run folder's figures (*.png), config.json and report.json are
+// runs, every run folder's figures (*.png), config.json, report.json and
+// velocity profile (profiles.csv, for the profile's change) are
 // linked into OUT/.nightly/previous/ under their path in OUT. A hard link
 // costs no copy and keeps the old bytes, because granfem replaces a file by
 // renaming a new one over it (output/atomic_file, render::write_png), which

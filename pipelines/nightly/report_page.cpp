@@ -6,6 +6,7 @@
 
 #include "pipelines/nightly/figure_changes.hpp"
 #include "pipelines/nightly/night_snapshot.hpp"
+#include "pipelines/nightly/run_numbers.hpp"
 #include "pipelines/output/atomic_file.hpp"
 #include "pipelines/output/json_file.hpp"
 
@@ -60,20 +61,6 @@ double stage_seconds(const json& rep) {
   return s;
 }
 
-// The key numbers: every number of the energy ledger and the contact summary,
-// and the steps, as "section.key".
-std::vector<std::pair<std::string, double>> key_numbers(const json& rep) {
-  std::vector<std::pair<std::string, double>> k;
-  if (!rep.is_object()) return k;
-  for (const char* sec : {"energy", "contact"})
-    if (rep.contains(sec) && rep[sec].is_object())
-      for (const auto& [name, v] : rep[sec].items())
-        if (v.is_number()) k.push_back({std::string(sec) + "." + name, v.get<double>()});
-  if (rep.contains("solver") && rep["solver"].contains("steps") && rep["solver"]["steps"].is_number())
-    k.push_back({"solver.steps", rep["solver"]["steps"].get<double>()});
-  return k;
-}
-
 struct Card {
   std::string html;
   std::vector<std::string> changed;
@@ -104,6 +91,109 @@ std::string figure_cell(const FigureChange& f) {
   return h;
 }
 
+std::string opt_num(const std::optional<double>& v) { return v ? num(*v) : std::string("&mdash;"); }
+
+// A table of figures; with `compare`, the previous night's value and the
+// difference beside each (a row that changed is marked).
+std::string figures_table(const std::string& cls, const std::string& title, const std::vector<RunFigure>& rows,
+                          bool compare) {
+  std::string h = "<table class=\"" + cls + "\"><tr><th>" + esc(title) + "</th><th>unit</th>" +
+                  (compare ? "<th>previous</th><th>new</th><th>difference</th>" : "<th>value</th>") + "</tr>";
+  for (const auto& r : rows) {
+    const auto d = r.difference();
+    const bool changed = compare && d && *d != 0;
+    h += "<tr class=\"" + cls + "-row" + (changed ? " changed" : "") + "\" data-name=\"" + esc(r.name) + "\"";
+    h += " data-value=\"" + (r.value ? num(*r.value) : std::string()) + "\"";
+    if (compare) h += " data-difference=\"" + (d ? num(*d) : std::string()) + "\"";
+    h += "><td>" + esc(r.name) + "</td><td>" + esc(r.unit) + "</td>";
+    if (compare) h += "<td>" + opt_num(r.previous) + "</td>";
+    h += "<td>" + opt_num(r.value) + "</td>";
+    if (compare) h += "<td>" + opt_num(d) + "</td>";
+    h += "</tr>";
+  }
+  return h + "</table>\n";
+}
+
+// The report's wall stresses over the window (report walls section,
+// pipelines/run/window_report): mean +- standard error per wall.
+std::string walls_table(const json& rep) {
+  if (!rep.contains("walls") || !rep["walls"].is_object()) return "";
+  auto pm = [](const json& e) {
+    const json m = e.value("mean", json()), s = e.value("stderr", json());
+    return (m.is_number() ? num(m.get<double>()) : std::string("&mdash;")) + " &plusmn; " +
+           (s.is_number() ? num(s.get<double>()) : std::string("&mdash;"));
+  };
+  std::string h = "<table class=\"walls\"><tr><th>wall stresses over the window [" +
+                  esc(rep["walls"].value("unit", "Pa")) + "]</th><th>sigma</th><th>tau</th><th>tau/sigma</th></tr>";
+  for (const auto& w : rep["walls"].value("walls", json::array()))
+    h += "<tr class=\"wall\" data-wall=\"" + esc(w.value("wall", "")) + "\"><td>" + esc(w.value("wall", "")) +
+         (w.value("deformable", false) ? " (deformable)" : "") + "</td><td>" + pm(w.value("sigma", json::object())) +
+         "</td><td>" + pm(w.value("tau", json::object())) + "</td><td>" +
+         pm(w.value("tau_over_sigma", json::object())) + "</td></tr>";
+  return h + "</table>\n";
+}
+
+// The run's figures, profiles apart, and its movies.
+struct Figures {
+  std::string figures, profiles, movies;
+};
+
+Figures figures_of(const fs::path& out, const fs::path& dir, const json& rep, bool same_inputs, Card& c) {
+  Figures f;
+  for (const auto& o : rep.value("outputs", json::array())) {
+    const fs::path p = dir / o.get<std::string>();
+    const std::string orel = fs::relative(p, out).generic_string();
+    if (p.extension() == ".png" && fs::exists(p)) {
+      const FigureChange fc = compare_figure(out, orel);
+      if (fc.state == "changed") {
+        c.changed.push_back(orel);
+        if (same_inputs) c.nondeterministic = true;
+      }
+      // Profile plots (velocity_profile.png: u/U against y/H, and the
+      // solid-fraction and grain-centre ones) have a block of their own.
+      (p.filename().string().find("profile") != std::string::npos ? f.profiles : f.figures) += figure_cell(fc);
+    } else if (p.extension() == ".mp4" && fs::exists(p)) {
+      f.movies += "<video controls preload=\"metadata\" src=\"" + esc(orel) + "\"></video>\n";
+    }
+  }
+  return f;
+}
+
+// The card's body for a run with a report: timings, fidelity and skipping,
+// what the plan skipped, figures, profiles, wall stresses, what changed.
+void report_sections(const fs::path& out, const fs::path& dir, const json& rep, const json& prev, Card& c) {
+  const std::string rel = fs::relative(dir, out).generic_string();
+  std::string& h = c.html;
+  h += "<table class=\"timings\"><tr><th>stage</th><th>seconds</th></tr>";
+  for (const auto& [k, v] : rep["stages"].items())
+    if (v.is_number()) h += "<tr><td>" + esc(k) + "</td><td>" + num(v.get<double>()) + "</td></tr>";
+  h += "</table>\n" + figures_table("fidelity", "fidelity and skipping", fidelity_and_skipping(rep), false);
+  h += "<details><summary>skipped by the plan</summary><ul>";
+  for (const auto& s : rep["stages"].value("skipped", json::array()))
+    h += "<li>" + esc(s.value("what", "")) + ": " + esc(s.value("reason", "")) + "</li>";
+  h += "</ul></details>\n";
+  const bool same_inputs = prev.is_object() &&
+                           text_of(dir / "config.json") == text_of(previous_dir(out) / rel / "config.json") &&
+                           prev.value("granfem_version", "") == rep.value("granfem_version", "");
+  const Figures f = figures_of(out, dir, rep, same_inputs, c);
+  if (c.nondeterministic)
+    h += "<p class=\"alarm\">non-deterministic: a figure changed although neither the config nor the granfem "
+         "version did</p>\n";
+  h += "<div class=\"figures\">\n" + f.figures + "</div>\n" + f.movies;
+  if (!f.profiles.empty()) h += "<h3>profiles</h3><div class=\"figures profiles\">\n" + f.profiles + "</div>\n";
+  h += walls_table(rep);
+  h += "<h3>what changed since the previous night</h3>\n";
+  if (!prev.is_object()) h += "<p class=\"new\">no previous night for this run</p>\n";
+  h += figures_table("key-numbers", "key number", key_numbers(rep, prev, dir, previous_dir(out) / rel), true);
+  h += "<details><summary>every number of the energy ledger and contact summary</summary>" +
+       figures_table("numbers", "number", other_numbers(rep, prev), true) + "</details>\n";
+  h += "<details><summary>all counters</summary><table class=\"counters\"><tr><th>counter</th><th>value</th></tr>";
+  if (rep["counters"].is_object())
+    for (const auto& [k, v] : rep["counters"].items())
+      h += "<tr><td>" + esc(k) + "</td><td>" + esc(v.dump()) + "</td></tr>";
+  h += "</table></details>\n";
+}
+
 // One run's card. [in] entry: its nightly.json entry; dir: its folder.
 Card run_card(const fs::path& out, const json& entry, const fs::path& dir) {
   Card c;
@@ -117,53 +207,7 @@ Card run_card(const fs::path& out, const json& entry, const fs::path& dir) {
   h += "<p class=\"notes\">" + esc(entry.value("solve", "")) + "; " + esc(entry.value("render", "")) + "</p>\n";
   h += "<p class=\"links\"><a href=\"" + esc(rel) + "/report.json\">report.json</a> · <a href=\"" + esc(rel) +
        "/config.json\">config.json</a></p>\n";
-  if (rep.is_object()) {
-    h += "<table class=\"timings\"><tr><th>stage</th><th>seconds</th></tr>";
-    for (const auto& [k, v] : rep["stages"].items())
-      if (v.is_number()) h += "<tr><td>" + esc(k) + "</td><td>" + num(v.get<double>()) + "</td></tr>";
-    h += "</table>\n<table class=\"counters\"><tr><th>counter (what the run did and skipped)</th><th>value</th></tr>";
-    if (rep["counters"].is_object())
-      for (const auto& [k, v] : rep["counters"].items())
-        h += "<tr><td>" + esc(k) + "</td><td>" + esc(v.dump()) + "</td></tr>";
-    h += "</table>\n<details><summary>skipped by the plan</summary><ul>";
-    for (const auto& s : rep["stages"].value("skipped", json::array()))
-      h += "<li>" + esc(s.value("what", "")) + ": " + esc(s.value("reason", "")) + "</li>";
-    h += "</ul></details>\n";
-    // Figures and the movie, from the report's list of outputs.
-    std::string figs, movies;
-    const bool same_inputs = prev.is_object() &&
-                             text_of(dir / "config.json") == text_of(previous_dir(out) / rel / "config.json") &&
-                             prev.value("granfem_version", "") == rep.value("granfem_version", "");
-    for (const auto& o : rep.value("outputs", json::array())) {
-      const fs::path p = dir / o.get<std::string>();
-      const std::string orel = fs::relative(p, out).generic_string();
-      if (p.extension() == ".png" && fs::exists(p)) {
-        const FigureChange f = compare_figure(out, orel);
-        if (f.state == "changed") {
-          c.changed.push_back(orel);
-          if (same_inputs) c.nondeterministic = true;
-        }
-        figs += figure_cell(f);
-      } else if (p.extension() == ".mp4" && fs::exists(p)) {
-        movies += "<video controls preload=\"metadata\" src=\"" + esc(orel) + "\"></video>\n";
-      }
-    }
-    if (c.nondeterministic)
-      h += "<p class=\"alarm\">non-deterministic: a figure changed although neither the config nor the granfem "
-           "version did</p>\n";
-    h += "<div class=\"figures\">\n" + figs + "</div>\n" + movies;
-    // Key numbers against the previous night.
-    if (prev.is_object()) {
-      const auto now = key_numbers(rep), before = key_numbers(prev);
-      h += "<table class=\"numbers\"><tr><th>key number</th><th>previous</th><th>new</th><th>difference</th></tr>";
-      for (const auto& [k, v] : now)
-        for (const auto& [pk, pv] : before)
-          if (pk == k)
-            h += "<tr" + std::string(v != pv ? " class=\"changed\"" : "") + "><td>" + esc(k) + "</td><td>" + num(pv) +
-                 "</td><td>" + num(v) + "</td><td>" + num(v - pv) + "</td></tr>";
-      h += "</table>\n";
-    }
-  }
+  if (rep.is_object()) report_sections(out, dir, rep, prev, c);
   h += "</section>\n";
   return c;
 }
@@ -190,6 +234,7 @@ body{font-family:DejaVu Sans,sans-serif;margin:1em;background:#fafafa}
 .figures{display:flex;flex-wrap:wrap;gap:8px} figure{margin:0} img{width:240px;border:1px solid #ddd}
 .triple{display:flex;gap:8px;background:#fee;padding:4px;margin:4px 0} .changed{color:#c33}
 table{border-collapse:collapse;margin:.3em 0;font-size:.85em} td,th{border:1px solid #ddd;padding:1px 6px}
+tr.changed td{background:#fee} h3{font-size:1em;margin:.6em 0 .2em} .profiles img{width:320px}
 video{width:480px}
 </style>)";
 

@@ -2,15 +2,20 @@
 // (Debian's chromium, scripts/install_deps.sh): every image and movie it
 // references exists and loads, the screenshot is not blank, a colour-map
 // change of one config marks exactly that config's fringe image as changed,
-// and a figure that changes while its config and granfem's version did not
-// raises the non-determinism flag at the top.
+// a figure that changes while its config and granfem's version did not
+// raises the non-determinism flag at the top, and each card shows the run's
+// fidelity and skipping figures, its profiles, its wall stresses and the
+// change of its key numbers since the previous night.
+#include <cmath>
 #include <regex>
 #include <set>
 
 #include "cli_helpers.hpp"
+#include "pipelines/output/csv_table.hpp"
 #include "render/image.hpp"
 
 using namespace granfem_test;
+using nlohmann::json;
 
 namespace {
 
@@ -48,17 +53,45 @@ std::set<std::string> changed_figures(const std::string& dom) {
   return r;
 }
 
+// A table row's attribute on run `run`'s card: the row of class `cls` whose
+// data-name is `name` (its data-value or data-difference); "<none>" when the
+// card has no such row.
+std::string row_attribute(const std::string& page, const std::string& run, const std::string& cls,
+                          const std::string& name, const std::string& attr) {
+  const auto card = page.find("id=\"run-" + run + "\"");
+  if (card == std::string::npos) return "<none>";
+  const auto end = page.find("</section>", card);
+  const std::string html = page.substr(card, end - card);
+  const std::regex re("<tr class=\"" + cls + "-row[^\"]*\" data-name=\"" + name + "\"[^>]*" + attr + "=\"([^\"]*)\"");
+  std::smatch m;
+  return std::regex_search(html, m, re) ? std::string(m[1]) : std::string("<none>");
+}
+
+double number(const std::string& s) { return s.empty() || s == "<none>" ? NAN : std::stod(s); }
+
+// max over the bins of |u/U - u/U before| (profiles.csv: y/H, y, u/U, ...).
+double profile_change(const fs::path& now, const fs::path& before) {
+  const auto a = granfem::output::read_csv(now), b = granfem::output::read_csv(before);
+  double d = 0;
+  for (std::size_t r = 0; r < a.n_rows(); ++r) d = std::max(d, std::abs(a.at(r, 2) - b.at(r, 2)));
+  return d;
+}
+
 }  // namespace
 
 TEST(NightlyPage, OpensInChromiumWithEveryImageAndMovieLoadedAndShowsExactlyTheChangedFigures) {
   ASSERT_EQ(std::system("command -v chromium > /dev/null"), 0)
       << "chromium is not installed: run scripts/install_deps.sh";
   TempDir d;
-  const std::string outputs = R"({"outputs": {"fringes": {"times": []}, "histories": {"every": "0.002 ms"},
-      "plots": true, "movie": {"frames": 4}}})";
+  // Wall stresses and a velocity profile in every run; b's quiescent grains
+  // sleep (solver.activity), so that its card has skipping figures.
+  const std::string outputs = R"({"outputs": {"fringes": {"times": []},
+      "histories": {"every": "0.002 ms", "walls": true}, "profiles": {"from": "0.005 ms", "every": "0.002 ms",
+      "bins": 6}, "plots": true, "movie": {"frames": 4}}})";
   d.write("cfg/_base.json", tiny_with(outputs));
   d.write("cfg/a.json", R"({"extends": "_base.json", "description": "a"})");
-  d.write("cfg/b.json", R"({"extends": "_base.json", "description": "b", "scene": {"packing": {"seed": 3}}})");
+  const std::string b_cfg = R"({"extends": "_base.json", "description": "b", "solver": {"activity": {"enabled": true}})";
+  d.write("cfg/b.json", b_cfg + R"(, "scene": {"packing": {"seed": 3}}})");
   const fs::path out = d.path / "night";
   const std::string cmd = "nightly " + (d.path / "cfg").string() + " --out " + out.string() + " --steps 300 --quiet";
   Result r = granfem_test::granfem(cmd, d.path / "log1");
@@ -84,12 +117,44 @@ TEST(NightlyPage, OpensInChromiumWithEveryImageAndMovieLoadedAndShowsExactlyTheC
     movies += f.size() > 4 && f.substr(f.size() - 4) == ".mp4";
   }
   EXPECT_EQ(movies, 2u);
-  // 2 runs x (fringe, energy, kinetic energy) + a's previous and difference images.
-  EXPECT_EQ(images, 8u);
+  // 2 runs x (fringe; energy, kinetic energy, wall load plots; velocity and
+  // solid-fraction profiles) + a's previous and difference images.
+  EXPECT_EQ(images, 14u);
   EXPECT_EQ(attribute(dom, "load-check", "data-images-broken"), "0") << dom;
   EXPECT_NE(attribute(dom, "load-check", "data-images-ok"), "0");
   EXPECT_EQ(attribute(dom, "load-check", "data-videos-ok"), "2") << dom;
   EXPECT_EQ(attribute(dom, "load-check", "data-videos-broken"), "0") << dom;
+
+  // Each card: its profile plots in their own block, its wall stresses, its
+  // fidelity and skipping figures, and the key numbers against the previous
+  // night: a's physics did not change (a colour map only), so every
+  // difference is exactly 0, the velocity profile's included.
+  for (const char* run : {"a", "b"}) {
+    const std::string card = dom.substr(dom.find(std::string("id=\"run-") + run + "\""));
+    EXPECT_NE(card.find(std::string("class=\"figures profiles\">\n<figure class=\"fig same\"><a href=\"") + run +
+                        "/profiles/velocity_profile.png\""),
+              std::string::npos)
+        << run;
+    EXPECT_NE(card.find("<tr class=\"wall\" data-wall=\"bottom\">"), std::string::npos) << run;
+    EXPECT_NE(card.find("<tr class=\"wall\" data-wall=\"top\">"), std::string::npos) << run;
+    const json rep = read_json(out / run / "report.json");
+    EXPECT_EQ(number(row_attribute(dom, run, "fidelity", "element updates", "data-value")),
+              rep["counters"]["element_updates"].get<double>())
+        << run;
+  }
+  for (const char* key : {"kinetic energy at the end", "energy balance error", "kinetic energy, window mean",
+                          "wall bottom: normal stress sigma", "wall bottom: shear stress tau",
+                          "wall top: normal stress sigma", "wall top: shear stress tau",
+                          "velocity profile u/U: max change over the bins"})
+    EXPECT_EQ(row_attribute(dom, "a", "key-numbers", key, "data-difference"), "0") << key;
+  // b's grains slept: the fraction of element updates skipped, as the report's counters give it.
+  const json rb = read_json(out / "b/report.json");
+  const double skipped = rb["counters"]["element_updates_skipped"].get<double>(),
+               done = rb["counters"]["element_updates"].get<double>();
+  ASSERT_GT(skipped, 0);
+  // The page prints 6 significant digits (%.6g): a relative rounding of at most 5e-6.
+  EXPECT_NEAR(number(row_attribute(dom, "b", "fidelity", "fraction of element updates skipped", "data-value")),
+              skipped / (done + skipped), 5e-6 * skipped / (done + skipped));
 
   // The screenshot is not blank: a blank page is one colour; text alone gives
   // tens of anti-aliased greys, the fringe images with their colour maps
@@ -112,4 +177,45 @@ TEST(NightlyPage, OpensInChromiumWithEveryImageAndMovieLoadedAndShowsExactlyTheC
   const std::string page = read_text(out / "index.html");
   EXPECT_NE(page.find("id=\"nondeterminism\""), std::string::npos);
   EXPECT_EQ(changed_figures(page), std::set<std::string>{"b/fringes/fringe_000000300.png"});
+
+  // Night 4: b's grains start faster. Its key numbers change by what its
+  // reports say, and its velocity profile by what its profiles.csv say.
+  const json before = read_json(out / "b/report.json");
+  const fs::path profile_before = d.path / "profiles_before.csv";
+  fs::copy_file(out / "b/profiles/profiles.csv", profile_before);
+  d.write("cfg/b.json", b_cfg + R"(, "scene": {"packing": {"seed": 3}, "initial_velocity": {"vx": "0.9 in/s"}}})");
+  r = granfem_test::granfem(cmd, d.path / "log4");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json after = read_json(out / "b/report.json");
+  const std::string page4 = read_text(out / "index.html");
+  for (const auto& [key, ptr] : std::vector<std::pair<std::string, std::string>>{
+           {"kinetic energy at the end", "/energy/kinetic"},
+           {"energy balance error", "/energy/balance_error"},
+           {"kinetic energy, window mean", "/steadiness/kinetic_energy/mean"}}) {
+    const double expected = after[json::json_pointer(ptr)].get<double>() - before[json::json_pointer(ptr)].get<double>();
+    EXPECT_NEAR(number(row_attribute(page4, "b", "key-numbers", key, "data-difference")), expected,
+                5e-6 * std::abs(expected))
+        << key;
+  }
+  const double dk = after["energy"]["kinetic"].get<double>() - before["energy"]["kinetic"].get<double>();
+  EXPECT_GT(dk, 0);  // faster grains: more kinetic energy
+  const double du = profile_change(out / "b/profiles/profiles.csv", profile_before);
+  EXPECT_GT(du, 0);
+  EXPECT_NEAR(number(row_attribute(page4, "b", "key-numbers", "velocity profile u/U: max change over the bins",
+                                   "data-difference")),
+              du, 5e-6 * du);
+  // Its wall stresses are compared wall by wall: the difference of the
+  // window means (report walls.walls[i], bottom first).
+  for (std::size_t i = 0; i < 2; ++i) {
+    const json& wa = after["walls"]["walls"][i];
+    const json& wb = before["walls"]["walls"][i];
+    ASSERT_EQ(wa["wall"], wb["wall"]);
+    for (const auto& [q, label] : {std::pair{"sigma", ": normal stress sigma"}, {"tau", ": shear stress tau"}}) {
+      const double expected = wa[q]["mean"].get<double>() - wb[q]["mean"].get<double>();
+      const std::string key = "wall " + wa["wall"].get<std::string>() + label;
+      EXPECT_NEAR(number(row_attribute(page4, "b", "key-numbers", key, "data-difference")), expected,
+                  5e-6 * std::abs(expected))
+          << key;
+    }
+  }
 }
