@@ -3,7 +3,11 @@
 // submitted with sbatch; waited for by polling the tasks' states (sacct when
 // the cluster keeps accounting, else scontrol); a task that ended for a
 // reason outside its run (node failure, time limit, preemption) and left no
-// result is submitted once more; then the collector gathers the results. The
+// result, or an "interrupted" one (Slurm's SIGTERM stopped the run with a
+// checkpoint), is submitted once more, resuming from its checkpoint; then the
+// collector gathers the results. A signal to the waiting nightly cancels the
+// night's arrays (scancel), waits for the stopped tasks and collects the night
+// as interrupted (exit code 3). The
 // output folder must be shared between the submitting host and the nodes, and
 // the granfem executable reachable at the same path on them.
 #pragma once
