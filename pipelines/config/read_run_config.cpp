@@ -129,7 +129,14 @@ void read_grain_kind(const JsonReader& g, GrainKindSpec& k, const std::vector<st
            "diamond: acute corner angle [rad]");
   g.integer("sides", k.sides, in_range(3, 64), "polygon: number of sides");
   g.number("element_size", k.element_size, Quantity::length, non_negative(),
-           "outline/polygon meshing target size; 0 = automatic");
+           "rectangle/outline/polygon target element size; 0 = automatic (outline/polygon: by `elements`)");
+  {
+    std::int64_t n = k.elements;
+    g.integer("elements", n, in_range(0, 1e6),
+              "outline/polygon: target element count per grain; 0 = the round grain's (64 x refine^2 quads, "
+              "128 x refine^2 tri3)");
+    k.elements = static_cast<Index>(n);
+  }
   read_element_kind(g, "element", k.element);
   std::string material = materials.empty() ? "steel" : materials.front();
   if (g.keyword("material", material, materials, "name of a /materials entry"))
@@ -169,6 +176,8 @@ void read_grain_kind(const JsonReader& g, GrainKindSpec& k, const std::vector<st
     if (!k.outline.empty()) g.fail("outline_file", "give either outline or outline_file, not both");
     k.outline = read_outline_file(g, file);
   }
+  if (k.element_size > 0 && k.elements > 0)
+    g.fail("elements", "give either element_size or elements, not both");
   if (k.shape == GrainShape::outline && k.outline.size() < 3)
     g.fail_here("shape outline needs outline or outline_file with at least 3 points");
   g.reject_unknown_keys();

@@ -76,6 +76,16 @@ json scene_report(const SceneReport& s) {
   if (s.asperity_radius_bottom > 0 || s.asperity_radius_top > 0)
     j["asperities"] = {{"bottom", rough(s.pitch_bottom, s.asperity_radius_bottom)},
                        {"top", rough(s.pitch_top, s.asperity_radius_top)}};
+  // Per grain kind: the mesh of one grain and the explicit step it allows.
+  j["grain_kinds"] = json::array();
+  for (const SceneReport::GrainKindMesh& g : s.grain_kinds)
+    j["grain_kinds"].push_back({{"shape", g.shape},
+                                {"element", g.element},
+                                {"elements_per_grain", g.elements},
+                                {"nodes_per_grain", g.nodes},
+                                {"min_courant_length", g.min_courant_length},
+                                {"courant_step", g.courant_step},
+                                {"min_angle_deg", g.min_angle_deg}});
   // Deformable (meshed) walls: which, and their mesh (empty for rigid walls).
   j["deformable_walls"] = json::array();
   for (const SceneReport::DeformableWall& w : s.deformable_walls)

@@ -10,6 +10,21 @@
 
 namespace granfem {
 
+Real element_courant_length(const GrainMesh& mesh, Index e) {
+  const int npe = mesh.nodes_per_element;
+  const Index* c = mesh.conn.data() + static_cast<std::size_t>(e) * npe;
+  Real a2 = 0;  // twice the signed area (shoelace)
+  for (int k = 0; k < npe; ++k) a2 += mesh.x[c[k]] * mesh.y[c[(k + 1) % npe]] - mesh.x[c[(k + 1) % npe]] * mesh.y[c[k]];
+  Real longest = 0;  // quads: the diagonals; triangles: the edges
+  const int span = npe == 4 ? 2 : 1;
+  for (int k = 0; k < (npe == 4 ? 2 : 3); ++k) {
+    const Index i = c[k], j = c[(k + span) % npe];
+    longest = std::max(longest, std::hypot(mesh.x[j] - mesh.x[i], mesh.y[j] - mesh.y[i]));
+  }
+  // Quad: area / longest diagonal = (a2 / 2) / d; triangle: 2 area / longest edge = a2 / l.
+  return longest > 0 ? (npe == 4 ? a2 / 2 : a2) / longest : 0;
+}
+
 MeshQuality measure_mesh_quality(const GrainMesh& mesh) {
   MeshQuality q;
   const int npe = mesh.nodes_per_element;
@@ -48,12 +63,18 @@ MeshQuality measure_mesh_quality(const GrainMesh& mesh) {
         q.max_angle_element = e;
       }
     }
+    const Real lc = element_courant_length(mesh, e);
+    if (q.min_courant_element < 0 || lc < q.min_courant_length) {
+      q.min_courant_length = lc;
+      q.min_courant_element = e;
+    }
     const Real ar = lmin > 0 ? lmax / lmin : std::numeric_limits<Real>::infinity();
     if (ar > q.max_aspect_ratio) {
       q.max_aspect_ratio = ar;
       q.max_aspect_element = e;
     }
   }
+  q.min_courant_length_rel = q.min_courant_length / std::sqrt(mean_area);
   return q;
 }
 
@@ -73,6 +94,10 @@ MeshQuality check_mesh_quality(const GrainMesh& mesh, const MeshQualityLimits& l
   } else if (q.max_aspect_ratio > limits.max_aspect_ratio) {
     msg << who << ": element " << q.max_aspect_element << " has aspect ratio " << q.max_aspect_ratio << " > limit "
         << limits.max_aspect_ratio;
+  } else if (q.min_courant_length_rel < limits.min_courant_length_rel) {
+    msg << who << ": element " << q.min_courant_element << " has Courant length " << q.min_courant_length_rel
+        << " x the mean element side < limit " << limits.min_courant_length_rel
+        << " (its explicit step would be that fraction of the mean element's)";
   } else {
     return q;
   }

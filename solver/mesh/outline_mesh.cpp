@@ -123,13 +123,41 @@ struct GmshSession {
   GmshSession& operator=(const GmshSession&) = delete;
 };
 
-}  // namespace
+// Segments per outline edge at target size h: round(length / h), at least
+// one, with an even total. An all-quad mesh needs an even number of boundary
+// edges (each quad has 4 edges, each interior edge is shared by two), and with
+// an even boundary Blossom's perfect matching recombines every triangle
+// (Remacle et al., IJNME 89 (2012) 1102-1119). The extra segment goes to the
+// edge whose segments are longest.
+std::vector<int> edge_segments(const Outline& poly, Real h, bool even) {
+  const std::size_t n = poly.size();
+  std::vector<int> seg(n);
+  std::vector<Real> len(n);
+  int total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& p = poly[i];
+    const auto& q = poly[(i + 1) % n];
+    len[i] = std::hypot(q[0] - p[0], q[1] - p[1]);
+    seg[i] = std::max(1, static_cast<int>(std::lround(len[i] / h)));
+    total += seg[i];
+  }
+  if (even && total % 2 == 1) {
+    std::size_t worst = 0;
+    for (std::size_t i = 1; i < n; ++i)
+      if (len[i] / seg[i] > len[worst] / seg[worst]) worst = i;
+    ++seg[worst];
+  }
+  return seg;
+}
 
-GrainMesh mesh_outline(const Outline& poly, Real h, bool quads, const std::string& who) {
-  if (!(h > 0) || !std::isfinite(h)) throw SceneError(who + ": element size must be > 0 [m], got " + std::to_string(h));
-  check_simple_polygon(poly, who);
-  if (outline_signed_area(poly) <= 0) throw SceneError(who + ": mesh_outline needs a counter-clockwise outline");
-
+// One Gmsh meshing of the outline at size h. quads:
+// recombined, by Blossom (one quad per two triangles) or, full_quad, by
+// Blossom full-quad (every element split into quads: half the size). Returns
+// the mesh, or an empty one with `leftover` set to the triangles a quad
+// recombination left.
+GrainMesh gmsh_outline(const Outline& poly, Real h, bool quads, bool full_quad, const std::string& who,
+                       std::size_t& leftover) {
+  leftover = 0;
   GrainMesh mesh;
   std::lock_guard<std::mutex> lock(gmsh_mutex());
   try {
@@ -140,23 +168,35 @@ GrainMesh mesh_outline(const Outline& poly, Real h, bool quads, const std::strin
     // from the geometry. Work in units of h and scale back.
     const Real scale = h;
     std::vector<int> points, lines;
-    for (const auto& p : poly) points.push_back(gmsh::model::geo::addPoint(p[0] / scale, p[1] / scale, 0, 1.0));
+    // Full-quad recombination splits each element in four: it meshes at 2 h.
+    const double lc = full_quad ? 2.0 : 1.0;
+    for (const auto& p : poly) points.push_back(gmsh::model::geo::addPoint(p[0] / scale, p[1] / scale, 0, lc));
     for (std::size_t i = 0; i < points.size(); ++i)
       lines.push_back(gmsh::model::geo::addLine(points[i], points[(i + 1) % points.size()]));
+    // The boundary's segments fixed per edge (uniform along it): the element
+    // count follows h, and for quads their total is even (edge_segments).
+    std::vector<int> seg = edge_segments(poly, full_quad ? 2 * h : h, quads);
+    // Full-quad recombination halves every curve's segments before meshing
+    // (and splits them again after); it needs an even count on each.
+    if (full_quad)
+      for (int& n : seg) n *= 2;
+    for (std::size_t i = 0; i < lines.size(); ++i) gmsh::model::geo::mesh::setTransfiniteCurve(lines[i], seg[i] + 1);
     const int loop = gmsh::model::geo::addCurveLoop(lines);
     const int surface = gmsh::model::geo::addPlaneSurface({loop});
     gmsh::model::geo::synchronize();
+    gmsh::option::setNumber("Mesh.Algorithm", 6);  // Frontal-Delaunay triangles
     if (quads) {
-      // Frontal-Delaunay triangles (6) that Blossom full-quad recombination
-      // (3) turns into an all-quad mesh. (Gmsh 4.8's Frontal-Delaunay for
-      // quads, algorithm 8, crashes in its background-mesh lookup here.)
+      // Blossom recombination (1) of the Frontal-Delaunay triangles into
+      // quads, one quad per two triangles: quads of about size h. (The
+      // full-quad variant, 3, splits every element into four, halving the
+      // size; Gmsh 4.8's Frontal-Delaunay for quads, algorithm 8, crashes in
+      // its background-mesh lookup here.)
       gmsh::model::mesh::setRecombine(2, surface);
-      gmsh::option::setNumber("Mesh.Algorithm", 6);
-      gmsh::option::setNumber("Mesh.RecombinationAlgorithm", 3);
+      gmsh::option::setNumber("Mesh.RecombinationAlgorithm", full_quad ? 3 : 1);
       gmsh::option::setNumber("Mesh.RecombineAll", 1);
-    } else {
-      gmsh::option::setNumber("Mesh.Algorithm", 6);  // Frontal-Delaunay triangles
     }
+    // Laplacian smoothing passes: they even out the element sizes, and the
+    // smallest element sets the explicit step.
     gmsh::option::setNumber("Mesh.Smoothing", 10);
     gmsh::option::setNumber("Mesh.ElementOrder", 1);
     gmsh::model::mesh::generate(2);
@@ -175,8 +215,10 @@ GrainMesh mesh_outline(const Outline& poly, Real h, bool quads, const std::strin
     if (quads) {
       std::vector<std::size_t> tri_tags, tri_nodes;
       gmsh::model::mesh::getElementsByType(2, tri_tags, tri_nodes, surface);
-      if (!tri_tags.empty())
-        throw SceneError(who + ": Gmsh left " + std::to_string(tri_tags.size()) + " triangles in an all-quad mesh");
+      if (!tri_tags.empty()) {
+        leftover = tri_tags.size();
+        return {};
+      }
     }
     // Keep only the nodes the elements use, in first-use order.
     std::unordered_map<std::size_t, Index> local;
@@ -215,6 +257,24 @@ GrainMesh mesh_outline(const Outline& poly, Real h, bool quads, const std::strin
     if (a2 < 0) std::reverse(mesh.conn.begin() + e * npe, mesh.conn.begin() + (e + 1) * npe);
   }
   return mesh;
+}
+
+}  // namespace
+
+GrainMesh mesh_outline(const Outline& poly, Real h, bool quads, const std::string& who) {
+  if (!(h > 0) || !std::isfinite(h)) throw SceneError(who + ": element size must be > 0 [m], got " + std::to_string(h));
+  check_simple_polygon(poly, who);
+  if (outline_signed_area(poly) <= 0) throw SceneError(who + ": mesh_outline needs a counter-clockwise outline");
+  std::size_t leftover = 0;
+  GrainMesh m = gmsh_outline(poly, h, quads, false, who, leftover);
+  if (leftover == 0) return m;
+  // Blossom could not pair every triangle (it happens at sharp corners even
+  // on an even boundary): full-quad recombination always gives quads. It
+  // meshes at twice the size and splits every element in four.
+  m = gmsh_outline(poly, h, quads, true, who, leftover);
+  if (leftover > 0)
+    throw SceneError(who + ": Gmsh left " + std::to_string(leftover) + " triangles in an all-quad mesh");
+  return m;
 }
 
 }  // namespace granfem

@@ -31,10 +31,31 @@ Outline normalise_outline(const Outline& poly, Real area);
 
 // Meshes a simple polygon (corners in metres, counter-clockwise, as from
 // normalise_outline) at the target element size h [m] > 0. quads = true:
-// all-quad mesh (Gmsh Frontal-Delaunay for quads + Blossom full-quad
-// recombination); false: triangles. The polygon's corners are mesh nodes, so
-// the mesh area equals the polygon area. Elements come out counter-clockwise.
-// Throws SceneError naming `who` when Gmsh fails or returns no elements.
+// all-quad mesh (Gmsh Frontal-Delaunay triangles + Blossom recombination, one
+// quad per two triangles, on a boundary of an even segment count); false:
+// triangles. Each outline edge is split into round(length / h) equal
+// segments. Where Blossom leaves triangles (seen at sharp corners), Blossom
+// full-quad recombination at 2 h (each element split in four). The polygon's corners are
+// mesh nodes, so the mesh area equals the polygon area. Elements come out
+// counter-clockwise. Throws SceneError naming `who` when Gmsh fails, returns
+// no elements or leaves triangles in a quad mesh.
 GrainMesh mesh_outline(const Outline& poly, Real h, bool quads, const std::string& who);
+
+// The outline (counter-clockwise, centroid at the origin) with the corners
+// finer than element size h dropped where the outline bends by < 30 deg and
+// an adjacent edge is < h / 2 (a sampled curve's points), scaled back to its
+// area: the mesh follows it to the element size, as the round O-grid's
+// polygon follows its circle. Unchanged when no corner qualifies.
+Outline coarsen_outline(const Outline& poly, Real h);
+
+// The mesh_outline mesh of coarsen_outline(poly, h) with about `target` (>= 1)
+// elements, the explicit step's choice (outline_sizing.cpp): the size is
+// iterated, h <- h sqrt(n / target), from the equal-area element size, and
+// the mesh closest to the target count is kept. Its area is the outline's.
+GrainMesh mesh_outline_for_count(const Outline& poly, Index target, bool quads, const std::string& who);
+
+// The size mesh_outline_for_count settled on for its mesh [m] (the mean
+// element's equal-area square side, sqrt(area / elements)).
+Real mesh_mean_element_size(const GrainMesh& mesh);
 
 }  // namespace granfem

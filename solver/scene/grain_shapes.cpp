@@ -72,6 +72,15 @@ void add_subdivided_triangle(GrainMesh& m, NodeMerger& merger, const Point& a, c
     }
 }
 
+// A polygon or outline kind through Gmsh: at the kind's element size when it
+// gives one, else at its element count (default: the round grain's).
+GrainMesh mesh_gmsh_kind(const Outline& poly, const GrainKindSpec& kind, bool tri, const std::string& who) {
+  if (kind.element_size > 0)
+    return mesh_outline(poly, kind.element_size, !tri, who);
+  const Index target = kind.elements > 0 ? kind.elements : default_element_count(kind.refine, tri);
+  return mesh_outline_for_count(poly, target, !tri, who);
+}
+
 void check_area_refine(Real area, int refine, const char* who) {
   if (!(area > 0) || !std::isfinite(area))
     throw SceneError(std::string(who) + ": grain area must be > 0 [m^2], got " + std::to_string(area));
@@ -98,6 +107,11 @@ GrainMesh quads_to_triangles(const GrainMesh& q) {
       t.conn.insert(t.conn.end(), {a, b, d, b, c, d});
   }
   return t;
+}
+
+Index default_element_count(int refine, bool triangles) {
+  const Index r = std::max(1, refine);
+  return (triangles ? 128 : 64) * r * r;
 }
 
 Real default_element_size(Real area, int refine) { return std::sqrt(4 * area / pi) / (6.0 * std::max(1, refine)); }
@@ -213,11 +227,11 @@ GrainMesh make_grain_mesh(const GrainKindSpec& kind, Real area, Index kind_index
         m = mesh_rectangle(area, kind.aspect_ratio, h, tri);
         break;
       case GrainShape::polygon:
-        m = mesh_outline(regular_polygon_outline(area, kind.sides), h, !tri, who);
+        m = mesh_gmsh_kind(regular_polygon_outline(area, kind.sides), kind, tri, who);
         break;
       case GrainShape::outline: {
         check_simple_polygon(kind.outline, who);
-        m = mesh_outline(normalise_outline(kind.outline, area), h, !tri, who);
+        m = mesh_gmsh_kind(normalise_outline(kind.outline, area), kind, tri, who);
         break;
       }
     }

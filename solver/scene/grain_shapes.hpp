@@ -17,6 +17,11 @@
 //   polygon    regular polygon of `sides` sides, meshed by Gmsh (outline_mesh)
 //   outline    any simple polygon (scaled to the area), meshed by Gmsh
 // refine multiplies the element count by refine^2 for the structured shapes.
+// Polygon and outline meshes are aimed at the explicit step: by default the
+// round grain's element count (64 refine^2 quads), so their elements have
+// the O-grid's mean size (outline_sizing.cpp), outline detail finer than
+// half of it on gentle bends dropped (coarsen_outline); an explicit
+// element_size or element count overrides it.
 #pragma once
 #include <array>
 #include <vector>
@@ -44,6 +49,10 @@ std::vector<std::array<Real, 2>> regular_polygon_outline(Real area, int sides);
 // Splits every quad into two triangles along alternating diagonals (the
 // shorter one), keeping counter-clockwise order.
 GrainMesh quads_to_triangles(const GrainMesh& quads);
+
+// Default element count of a polygon or outline grain: the round O-grid's,
+// 64 refine^2 quads, or its triangle split, 128 refine^2.
+Index default_element_count(int refine, bool triangles);
 
 // Default target element size of a grain of the given area [m]: the
 // equal-area diameter / (6 refine), close to the round O-grid's mean size.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <variant>
 
 #include "solver/core/errors.hpp"
 #include "solver/mesh/grain_mesh.hpp"
@@ -93,6 +94,22 @@ RigidWall make_wall(const std::string& name, Real px, Real py, Real nx, Real ny,
   return wall;
 }
 
+// One grain kind's line of the report: its mesh and its Courant step with
+// its material's plane dilatational wave speed (mesh_quality.hpp).
+SceneReport::GrainKindMesh grain_kind_mesh(const SceneSpec& spec, const GrainKindSpec& kind, const GrainMesh& mesh,
+                                           const MeshQuality& q) {
+  SceneReport::GrainKindMesh g;
+  g.shape = grain_shape_name(kind.shape);
+  g.element = element_kind_name(kind.element);
+  g.elements = mesh.n_elements();
+  g.nodes = mesh.n_nodes();
+  g.min_courant_length = q.min_courant_length;
+  g.min_angle_deg = q.min_angle_deg;
+  const Material& mat = spec.materials.at(static_cast<std::size_t>(kind.material));
+  g.courant_step = courant_step(q, dilatational_wave_speed(std::get<LinearElastic>(mat), spec.plane));
+  return g;
+}
+
 }  // namespace
 
 Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
@@ -113,6 +130,7 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
     const MeshQuality q = measure_mesh_quality(meshes.back());
     report.min_angle_deg = std::min(report.min_angle_deg, q.min_angle_deg);
     report.max_aspect_ratio = std::max(report.max_aspect_ratio, q.max_aspect_ratio);
+    report.grain_kinds.push_back(grain_kind_mesh(spec, spec.grains[k], meshes.back(), q));
     PackingShape s;
     s.outline = mesh_boundary_corners(meshes.back());
     s.bound_radius = mesh_bounding_radius(meshes.back());

@@ -44,7 +44,11 @@ struct GrainKindSpec {
   std::vector<std::array<Real, 2>> outline;  // outline: simple polygon's corners [m], either orientation,
                                              //   any scale and position (scaled to grain_area, centred); default empty
   Real element_size = 0;                     // rectangle/polygon/outline target element size [m];
-                                             //   0 = automatic: equal-area diameter / (6 refine)
+                                             //   0 = automatic (rectangle: equal-area diameter / (6 refine);
+                                             //   polygon/outline: sized by `elements`)
+  Index elements = 0;                        // polygon/outline: target element count [-] when element_size
+                                             //   is 0; 0 = automatic: the round grain's, 64 refine^2 quads
+                                             //   (128 refine^2 tri3), so the step matches the disk's
   ElementKind element = ElementKind::quad4_1pt;  // element kind, default quad4_1pt; tri3 makes triangles
   Index material = 0;                            // index into SceneSpec::materials, default 0
   Index group = 0;                               // contact group (index into SceneSpec::group_names), default 0 "grain"
@@ -150,6 +154,16 @@ struct SceneReport {
   Real asperity_radius_top = 0;      // [m]
   Real min_angle_deg = 180;          // worst element angle over all grain kinds [deg]
   Real max_aspect_ratio = 1;         // worst element aspect ratio over all grain kinds [-]
+  // Per grain kind, in the mix's order: its mesh and the explicit step it allows.
+  struct GrainKindMesh {
+    std::string shape;             // "round", "outline", ...
+    std::string element;           // "quad4_1pt", "quad4_full" or "tri3"
+    Index elements = 0, nodes = 0;  // per grain
+    Real min_courant_length = 0;   // smallest element Courant length [m] (mesh_quality.hpp)
+    Real courant_step = 0;         // that / the material's dilatational wave speed [s]
+    Real min_angle_deg = 0;        // [deg]
+  };
+  std::vector<GrainKindMesh> grain_kinds;
   std::vector<Index> moving_grains;  // bodies given an initial velocity (k_grains/all/gaussian)
   // One entry per deformable (meshed) wall, in the order bottom, top.
   struct DeformableWall {
