@@ -22,9 +22,12 @@ NodeCornerMap build_node_corner_map(Index n_nodes, const std::vector<const std::
   m.zero_slot = m.offset[n_nodes];
   Index width = 0;
   for (Index i = 0; i < n_nodes; ++i) width = std::max(width, m.offset[i + 1] - m.offset[i]);
-  if (width <= NodeCornerMap::kPaddedWidth) {
+  m.padded_width = width <= NodeCornerMap::kPaddedWidth       ? NodeCornerMap::kPaddedWidth
+                   : width <= NodeCornerMap::kWidePaddedWidth ? NodeCornerMap::kWidePaddedWidth
+                                                              : 0;
+  if (m.padded_width > 0) {
     const std::size_t nn = static_cast<std::size_t>(n_nodes);
-    m.padded.assign(NodeCornerMap::kPaddedWidth * nn, m.zero_slot);
+    m.padded.assign(static_cast<std::size_t>(m.padded_width) * nn, m.zero_slot);
     for (Index i = 0; i < n_nodes; ++i)
       for (Index k = m.offset[i]; k < m.offset[i + 1]; ++k)
         m.padded[static_cast<std::size_t>(k - m.offset[i]) * nn + i] = m.corner[k];

@@ -13,16 +13,20 @@ namespace granfem {
 struct NodeCornerMap {
   std::vector<Index> offset;  // n_nodes + 1 entries; node i owns [offset[i], offset[i+1])
   std::vector<Index> corner;  // global corner slot (block corner base + a * n_b + e)
-  // The same lists padded to kPaddedWidth slots per node, [k * n_nodes + i], the
+  // The same lists padded to padded_width slots per node, [k * n_nodes + i], the
   // missing ones pointing at `zero_slot` (one past the last corner: the corner
-  // arrays carry one extra entry that stays 0). Built only when no node has more
-  // than kPaddedWidth corners (grain meshes: at most 4); empty otherwise. A
-  // fixed trip count removes the data-dependent inner-loop branch, which
-  // mispredicts on unstructured valences (O-grid disks: 2, 3 and 4 mixed) and
-  // cost more than the element kernel in the 52-grain cell.
-  // The padding adds +0.0 after the real corners, so the sums have the CSR
-  // loop's bits (up to the sign of a zero sum).
+  // arrays carry one extra entry that stays 0). padded_width is kPaddedWidth
+  // when no node has more corners (the O-grid and the structured shapes: at
+  // most 4), kWidePaddedWidth when none has more than that (unstructured Gmsh
+  // meshes: quads 5-6 corners at a node, triangles up to 8), and 0, with
+  // `padded` empty, otherwise. A fixed trip count removes the data-dependent
+  // inner-loop branch, which mispredicts on unstructured valences (O-grid
+  // disks: 2, 3 and 4 mixed) and cost more than the element kernel in the
+  // 52-grain cell. The padding adds +0.0 after the real corners, so the sums
+  // have the CSR loop's bits (up to the sign of a zero sum).
   static constexpr int kPaddedWidth = 4;
+  static constexpr int kWidePaddedWidth = 8;
+  int padded_width = 0;
   std::vector<Index> padded;
   Index zero_slot = 0;
   Index n_nodes() const { return static_cast<Index>(offset.size()) - 1; }

@@ -24,11 +24,12 @@ struct CornerSum {
   const Index* __restrict cor;
   const Index* __restrict pad;
   std::size_t nn;
+  int width;
 };
 
 CornerSum corner_sum_of(const NodeCornerMap& map) {
   return {map.offset.data(), map.corner.data(), map.padded.empty() ? nullptr : map.padded.data(),
-          static_cast<std::size_t>(map.n_nodes())};
+          static_cast<std::size_t>(map.n_nodes()), map.padded_width};
 }
 
 }  // namespace
@@ -39,8 +40,7 @@ void gather_corner_forces(Index begin, Index end, const NodeCornerMap& map, cons
   for (Index i = begin; i < end; ++i) {
     Real sx = 0, sy = 0;
     if (cs.pad) {
-#pragma GCC unroll 4
-      for (int k = 0; k < NodeCornerMap::kPaddedWidth; ++k) {
+      for (int k = 0; k < cs.width; ++k) {
         const Index c = cs.pad[k * cs.nn + i];
         sx += cf[2 * c];
         sy += cf[2 * c + 1];
@@ -117,15 +117,15 @@ namespace {
 // us, perf). update_node_at takes plain pointers: given __restrict parameters
 // of its own or the NodeArrays, GCC 12 vectorises fewer of the clones' loops
 // (-fopt-info-vec).
-template <bool Accumulate>
+template <bool Accumulate, int W>
 [[gnu::always_inline]] inline int gather_and_update_padded(Index begin, Index end, const Index* __restrict pad,
                                                            std::size_t nn, const Real* __restrict cf,
                                                            const CentralDifferenceCoefficients k, const NodeArrays a) {
   int bad = 0;
   for (Index i = begin; i < end; ++i) {
     Real sx = 0, sy = 0;
-#pragma GCC unroll 4
-    for (int c = 0; c < NodeCornerMap::kPaddedWidth; ++c) {
+#pragma GCC unroll 8
+    for (int c = 0; c < W; ++c) {
       const Index s = pad[c * nn + i];
       sx += cf[2 * s];
       sy += cf[2 * s + 1];
@@ -165,15 +165,15 @@ template <class Update>
 }
 
 #if GRANFEM_HAVE_AVX512_LOOPS
-// gather_and_update_padded for 8 nodes per iteration in AVX-512: the 4 corner
-// pairs of 8 nodes are 2 x 4 16-byte loads split into the fx and fy lanes by
-// one permute each (simd::load_pairs8). Every lane does the portable loop's
-// operations in its order (0 + c_0 + c_1 + c_2 + c_3, then update_node; with
+// gather_and_update_padded for 8 nodes per iteration in AVX-512: the W (4 or
+// 8) corner pairs of 8 nodes are 2 x W 16-byte loads split into the fx and fy
+// lanes by one permute each (simd::load_pairs8). Every lane does the portable
+// loop's operations in its order (0 + c_0 + ... + c_{W-1}, then update_node; with
 // -ffp-contract=off nothing is fused), so the bits agree. With Mirror, the new
 // positions are also stored as (x, y) pairs in a.xy, and with check_xy the
 // pairs found there first must have the bits of x, y (bit 2 of the result if
 // not). The tail (< 8 nodes) runs the portable loop.
-template <bool Accumulate, bool Mirror>
+template <bool Accumulate, bool Mirror, int W>
 GRANFEM_AVX512 int gather_and_update_padded_x8(Index begin, Index end, const Index* __restrict pad, std::size_t nn,
                                                const Real* __restrict cf, const CentralDifferenceCoefficients k,
                                                const NodeArrays a, bool check_xy) {
@@ -185,7 +185,7 @@ GRANFEM_AVX512 int gather_and_update_padded_x8(Index begin, Index end, const Ind
   Index i = begin;
   for (; i + 8 <= end; i += 8) {
     Real8 sx = simd::broadcast(0.0), sy = sx;
-    for (int c = 0; c < NodeCornerMap::kPaddedWidth; ++c) {
+    for (int c = 0; c < W; ++c) {
       Real8 cx, cy;
       simd::load_pairs8(cf, pad + c * nn + i, cx, cy);
       sx = sx + cx;
@@ -210,12 +210,12 @@ GRANFEM_AVX512 int gather_and_update_padded_x8(Index begin, Index end, const Ind
   const int bad = (finite != 0xFF) | (mirror_ok ? 0 : 2);
   return bad | with_mirror(
                    i, end, a.x, a.y, Mirror ? a.xy : nullptr, check_xy, [&]() __attribute__((always_inline)) {
-                     return gather_and_update_padded<Accumulate>(i, end, pad, nn, cf, k, a);
+                     return gather_and_update_padded<Accumulate, W>(i, end, pad, nn, cf, k, a);
                    });
 }
 #endif
 
-// The fused pass with the CSR map (nodes of more than kPaddedWidth corners).
+// The fused pass with the CSR map (nodes of more than kWidePaddedWidth corners).
 GRANFEM_KERNEL_CLONES
 int gather_and_update_csr(Index begin, Index end, const NodeCornerMap& map, const Real* cf, bool accumulate,
                           const CentralDifferenceCoefficients k, const NodeArrays a) {
@@ -245,11 +245,20 @@ int gather_and_update_padded_avx512(Index begin, Index end, const NodeCornerMap&
   if (cpu_has_avx512_loops() && !map.padded.empty()) {
     const std::size_t nn = static_cast<std::size_t>(map.n_nodes());
     const Index* pad = map.padded.data();
+    if (map.padded_width == NodeCornerMap::kWidePaddedWidth) {
+      constexpr int W = NodeCornerMap::kWidePaddedWidth;
+      if (a.xy)
+        return accumulate ? gather_and_update_padded_x8<true, true, W>(begin, end, pad, nn, cf, k, a, check_xy)
+                          : gather_and_update_padded_x8<false, true, W>(begin, end, pad, nn, cf, k, a, check_xy);
+      return accumulate ? gather_and_update_padded_x8<true, false, W>(begin, end, pad, nn, cf, k, a, false)
+                        : gather_and_update_padded_x8<false, false, W>(begin, end, pad, nn, cf, k, a, false);
+    }
+    constexpr int W = NodeCornerMap::kPaddedWidth;
     if (a.xy)
-      return accumulate ? gather_and_update_padded_x8<true, true>(begin, end, pad, nn, cf, k, a, check_xy)
-                        : gather_and_update_padded_x8<false, true>(begin, end, pad, nn, cf, k, a, check_xy);
-    return accumulate ? gather_and_update_padded_x8<true, false>(begin, end, pad, nn, cf, k, a, false)
-                      : gather_and_update_padded_x8<false, false>(begin, end, pad, nn, cf, k, a, false);
+      return accumulate ? gather_and_update_padded_x8<true, true, W>(begin, end, pad, nn, cf, k, a, check_xy)
+                        : gather_and_update_padded_x8<false, true, W>(begin, end, pad, nn, cf, k, a, check_xy);
+    return accumulate ? gather_and_update_padded_x8<true, false, W>(begin, end, pad, nn, cf, k, a, false)
+                      : gather_and_update_padded_x8<false, false, W>(begin, end, pad, nn, cf, k, a, false);
   }
 #else
   (void)begin, (void)end, (void)map, (void)cf, (void)accumulate, (void)k, (void)a, (void)check_xy;
@@ -264,8 +273,12 @@ int gather_and_update_padded_portable(Index begin, Index end, const NodeCornerMa
   const Index* pad = map.padded.data();
   return with_mirror(
       begin, end, a.x, a.y, a.xy, check_xy, [&]() __attribute__((always_inline)) {
-        return accumulate ? gather_and_update_padded<true>(begin, end, pad, nn, cf, k, a)
-                          : gather_and_update_padded<false>(begin, end, pad, nn, cf, k, a);
+        constexpr int W4 = NodeCornerMap::kPaddedWidth, W8 = NodeCornerMap::kWidePaddedWidth;
+        if (map.padded_width == W8)
+          return accumulate ? gather_and_update_padded<true, W8>(begin, end, pad, nn, cf, k, a)
+                            : gather_and_update_padded<false, W8>(begin, end, pad, nn, cf, k, a);
+        return accumulate ? gather_and_update_padded<true, W4>(begin, end, pad, nn, cf, k, a)
+                          : gather_and_update_padded<false, W4>(begin, end, pad, nn, cf, k, a);
       });
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "solver/mesh/grain_mesh.hpp"
+#include "solver/mesh/outline_mesh.hpp"
 #include "solver/model/node_corner_map.hpp"
 #include "solver/time/central_difference.hpp"
 
@@ -223,21 +224,74 @@ TEST(GatherAndUpdate, Avx512LoopReportsANonFiniteNode) {
   EXPECT_NE(gather_and_update_padded_portable(0, n, m, cf.data(), false, k, arrays(fx1, fy1, im, vx1, vy1, x1, y1)), 0);
 }
 
-TEST(NodeCornerMap, ANodeOfSixCornersFallsBackToTheCsr) {
-  // Six triangles around one centre node: valence 6 > the padded width, so no
-  // padded form; the gather (CSR path) still sums every corner.
+// n triangles around one centre node 0 (valence n), rim nodes 1..n.
+NodeCornerMap fan_map(Index n, std::vector<Index>& conn) {
   std::vector<Index> em;
-  for (Index k = 0; k < 6; ++k) em.insert(em.end(), {0, 1 + k, 1 + (k + 1) % 6});
-  const std::vector<Index> conn = component_major(em, 3);
-  const NodeCornerMap m = build_node_corner_map(7, {&conn}, {0});
-  EXPECT_TRUE(m.padded.empty());
-  EXPECT_EQ(m.offset[1] - m.offset[0], 6);
+  for (Index k = 0; k < n; ++k) em.insert(em.end(), {0, 1 + k, 1 + (k + 1) % n});
+  conn = component_major(em, 3);
+  return build_node_corner_map(n + 1, {&conn}, {0});
+}
+
+// The gather over every node of a fan has the CSR's bits.
+void expect_fan_gather_has_csr_bits(const NodeCornerMap& m, const std::vector<Index>& conn) {
   const std::vector<Real> cx = random_corners(conn.size(), 4);
-  std::vector<Real> rx, fx(7, 0.0), fy(7, 0.0);
+  std::vector<Real> rx, fx(m.n_nodes(), 0.0), fy(m.n_nodes(), 0.0);
   csr_sum(m, cx, rx);
   const std::vector<Real> cf = interleave(cx, cx);
-  gather_corner_forces(0, 7, m, cf.data(), false, fx.data(), fy.data());
-  for (Index i = 0; i < 7; ++i) EXPECT_TRUE(same_bits(fx[i], rx[i])) << "node " << i;
+  gather_corner_forces(0, m.n_nodes(), m, cf.data(), false, fx.data(), fy.data());
+  for (Index i = 0; i < m.n_nodes(); ++i) EXPECT_TRUE(same_bits(fx[i], rx[i])) << "node " << i;
+}
+
+TEST(NodeCornerMap, ANodeOfSixCornersGetsTheWidePaddedForm) {
+  // Valence 6 (an unstructured mesh's interior node) > 4: the map pads every
+  // node to 8 slots, and the gather keeps the CSR's bits.
+  std::vector<Index> conn;
+  const NodeCornerMap m = fan_map(6, conn);
+  EXPECT_EQ(m.offset[1] - m.offset[0], 6);
+  EXPECT_EQ(m.padded_width, NodeCornerMap::kWidePaddedWidth);
+  EXPECT_EQ(m.padded.size(), static_cast<std::size_t>(NodeCornerMap::kWidePaddedWidth) * 7);
+  expect_fan_gather_has_csr_bits(m, conn);
+}
+
+TEST(NodeCornerMap, ANodeOfNineCornersFallsBackToTheCsr) {
+  // Valence 9 > the wide padded width: no padded form; the gather (CSR path)
+  // still sums every corner.
+  std::vector<Index> conn;
+  const NodeCornerMap m = fan_map(9, conn);
+  EXPECT_TRUE(m.padded.empty());
+  EXPECT_EQ(m.padded_width, 0);
+  expect_fan_gather_has_csr_bits(m, conn);
+}
+
+TEST(GatherAndUpdate, WidePaddedAvx512LoopHasThePortableBits) {
+  // The 8-wide padded loops on an unstructured (Gmsh) quad mesh, whose nodes
+  // have 2 to 5 or 6 corners: AVX-512 and portable agree bit for bit.
+  const Outline star = normalise_outline({{1, 0}, {0.3, 0.3}, {0, 1}, {-0.3, 0.3}, {-1, 0}, {-0.3, -0.3}, {0, -1},
+                                          {0.3, -0.3}},
+                                         4.5e-5);
+  const GrainMesh g = mesh_outline(star, 4e-4, true, "star");
+  const std::vector<Index> conn = component_major(g.conn, 4);
+  const Index n = static_cast<Index>(g.x.size());
+  const NodeCornerMap m = build_node_corner_map(n, {&conn}, {0});
+  ASSERT_EQ(m.padded_width, NodeCornerMap::kWidePaddedWidth);  // the precondition: some node of > 4 corners
+  const std::vector<Real> cf = interleave(random_corners(conn.size(), 5), random_corners(conn.size(), 6));
+  const CentralDifferenceCoefficients k = central_difference_coefficients(7e-8, 0);
+  for (bool accumulate : {false, true}) {
+    std::vector<Real> f(n, 0.5), vx(n, 0.1), vy(n, -0.2), x(g.x), y(g.y), im(n, 1e6);
+    std::vector<Real> fx1 = f, fy1 = f, vx1 = vx, vy1 = vy, x1 = x, y1 = y, fx2 = f, fy2 = f;
+    const int bad_p = gather_and_update_padded_portable(3, n, m, cf.data(), accumulate, k,
+                                                        arrays(fx1, fy1, im, vx1, vy1, x1, y1));
+    const int bad_v =
+        gather_and_update_padded_avx512(3, n, m, cf.data(), accumulate, k, arrays(fx2, fy2, im, vx, vy, x, y));
+    if (bad_v < 0) GTEST_SKIP() << "no AVX-512 F/DQ on this CPU";
+    EXPECT_EQ(bad_p, 0);
+    EXPECT_EQ(bad_v, 0);
+    for (Index i = 0; i < n; ++i) {
+      EXPECT_TRUE(same_bits(vx1[i], vx[i]) && same_bits(vy1[i], vy[i])) << "node " << i;
+      EXPECT_TRUE(same_bits(x1[i], x[i]) && same_bits(y1[i], y[i])) << "node " << i;
+      EXPECT_TRUE(same_bits(fx1[i], fx2[i]) && same_bits(fy1[i], fy2[i])) << "node " << i;
+    }
+  }
 }
 
 }  // namespace
