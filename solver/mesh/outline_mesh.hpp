@@ -42,7 +42,7 @@ Outline normalise_outline(const Outline& poly, Real area);
 GrainMesh mesh_outline(const Outline& poly, Real h, bool quads, const std::string& who);
 
 // The outline (counter-clockwise, centroid at the origin) with the corners
-// finer than element size h dropped where the outline bends by < 30 deg and
+// finer than element size h dropped where the outline bends by < 40 deg and
 // an adjacent edge is < h / 2 (a sampled curve's points), scaled back to its
 // area: the mesh follows it to the element size, as the round O-grid's
 // polygon follows its circle. Unchanged when no corner qualifies.

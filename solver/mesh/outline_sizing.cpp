@@ -44,8 +44,11 @@ Outline coarsen_outline(const Outline& poly, Real h) {
   // A sampled curve (an ellipse's 40 points) has such corners where it bends
   // gently; they are dropped, gentlest first, while the turn there is below
   // kMaxTurn and an edge beside it is shorter than h / 2. Real corners (an
-  // L's 90 deg, a star's points and notches) turn more and stay.
-  constexpr Real kMaxTurn = 30 * pi / 180;
+  // L's 90 deg, a pentagon's 72, a star's points and notches) turn more and
+  // stay. 40 deg: the 40-point 4:1 ellipse's tips turn 36 deg over 0.3 mm
+  // edges, and kept they set 0.57x the round grain's step (0.76x dropped;
+  // bench shapes).
+  constexpr Real kMaxTurn = 40 * pi / 180;
   Outline p = poly;
   const Real area = outline_signed_area(poly);
   while (p.size() > 3) {

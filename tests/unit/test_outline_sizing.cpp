@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "solver/core/errors.hpp"
@@ -92,18 +93,21 @@ TEST(OutlineSizing, DefaultMeshesHaveTheRoundGrainsCountAndStep) {
   for (const Case& c : outline_cases()) {
     const GrainMesh m = make_grain_mesh(c.kind, kArea, 0, MeshQualityLimits{});
     const MeshQuality q = measure_mesh_quality(m);
+    std::printf("%s: %d quads, min angle %.1f deg, aspect %.2f, Courant length %.3f x the O-grid's\n", c.name.c_str(),
+                static_cast<int>(m.n_elements()), q.min_angle_deg, q.max_aspect_ratio,
+                q.min_courant_length / round_step);
     // The round grain's 64 quads: the count iteration stops within 5 % or
-    // keeps its closest of four meshes; measured 58-67, and 78 for the star,
+    // keeps its closest of four meshes; measured 56-63, and 78 for the star,
     // whose sharp points make Blossom leave triangles, so that the full-quad
     // fallback meshes it (a coarser size step). 25 % covers all.
     EXPECT_NEAR(m.n_elements(), 64, 16) << c.name;
     EXPECT_EQ(m.nodes_per_element, 4) << c.name;
     // The quality limits (make_grain_mesh checked them; here the margins).
-    EXPECT_GE(q.min_angle_deg, 30) << c.name;  // measured >= 46 deg
-    EXPECT_LE(q.max_aspect_ratio, 3) << c.name;  // measured <= 2.7
-    // Each grain's worst element step against the O-grid's: measured 0.60
-    // (ellipse 4:1, whose tips bend sharply) to 1.01 (pentagon).
-    EXPECT_GE(q.min_courant_length / round_step, 0.55) << c.name;
+    EXPECT_GE(q.min_angle_deg, 40) << c.name;  // measured >= 45.1 deg
+    EXPECT_LE(q.max_aspect_ratio, 3) << c.name;  // measured <= 2.97 (2:1 ellipse)
+    // Each grain's worst element step against the O-grid's: measured 0.76
+    // (star) and 0.77 (4:1 ellipse) up to 1.05 (L).
+    EXPECT_GE(q.min_courant_length / round_step, 0.72) << c.name;
     // The area is the outline's (coarsening is scaled back; 1e-12: Gmsh's
     // unit scaling and rounding).
     EXPECT_NEAR(mesh_area(m) / kArea, 1, 1e-12) << c.name;
@@ -131,7 +135,7 @@ TEST(OutlineSizing, CoarseningDropsOnlyGentleBendsAndKeepsTheArea) {
   // A 40-point 2:1 ellipse at h = 1.2 mm (about where the count iteration
   // settles for it) loses the points closer than h / 2 (edges 0.42 mm at the
   // tips, 0.84 mm on the flanks, bends of 4-18 deg); an L keeps all six
-  // corners (90 and 270 deg: far above the 30 deg bend).
+  // corners (90 and 270 deg: far above the 40 deg bend).
   Outline e;
   for (int k = 0; k < 40; ++k) e.push_back({2 * std::cos(2 * pi * k / 40), std::sin(2 * pi * k / 40)});
   const Outline en = normalise_outline(e, kArea);

@@ -58,7 +58,7 @@ TEST(NotchContact, StarNotchCatchesADiamondCornerConservingEnergyWithoutPassThro
   const GrainMesh star_mesh = make_grain_mesh(star, grain_area, 0, MeshQualityLimits{});
   const Index a = add_grain(m, star_mesh, 0, 0, 0, ElementKind::quad4_1pt, 0, 0, "outline");
   // The notch at 342 deg (corner 9 of the normalised outline: kept as a mesh
-  // node, its bend is far above coarsening's 30 deg).
+  // node, its bend is far above coarsening's 40 deg).
   const Outline sn = normalise_outline(star.outline, grain_area);
   const Real nx = sn[9][0], ny = sn[9][1];
   const Real dir = std::atan2(ny, nx);  // the notch's bisector, outward
