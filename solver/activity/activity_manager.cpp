@@ -16,6 +16,7 @@ ActivityManager::ActivityManager(const Model& model, const ActivitySettings& set
   const Index nb = model.n_bodies();
   active_.assign(nb, 1);
   pinned_.assign(nb, 0);
+  omega_cap_.assign(nb, std::numeric_limits<Real>::infinity());
   rigid_.resize(nb);
   t_safe_.assign(nb, kInf);
   radius_.assign(nb, 0);
@@ -208,7 +209,7 @@ Real ActivityManager::check(Model& model, Real t, Real dt, const std::function<R
       // part now (the deactivation term holds it) and the same number comes
       // back on waking (vibration_energy is invariant), so the term returns to
       // zero; what the ledger sees is the linearisation's mismatch only.
-      vib_[b] = project_vibration(model, b, s, modes_[mode_set], dt);
+      vib_[b] = project_vibration(model, b, s, modes_[mode_set], dt, omega_cap_[b]);
       vib_[b].energy0 = vibration_energy(modes_[mode_set], vib_[b]);
       dropped += vib_[b].energy0;
       vibrating_[b] = 1;

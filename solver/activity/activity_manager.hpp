@@ -93,6 +93,10 @@ class ActivityManager {
 
   // Body b never becomes quiescent (e.g. it has prescribed nodal velocities).
   void pin(Index b) { pinned_[b] = 1; }
+  // Body b carries no vibration above omega_cap [rad/s] (a reduced-order
+  // grain's highest retained mode; 0: rigid, none): a kept vibration drops
+  // the modes above it.
+  void cap_modes(Index b, Real omega_cap) { omega_cap_[b] = omega_cap; }
 
   Index n_deactivations() const { return n_deactivations_; }
   Index n_wakes() const { return n_wakes_; }
@@ -160,6 +164,7 @@ class ActivityManager {
   Real reach_ = 0;
   std::vector<std::uint8_t> active_;
   std::vector<std::uint8_t> pinned_;
+  std::vector<Real> omega_cap_;  // per body [rad/s], infinity unless capped
   std::vector<RigidState> rigid_;  // valid for quiescent bodies
   std::vector<Real> t_safe_;       // [s], quiescent bodies
   std::vector<Real> radius_;       // reference bounding radius per body [m]

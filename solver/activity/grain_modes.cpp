@@ -133,7 +133,8 @@ inline void arm(const Nodes& nd, const RigidState& s, Index k, Real& px, Real& p
 
 }  // namespace
 
-ModalState project_vibration(const Model& model, Index b, const RigidState& s, const GrainModes& modes, Real dt) {
+ModalState project_vibration(const Model& model, Index b, const RigidState& s, const GrainModes& modes, Real dt,
+                             Real omega_cap) {
   const Nodes& nd = model.nodes;
   const Body& body = model.bodies[b];
   const Index n = modes.n_dof();
@@ -183,11 +184,12 @@ ModalState project_vibration(const Model& model, Index b, const RigidState& s, c
   if (!modes.damping.empty()) q.decay.assign(n, 0);
   for (Index j = 0; j < n; ++j) {
     const Real q0 = q.a[j];
-    if (modes.omega[j] > 0 && modes.omega[j] * dt >= 2) {
-      // A mode above the step's stability limit (a reduced-order grain's step
-      // exceeds its elements' 2 / omega_max): the grain does not carry it, and
-      // what the projection finds there is round-off, which the closed form
-      // (sin(W dt) = 0) would turn into an unbounded amplitude. Dropped.
+    if (modes.omega[j] > 0 && (modes.omega[j] * dt >= 2 || modes.omega[j] > omega_cap * (1 + 1e-9))) {
+      // A mode the grain does not carry (a reduced-order grain: above its
+      // retained ones, and above its step's stability limit, which exceeds its
+      // elements' 2 / omega_max): what the projection finds there is
+      // round-off, which the closed form (sin(W dt) -> 0 near the limit) would
+      // turn into an unbounded amplitude. Dropped.
       q.a[j] = q.c[j] = q.w[j] = 0;
     } else if (modes.omega[j] > 0 && !modes.damping.empty() && modes.damping[j] > 0) {
       // Damped recurrence (ModalState): roots r e^(+-i W dt), and c from

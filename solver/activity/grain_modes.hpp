@@ -20,6 +20,7 @@
 // step.
 #pragma once
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "solver/activity/rigid_motion.hpp"
@@ -100,8 +101,11 @@ struct ModalState {
 };
 
 // Projects body b's current state (positions x^n, velocities v^{n-1/2}) onto
-// its rigid fit s plus modal vibration in the body frame. [in] dt: the step.
-ModalState project_vibration(const Model& model, Index b, const RigidState& s, const GrainModes& modes, Real dt);
+// its rigid fit s plus modal vibration in the body frame. [in] dt: the step;
+// omega_cap: modes above it are not carried (a reduced-order grain keeps only
+// its lowest ones; what the projection finds above is round-off) [rad/s].
+ModalState project_vibration(const Model& model, Index b, const RigidState& s, const GrainModes& modes, Real dt,
+                             Real omega_cap = std::numeric_limits<Real>::infinity());
 
 // The vibration's energy at q.tau in the ledger's central-difference form,
 // sum over modes of (1/2) p_{-1/2} p_{+1/2} + (1/2) omega^2 q^2, an exact

@@ -30,6 +30,7 @@
 // elements are stress-free at every placement.
 #pragma once
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "solver/activity/grain_modes.hpp"
@@ -92,6 +93,10 @@ class ReducedGrains {
   bool reduced(Index b) const { return basis_of_[b] >= 0; }
   GrainModelKind model_of(Index b) const { return kind_[b]; }
   Index modes_of(Index b) const { return basis_of_[b] < 0 ? 0 : bases_[basis_of_[b]].n_modes; }
+  // Highest retained frequency of body b (0: rigid; infinity: fem) [rad/s].
+  Real omega_max_of(Index b) const {
+    return basis_of_[b] < 0 ? std::numeric_limits<Real>::infinity() : bases_[basis_of_[b]].omega_max;
+  }
   const std::vector<ReducedBasis>& bases() const { return bases_; }
 
   // Stable step of the retained modes, 2 / omega_max, over the reduced grains

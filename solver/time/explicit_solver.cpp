@@ -91,6 +91,9 @@ void ExplicitSolver::Impl::build_activity() {
       body_viscous_forces(b, vx, vy, fx, fy);
     });
   for (const PrescribedVelocities::Fix& f : prescribed.fixes()) activity->pin(model.nodes.body[f.node]);
+  if (reduced)  // a sleeping reduced grain keeps only the vibration it carries
+    for (Index b = 0; b < model.n_bodies(); ++b)
+      if (reduced->reduced(b)) activity->cap_modes(b, reduced->omega_max_of(b));
   rebuild_active_ranges();
 }
 

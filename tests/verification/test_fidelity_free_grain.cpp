@@ -18,6 +18,7 @@
 #include <cmath>
 #include <optional>
 
+#include "solver/activity/activity_manager.hpp"
 #include "solver/time/explicit_solver.hpp"
 #include "tests/verification/contact_test_support.hpp"
 
@@ -113,6 +114,34 @@ TEST(FidelityFreeGrain, SpinningGrainKeepsItsMomenta) {
     // sum m u x u', second order in an amplitude of 1e-3 m/s against the spin's
     // 0.02 m/s at the rim. Measured: rigid 5e-16, modal 1.6e-8.
     EXPECT_LT(worst_l, kind == GrainModelKind::rigid ? 1e-14 : 1e-7);
+  }
+}
+
+}  // namespace
+}  // namespace granfem
+
+namespace granfem {
+namespace {
+
+// A lone ringing grain with quiescent-grain skipping on: it falls asleep at the
+// first check and stays asleep (nothing can reach it), whatever its model. A
+// reduced grain's step is above its elements' stability limit, so the kept
+// vibration must hold only the modes the grain carries: projecting round-off
+// onto the others once gave a 0.6 m displacement bound, and the grain was woken
+// at every step.
+TEST(FidelityFreeGrain, ALoneReducedGrainSleepsAndStaysAsleep) {
+  for (const GrainModelKind kind : {GrainModelKind::fem, GrainModelKind::modal, GrainModelKind::rigid}) {
+    Model m = contact_test::steel_model();
+    contact_test::ringing_disk(m, 1e-3, 5.0);
+    contact_test::add_disk(m, 0.05, 0.0, -0.01778, 0);  // a second grain, far away, flying in parallel
+    SolverSettings ss;
+    ss.fidelity.grains = {kind, 16};
+    ss.activity.enabled = true;
+    ContactSettings cs;
+    ExplicitSolver s(m, ss, cs);
+    s.run(2000);
+    EXPECT_EQ(s.activity()->n_wakes(), 0) << grain_model_name(kind);
+    EXPECT_EQ(s.activity()->n_active(), 0) << grain_model_name(kind);
   }
 }
 
