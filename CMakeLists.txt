@@ -20,6 +20,8 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 # No fused multiply-add contraction: the same bits on every x86-64 machine
 # for a given thread count (reproducibility is a contract, see README).
 add_compile_options(-Wall -Wextra -ffp-contract=off)
+include(cmake/sanitize.cmake)
+include(cmake/fuzz.cmake)
 # A compiler cache, where one is installed, makes rebuilds of several
 # checkouts of the tree cheap; it never changes what is compiled.
 find_program(GRANFEM_CCACHE ccache)

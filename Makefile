@@ -7,7 +7,7 @@ PREFIX ?= /usr/local
 JOBS  ?= $(shell nproc)
 OUT   ?= out/default
 
-.PHONY: all deps configure build run test bench figures install package clean
+.PHONY: all deps configure build run test test-sanitize fuzz bench figures install package clean
 
 all: build
 
@@ -29,6 +29,30 @@ run: build
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS) --timeout 900
 
+# ASan + UBSan (cmake/sanitize.cmake) in build-sanitize/, the whole suite but
+# the layering checks (they only compile forbidden includes: nothing runs) and
+# the install checks (they install and package the Release tree): every test
+# that executes granfem code, which fits CI (README, "Sanitizers and fuzzing").
+SANITIZE_BUILD ?= build-sanitize
+SANITIZE_TESTS ?= -E "^layers\.|install"
+# LeakSanitizer's suppressions for third-party libraries (tests/sanitize/lsan.supp).
+SANITIZE_ENV ?= LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitize/lsan.supp UBSAN_OPTIONS=print_stacktrace=1
+test-sanitize: deps
+	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRANFEM_SANITIZE=ON >/dev/null
+	@cmake --build $(SANITIZE_BUILD) -j$(JOBS)
+	cd $(SANITIZE_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j$(JOBS) --timeout 1800 $(SANITIZE_TESTS)
+
+# libFuzzer targets (cmake/fuzz.cmake, tests/fuzz/) built with clang in
+# build-fuzz/, each run FUZZ_SECONDS (scripts/fuzz.sh; FUZZ_TARGETS: a subset).
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 600
+FUZZ_TARGETS ?= config frame checkpoint outline
+fuzz: deps
+	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRANFEM_FUZZ=ON >/dev/null
+	@cmake --build $(FUZZ_BUILD) -j$(JOBS) --target granfem $(addprefix fuzz_,$(FUZZ_TARGETS))
+	scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
 bench: build
 	$(BUILD)/granfem-bench all --out bench/results
 
@@ -45,4 +69,4 @@ package: build
 	@echo "granfem: the package is $$(ls $(BUILD)/granfem_*.deb) (apt-get install ./PATH installs it)"
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(SANITIZE_BUILD) $(FUZZ_BUILD)

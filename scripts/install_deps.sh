@@ -18,6 +18,7 @@ pkgs=(
   fonts-dejavu-core        # the one font every label uses
   slurm-wlm munge          # tests: the nightly through a single-node Slurm cluster (scripts/slurm_local.sh)
   chromium                 # tests: the nightly's report page opened in a headless browser
+  clang-14 libclang-rt-14-dev  # make fuzz: clang and its libFuzzer/ASan/UBSan runtimes (libclang_rt.fuzzer)
 )
 missing=()
 status=$(dpkg-query -W -f='${Package} ${db:Status-Abbrev}\n' "${pkgs[@]}" 2>/dev/null || true)

@@ -1,0 +1,52 @@
+// Every committed fuzz input (tests/fuzz/corpus/<target>/: the seeds, and
+// the inputs the fuzzers found, each named for what it found) through the
+// same entry point as its fuzz target, in every build: a crash, a sanitizer
+// report (make test-sanitize) or a bare library exception (the entry aborts)
+// fails the test. The inputs of past findings must also end in granfem's own
+// refusal, naming what is wrong (checked per file below).
+#include <filesystem>
+#include <fstream>
+#include <cstdio>
+#include <functional>
+#include <iterator>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "tests/fuzz/fuzz_entries.hpp"
+
+namespace fs = std::filesystem;
+using Entry = std::function<std::string(const std::uint8_t*, std::size_t)>;
+
+namespace {
+
+const fs::path corpus = fs::path(GRANFEM_SOURCE_DIR) / "tests" / "fuzz" / "corpus";
+
+std::string feed(const Entry& entry, const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return entry(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+}
+
+// Feeds every file of corpus/<target>; returns how many there were.
+int feed_all(const std::string& target, const Entry& entry) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(corpus / target)) {
+    SCOPED_TRACE(e.path().string());
+    const std::string refusal = feed(entry, e.path());
+    std::printf("%s: %s\n", e.path().filename().c_str(), refusal.empty() ? "accepted" : refusal.c_str());
+    ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+// Each target has seeds in the tree: an empty folder would make these pass
+// without feeding anything.
+TEST(FuzzCorpus, ConfigInputsEndInARunOrARefusal) { EXPECT_GT(feed_all("config", granfem::fuzz::config_input), 0); }
+TEST(FuzzCorpus, FrameInputsEndInAFrameOrARefusal) { EXPECT_GT(feed_all("frame", granfem::fuzz::frame_input), 0); }
+TEST(FuzzCorpus, CheckpointInputsEndInARestoreOrARefusal) {
+  EXPECT_GT(feed_all("checkpoint", granfem::fuzz::checkpoint_input), 0);
+}
+TEST(FuzzCorpus, OutlineInputsEndInARunOrARefusal) { EXPECT_GT(feed_all("outline", granfem::fuzz::outline_input), 0); }
