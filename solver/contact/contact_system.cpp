@@ -116,7 +116,10 @@ bool ContactSystem::Impl::needs_rebuild(const Model& model) const {
     if (!(d2 < 1e300)) b = std::min(b, i);
     w = std::max(w, d2);
   };
-  for (const auto& [first, last] : active_node_ranges) {
+  for (const auto& range : active_node_ranges) {
+    // Plain locals, not a structured binding: clang before 16 cannot name a
+    // binding inside an OpenMP region (the fuzz build, cmake/fuzz.cmake).
+    const Index first = range.first, last = range.second;
     // No OpenMP construct for small ranges: even a region whose `if` is false
     // costs a team wake-up per step.
     if (threads > 1 && last - first > 4096) {
