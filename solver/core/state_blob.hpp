@@ -121,7 +121,9 @@ class StateReader {
                   std::to_string(expected_size) + " (a checkpoint of another scene?)");
     if (n > (in_.size() - pos_) / sizeof(T)) throw Error(what_ + ": " + field + " runs past the end (corrupt)");
     v.resize(n);
-    std::memcpy(v.data(), in_.data() + pos_, n * sizeof(T));
+    // An empty array has no storage (data() may be null, and memcpy from or
+    // to null is undefined even for 0 bytes): nothing to copy.
+    if (n > 0) std::memcpy(v.data(), in_.data() + pos_, n * sizeof(T));
     pos_ += n * sizeof(T);
   }
   std::string get_string(const char* field) {
