@@ -64,8 +64,20 @@ void resolve_outline_files(json& j, const fs::path& dir) {
   }
 }
 
+// fs::exists without its exception: a name the system refuses to look up
+// (longer than NAME_MAX, a loop of links) is a ConfigError naming `where`,
+// the path and the system's reason, never filesystem_error's bare text.
+bool file_exists(const fs::path& p, const std::string& where) {
+  std::error_code ec;
+  const bool found = fs::exists(p, ec);
+  if (ec) throw ConfigError(where + ": cannot look up " + p.string() + " (" + ec.message() + ")");
+  return found;
+}
+
 json load_recursive(const fs::path& path, std::set<std::string>& chain) {
-  const std::string key = fs::weakly_canonical(path).string();
+  std::error_code ec;
+  const fs::path canonical = fs::weakly_canonical(path, ec);
+  const std::string key = ec ? path.lexically_normal().string() : canonical.string();
   if (chain.count(key)) throw ConfigError(path.string() + ": extends cycle");
   chain.insert(key);
   json doc = read_file(path);
@@ -79,7 +91,7 @@ json load_recursive(const fs::path& path, std::set<std::string>& chain) {
     doc.erase("extends");
     const std::string name = ext.get<std::string>();
     const fs::path base = resolve_extends(name, path.parent_path());
-    if (!fs::exists(base))
+    if (!file_exists(base, "/extends = " + JsonReader::show(ext)))
       throw ConfigError("/extends = " + JsonReader::show(ext) + ": file not found (" +
                         base.lexically_normal().string() + ")" +
                         (name.rfind(kInstalledConfigPrefix, 0) == 0
@@ -95,7 +107,7 @@ json load_recursive(const fs::path& path, std::set<std::string>& chain) {
 }  // namespace
 
 json load_config(const fs::path& path) {
-  if (!fs::exists(path)) throw ConfigError(path.string() + ": config file not found");
+  if (!file_exists(path, path.string())) throw ConfigError(path.string() + ": config file not found");
   std::set<std::string> chain;
   return load_recursive(path, chain);
 }

@@ -50,3 +50,26 @@ TEST(FuzzCorpus, CheckpointInputsEndInARestoreOrARefusal) {
   EXPECT_GT(feed_all("checkpoint", granfem::fuzz::checkpoint_input), 0);
 }
 TEST(FuzzCorpus, OutlineInputsEndInARunOrARefusal) { EXPECT_GT(feed_all("outline", granfem::fuzz::outline_input), 0); }
+
+// Findings, each input in the corpus under the name of what it found.
+
+// fuzz_config: an "extends" name longer than NAME_MAX made std::filesystem
+// throw filesystem_error ("status: File name too long"), a bare library text;
+// now a ConfigError naming /extends and the system's reason.
+TEST(FuzzFindings, ExtendsNameTooLongIsAConfigErrorNamingExtends) {
+  const std::string refusal = feed(granfem::fuzz::config_input, corpus / "config" / "finding_extends_name_too_long.json");
+  EXPECT_NE(refusal.find("/extends = \"../_paper_baser & Lovell"), std::string::npos) << refusal;
+  EXPECT_NE(refusal.find("(File name too long)"), std::string::npos) << refusal;
+}
+
+// fuzz_checkpoint: an intact checkpoint (the seed run's step 65, with an
+// empty contact-history array) made StateReader::get_vector call memcpy with
+// a null pointer (undefined even for 0 bytes; UBSan's nonnull-attribute
+// check, make test-sanitize). It restores: the key is that of
+// tests/fuzz/checkpoint_config.json at this granfem version (a new version
+// refuses it as another config's, and the seeds are made again by make fuzz).
+TEST(FuzzFindings, CheckpointWithAnEmptyArrayRestores) {
+  const std::string refusal =
+      feed(granfem::fuzz::checkpoint_input, corpus / "checkpoint" / "finding_empty_array_memcpy_null.ckpt");
+  EXPECT_EQ(refusal, "");
+}
