@@ -40,5 +40,11 @@ add_subdirectory(pipelines)
 
 enable_testing()
 add_subdirectory(tests)
-add_subdirectory(bench)
+# The benchmarks are no test: the sanitizer and fuzz builds do not build them
+# unless asked (they are out of `all` there).
+if(GRANFEM_SANITIZE OR GRANFEM_FUZZ)
+  add_subdirectory(bench EXCLUDE_FROM_ALL)
+else()
+  add_subdirectory(bench)
+endif()
 include(cmake/install.cmake)
