@@ -71,6 +71,21 @@ void check_simple_polygon(const Outline& poly, const std::string& who) {
                          std::to_string(j));
     }
   if (outline_signed_area(poly) == 0) throw SceneError(who + ": outline has zero area");
+  // Compactness P^2 / (4 pi A): 1 for a disk, 7.0 for the thinnest rectangle a
+  // config may ask for (aspect 20). Gmsh 4.8's 2D mesher throws from inside
+  // its OpenMP region on slivers (a 400:1 triangle), which ends the process
+  // (std::terminate, no exception to catch), and spends seconds on spikes it
+  // then meshes into triangles the quality checks refuse: refused here, with
+  // a bound 7 times the thinnest rectangle's.
+  constexpr Real max_compactness = 50;
+  Real perimeter = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    perimeter += std::hypot(poly[(i + 1) % n][0] - poly[i][0], poly[(i + 1) % n][1] - poly[i][1]);
+  const Real compactness = perimeter * perimeter / (4 * pi * std::abs(outline_signed_area(poly)));
+  if (!(compactness <= max_compactness))
+    throw SceneError(who + ": outline is too thin to mesh: perimeter^2 / (4 pi area) = " +
+                     std::to_string(compactness) + ", allowed <= " + std::to_string(max_compactness) +
+                     " (a disk has 1, a 20:1 rectangle 7)");
 }
 
 Outline normalise_outline(const Outline& poly, Real area) {

@@ -73,3 +73,16 @@ TEST(FuzzFindings, CheckpointWithAnEmptyArrayRestores) {
       feed(granfem::fuzz::checkpoint_input, corpus / "checkpoint" / "finding_empty_array_memcpy_null.ckpt");
   EXPECT_EQ(refusal, "");
 }
+
+// fuzz_outline: a 400:1 sliver triangle made Gmsh throw inside its OpenMP
+// region (std::terminate: `granfem validate` aborted), and a 400:1 spike took
+// Gmsh 5.5 s to mesh into triangles validation then refused. Both are now
+// refused before Gmsh, by the outline's compactness, naming the grain kind.
+TEST(FuzzFindings, SliverAndSpikeOutlinesAreRefusedBeforeMeshing) {
+  for (const char* name : {"finding_sliver_gmsh_terminate.txt", "finding_spike_slow_mesh.txt"}) {
+    const std::string refusal = feed(granfem::fuzz::outline_input, corpus / "outline" / name);
+    EXPECT_NE(refusal.find("/scene/grains/0: its mesh cannot be run: grain kind 0 (outline): outline is too thin"),
+              std::string::npos)
+        << name << ": " << refusal;
+  }
+}
