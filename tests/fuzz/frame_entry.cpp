@@ -26,7 +26,8 @@ std::string frame_input(const std::uint8_t* data, std::size_t size) {
       s.enabled = true;
       (void)render::build_force_chains(f, s);
     });
-    for (const auto& [name, values] : f.cell_fields) refusals += refusal_of([&] { (void)render::field_range(f, name); });
+    for (const auto& field : f.cell_fields)
+      refusals += refusal_of([&] { (void)render::field_range(f, field.first); });
     if (static_cast<std::int32_t>(f.cell_body.size()) != f.n_cells() && !f.cell_body.empty()) return;
     vtkNew<vtkPoints> points;
     vtkNew<vtkPolyData> mesh;
