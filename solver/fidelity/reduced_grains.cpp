@@ -64,6 +64,13 @@ Index modes_without_split_pair(const GrainModes& g, const std::vector<Index>& el
   return k;
 }
 
+// (1/2)(M |V|^2 + I omega^2 + |p|^2) of one grain's state at v^{n-1/2} [J/m].
+Real state_kinetic_energy(const ReducedBasis& B, const ReducedState& S) {
+  Real e = 0.5 * (B.mass * (S.vx * S.vx + S.vy * S.vy) + B.inertia * S.omega * S.omega);
+  for (const Real pj : S.p) e += 0.5 * pj * pj;
+  return e;
+}
+
 }  // namespace
 
 ReducedGrains::ReducedGrains(const Model& model, const FidelitySettings& settings,
@@ -223,9 +230,7 @@ void ReducedGrains::project(Model& model, Index b, Real dt) {
       S.p[j] += m * (ph[0] * wx + ph[1] * wy);
     }
   }
-  Real ke = 0.5 * (B.mass * (S.vx * S.vx + S.vy * S.vy) + B.inertia * S.omega * S.omega);
-  for (const Real pj : S.p) ke += 0.5 * pj * pj;
-  dropped_ += std::max<Real>(ke_nodes - ke, 0);
+  dropped_ += std::max<Real>(ke_nodes - state_kinetic_energy(B, S), 0);
   live_[b] = 1;
   place(model, b, false, dt);
 }
@@ -242,11 +247,7 @@ void ReducedGrains::set_live(Model& model, const std::vector<std::uint8_t>* acti
 Real ReducedGrains::kinetic_energy() const {
   Real e = 0;
   for (Index b = 0; b < static_cast<Index>(basis_of_.size()); ++b) {
-    if (basis_of_[b] < 0 || !live_[b]) continue;
-    const ReducedBasis& B = bases_[basis_of_[b]];
-    const ReducedState& S = state_[b];
-    e += 0.5 * (B.mass * (S.vx * S.vx + S.vy * S.vy) + B.inertia * S.omega * S.omega);
-    for (const Real pj : S.p) e += 0.5 * pj * pj;
+    if (basis_of_[b] >= 0 && live_[b]) e += state_kinetic_energy(bases_[basis_of_[b]], state_[b]);
   }
   return e;
 }

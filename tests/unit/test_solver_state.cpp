@@ -158,7 +158,9 @@ void run_case(const Case& c) {
   EXPECT_EQ(a.fidelity_counts().fem_grain_steps, b.fidelity_counts().fem_grain_steps);
   EXPECT_EQ(a.fidelity_counts().modal_grain_steps, b.fidelity_counts().modal_grain_steps);
   EXPECT_EQ(a.fidelity_counts().rigid_grain_steps, b.fidelity_counts().rigid_grain_steps);
-  if (c.model != GrainModelKind::fem) EXPECT_GT(a.fidelity_counts().modal_grain_steps + a.fidelity_counts().rigid_grain_steps, 0);
+  if (c.model != GrainModelKind::fem) {
+    EXPECT_GT(a.fidelity_counts().modal_grain_steps + a.fidelity_counts().rigid_grain_steps, 0);
+  }
   const ContactStats &sa = a.contact()->stats(), &sb = b.contact()->stats();
   EXPECT_EQ(sa.max_penetration, sb.max_penetration);
   EXPECT_EQ(sa.broad_phase_rebuilds, sb.broad_phase_rebuilds);

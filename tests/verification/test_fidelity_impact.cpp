@@ -169,8 +169,11 @@ TEST(FidelityImpact, ReducedGrainsAgainstFem) {
         EXPECT_NEAR(r.duration / fem.duration, 1.0, 0.09);
         EXPECT_NEAR(r.peak_force / fem.peak_force, 1.0, 0.07);
       }
-      if (kind == GrainModelKind::rigid) EXPECT_EQ(r.peak_von_mises, 0.0);  // rigid grains carry no stress
-      else EXPECT_GT(r.peak_von_mises, 0.4 * fem.peak_von_mises);  // measured >= 0.41 (K = 4)
+      if (kind == GrainModelKind::rigid) {
+        EXPECT_EQ(r.peak_von_mises, 0.0);  // rigid grains carry no stress
+      } else {
+        EXPECT_GT(r.peak_von_mises, 0.4 * fem.peak_von_mises);  // measured >= 0.41 (K = 4)
+      }
     }
   }
 }
