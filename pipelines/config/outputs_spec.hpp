@@ -50,7 +50,8 @@ struct HistoriesSpec {
   std::string folder = "histories";
   // Wall loads (walls.csv, report.json "walls"): per wall the normal and
   // tangential force the grains exert on it and the stresses over its length
-  // (solver/time/wall_loads.hpp).
+  // (solver/time/wall_loads.hpp); a rigid wall's as the mean over each
+  // sampling interval (HistorySampler).
   bool walls = false;
   // Window statistics of the wall loads and of the cell's kinetic energy
   // (report.json "walls", "steadiness"): samples at t >= average_from, in

@@ -6,7 +6,8 @@ namespace granfem::config {
 void read_wall_histories(const JsonReader& hr, HistoriesSpec& h) {
   hr.boolean("walls", h.walls,
              "per wall the normal and tangential force the grains exert on it and the stresses over its length "
-             "(walls.csv; window means with standard errors and tau/sigma in report.json)");
+             "(walls.csv: a rigid wall's mean over each sampling interval, a deformable strip's face reaction at the "
+             "sample; window means with standard errors and tau/sigma in report.json)");
   hr.number("average_from", h.average_from, Quantity::time, non_negative(),
             "start of the averaging window of the wall stresses and the kinetic energy; 0 = half of the time the run "
             "reaches");

@@ -169,12 +169,40 @@ void HistorySampler::sample(ExplicitSolver& s) {
     }
     vm_table_->add_row(row);
   }
-  if (walls_) {
-    s.wall_loads(loads_);
-    std::vector<Real> row = {t};
-    for (const WallLoad& w : loads_) row.insert(row.end(), {w.fn, w.ft, w.sigma, w.tau});
-    walls_->add_row(row);
+  if (walls_) walls_->add_row(wall_row(s));
+}
+
+// A rigid wall's row is its mean load over the interval since the previous
+// sample, (I(t) - I(t_prev)) / (t - t_prev) from the solver's time-integrated
+// impulse I = sum G^n dt: the load that changed the grains' momentum over the
+// interval, so that contacts shorter than the sampling interval (every impact
+// of stiff grains) are in it and a window's mean is the exact time average.
+// The first sample (no interval yet) is the instantaneous load, the limit of
+// that mean. A deformable strip's row is its face reaction of the last step.
+std::vector<Real> HistorySampler::wall_row(ExplicitSolver& s) {
+  const Real t = s.time();
+  s.wall_loads(loads_);
+  s.wall_impulses(impulses_);
+  const bool interval = have_previous_ && t > previous_time_ && previous_impulses_.size() == impulses_.size();
+  std::vector<Real> row = {t};
+  for (std::size_t k = 0; k < loads_.size(); ++k) {
+    WallLoad w = loads_[k];
+    if (interval && k < impulses_.size()) {
+      const Real span = t - previous_time_;
+      w.fn = (impulses_[k].fn - previous_impulses_[k].fn) / span;
+      w.ft = (impulses_[k].ft - previous_impulses_[k].ft) / span;
+      // The stresses are those forces over the length, as resolve_wall_load gives them.
+      if (w.length > 0) {
+        w.sigma = w.fn / w.length;
+        w.tau = w.ft / w.length;
+      }
+    }
+    row.insert(row.end(), {w.fn, w.ft, w.sigma, w.tau});
   }
+  previous_impulses_ = impulses_;
+  previous_time_ = t;
+  have_previous_ = true;
+  return row;
 }
 
 void HistorySampler::write(const std::filesystem::path& folder, std::vector<std::filesystem::path>& written) const {
@@ -199,7 +227,8 @@ const output::CsvTable* HistorySampler::table(const std::string& name) const {
 namespace granfem::run {
 
 void HistorySampler::save_state(std::vector<char>& out) const {
-  StateWriter w(out, "GFHISTS1", 1);
+  // Layout 2 adds the walls' impulses at the last sample (wall_row()).
+  StateWriter w(out, "GFHISTS1", 2);
   w.put(static_cast<std::uint64_t>(tables_.size()));
   for (const auto& [name, t] : tables_) {
     w.put_string(name);
@@ -209,10 +238,15 @@ void HistorySampler::save_state(std::vector<char>& out) const {
       for (std::size_t c = 0; c < t.columns().size(); ++c) values.push_back(t.at(r, c));
     w.put_vector(values);
   }
+  w.put(static_cast<std::uint8_t>(have_previous_));
+  w.put(previous_time_);
+  std::vector<Real> impulses;
+  for (const WallLoad& l : previous_impulses_) impulses.insert(impulses.end(), {l.fn, l.ft, l.sigma, l.tau});
+  w.put_vector(impulses);
 }
 
 void HistorySampler::restore_state(const std::vector<char>& in) {
-  StateReader r(in, "GFHISTS1", 1, "history sampler state");
+  StateReader r(in, "GFHISTS1", 1, 2, "history sampler state");
   r.expect(static_cast<std::uint64_t>(tables_.size()), "table count");
   for (auto& [name, t] : tables_) {
     if (r.get_string("table name") != name) throw Error("history sampler state: tables in another order");
@@ -225,6 +259,25 @@ void HistorySampler::restore_state(const std::vector<char>& in) {
     for (std::size_t k = 0; k < values.size(); k += nc)
       t.add_row(std::vector<Real>(values.begin() + static_cast<std::ptrdiff_t>(k),
                                   values.begin() + static_cast<std::ptrdiff_t>(k + nc)));
+  }
+  // A layout-1 checkpoint has no impulses: the first wall row after it is
+  // instantaneous, as a run's first.
+  have_previous_ = false;
+  previous_impulses_.clear();
+  if (r.version() >= 2) {
+    have_previous_ = r.get<std::uint8_t>() != 0;
+    previous_time_ = r.get<Real>();
+    std::vector<Real> impulses;
+    r.get_vector(impulses, "wall impulses");
+    if (impulses.size() % 4 != 0) throw Error("history sampler state: a partial wall impulse");
+    for (std::size_t k = 0; k < impulses.size(); k += 4) {
+      WallLoad l;
+      l.fn = impulses[k];
+      l.ft = impulses[k + 1];
+      l.sigma = impulses[k + 2];
+      l.tau = impulses[k + 3];
+      previous_impulses_.push_back(l);
+    }
   }
   r.finish();
 }

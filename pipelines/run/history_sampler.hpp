@@ -49,8 +49,14 @@ class HistorySampler {
   output::CsvTable* cell_ke_ = nullptr;
   output::CsvTable* grain_ke_ = nullptr;
   output::CsvTable* vm_table_ = nullptr;
-  output::CsvTable* walls_ = nullptr;  // per wall: fn, ft [N/m], sigma, tau [Pa] (solver/time/wall_loads.hpp)
-  std::vector<WallLoad> loads_;        // scratch of sample()
+  output::CsvTable* walls_ = nullptr;       // per wall: fn, ft [N/m], sigma, tau [Pa] (solver/time/wall_loads.hpp)
+  std::vector<WallLoad> loads_, impulses_;  // scratch of sample()
+  // The walls' impulses at the previous sample (ExplicitSolver::wall_impulses):
+  // walls.csv's rows are the mean loads over each sampling interval.
+  bool have_previous_ = false;
+  Real previous_time_ = 0;
+  std::vector<WallLoad> previous_impulses_;
+  std::vector<Real> wall_row(ExplicitSolver& s);
 };
 
 }  // namespace granfem::run

@@ -82,6 +82,41 @@ TEST(CliWallOutputs, RigidWallStressesObeyCompressionAndCoulombAndTheReportAvera
   EXPECT_TRUE(rep["steadiness"].contains("warning"));
 }
 
+// A rigid wall's rows are its mean load over each sampling interval, so the
+// load integrated over the rows, sum fn_k (t_k - t_k-1), is the wall's impulse
+// up to the last sample whatever the sampling: ten times coarser sampling
+// gives the same integral (instantaneous samples would miss the impacts
+// between coarse samples).
+TEST(CliWallOutputs, RigidWallRowsAreIntervalMeansWhoseIntegralDoesNotDependOnTheSampling) {
+  TempDir d;
+  const auto integral = [&](const char* every, const std::string& name, std::size_t& rows, double& last) {
+    json c = json::parse(tiny_with(thrown));
+    c["outputs"]["histories"]["every"] = every;
+    const fs::path out = d.path / name;
+    const Result r = granfem_test::granfem(
+        "run " + d.write(name + ".json", c.dump()).string() + " --out " + out.string() + " --quiet", d.path / "log");
+    EXPECT_EQ(r.code, 0) << r.err;
+    const granfem::output::CsvTable t = granfem::output::read_csv(out / "histories" / "walls.csv");
+    rows = t.n_rows();
+    double s = 0;
+    for (std::size_t i = 1; i < t.n_rows(); ++i) s += t.at(i, 1) * (t.at(i, 0) - t.at(i - 1, 0));
+    last = t.at(t.n_rows() - 1, 0);
+    return s;
+  };
+  std::size_t fine_rows = 0, coarse_rows = 0;
+  double fine_last = 0, coarse_last = 0;
+  const double fine = integral("0.005 ms", "fine", fine_rows, fine_last);
+  const double coarse = integral("0.05 ms", "coarse", coarse_rows, coarse_last);
+  ASSERT_EQ(fine_last, coarse_last);  // both end with a sample at the first step past t_end
+  std::printf("bottom wall impulse: %.15e (%zu rows), %.15e (%zu rows) N s/m\n", fine, fine_rows, coarse, coarse_rows);
+  ASSERT_GT(fine_rows, 5 * coarse_rows);
+  // Validity: the grains hit the bottom wall (5 m/s towards it).
+  ASSERT_GT(fine, 0);
+  // Telescoping sums of the same impulse: equal to the rounding of ~300 terms
+  // and of the CSV's 17 digits, 1e-12.
+  EXPECT_NEAR(coarse, fine, 1e-12 * fine);
+}
+
 TEST(CliWallOutputs, DeformableBottomWallReportsItsFaceReaction) {
   TempDir d;
   json cfg = json::parse(tiny_with(thrown));

@@ -11,7 +11,11 @@
 //  - a block dragged over a wall under a normal load N: the wall's shear
 //    stress is mu times its normal stress (ContactSystem::wall_resultants
 //    resolved on the wall), positive along the wall tangent the way the
-//    grains are dragged.
+//    grains are dragged;
+//  - a grain bouncing obliquely off a rough (frictional) wall: the wall's
+//    time-integrated load (ExplicitSolver::wall_impulses, what walls.csv's
+//    interval means are made of) is the grain's momentum change, normal and
+//    tangential.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -154,6 +158,55 @@ TEST(WallLoads, SlidingBlockShearStressIsMuTimesNormalStress) {
   // Dragged along +x over a wall whose tangent is -x: the wall holds the
   // grains back (G along -x), tau > 0.
   EXPECT_GT(w.tau, 0);
+}
+
+TEST(WallLoads, ImpulseIsTheGrainsMomentumChangeInAnObliqueBounce) {
+  Model m = steel_model();
+  const Real R = std::sqrt(grain_area / 3.141592653589793);
+  add_disk(m, 0, R + 2e-6, 0.5, -1.0);  // 2 um above the floor, 1 m/s down, 0.5 m/s along it
+  RigidWall floor = floor_wall();
+  floor.length = 0.05;
+  m.walls.push_back(floor);
+  SolverSettings ss;
+  ss.threads = 1;
+  ContactSettings cs;
+  cs.damping_ratio = 0.2;
+  cs.friction.push_back({0, 1, {0.5, 0.5, 0}});  // slips: 0.5 / 1 m/s is above mu (1 + e) / 2
+  ExplicitSolver solver(m, ss, cs);
+  Real px0, py0;
+  total_momentum(m, px0, py0);
+  std::vector<WallLoad> imp;
+  Step steps = 0, quiet = 0;
+  // Until the grain has left the wall and stayed off for 200 steps.
+  while (steps < 200000 && quiet < 200) {
+    solver.step();
+    ++steps;
+    std::vector<WallLoad> now;
+    solver.wall_loads(now);
+    quiet = now.at(0).fn == 0 && solver.time() > 1e-5 ? quiet + 1 : 0;
+  }
+  solver.wall_impulses(imp);
+  Real px1, py1;
+  total_momentum(m, px1, py1);
+  ASSERT_EQ(imp.size(), 1u);
+  const Real b = m.thickness;
+  // G = the wall's force on the grain; n = +y, t = (-n_y, n_x) = -x.
+  const Real gy = imp[0].fn * b, gx = -imp[0].ft * b;
+  std::printf("oblique bounce: %lld steps, dP = (%.6e, %.6e), impulse = (%.6e, %.6e) N s per m\n",
+              static_cast<long long>(steps), px1 - px0, py1 - py0, gx, gy);
+  // Validity: the grain bounced (its normal momentum turned) and the wall's
+  // friction slowed its slide.
+  ASSERT_GT(py1, 0);
+  ASSERT_LT(px1, px0);
+  ASSERT_EQ(quiet, 200);  // the loop ended because the grain had left
+  // The wall is the only external force and internal forces cancel, so the
+  // impulse is the momentum change to the sums' rounding: 1e-12 of it
+  // (a sampled or half-step-shifted impulse misses by the contact's force
+  // times a step, ~1e-3 of it here).
+  EXPECT_NEAR(gy, py1 - py0, 1e-12 * std::abs(py1 - py0));
+  EXPECT_NEAR(gx, px1 - px0, 1e-12 * std::abs(px1 - px0));
+  // The stresses are the impulses over the wall length.
+  EXPECT_NEAR(imp[0].sigma, imp[0].fn / floor.length, 1e-15 * std::abs(imp[0].fn / floor.length));
 }
 
 }  // namespace
