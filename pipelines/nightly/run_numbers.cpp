@@ -74,15 +74,18 @@ std::vector<RunFigure> fidelity_and_skipping(const json& report) {
     if (done && *done + *skipped > 0)
       f.push_back({"fraction of element updates skipped", "-", *skipped / (*done + *skipped), std::nullopt});
   }
-  const std::pair<const char*, const char*> counters[] = {{"steps_taken", "steps taken (a jump is one)"},
-                                                          {"jumps", "jumps between contacts"},
-                                                          {"deactivations", "grain deactivations"},
-                                                          {"wakes", "grain wakes"},
-                                                          {"vibrating_sleepers_at_end", "vibrating sleepers at the end"},
-                                                          {"grain_mode_sets", "grain mode sets (modal sleep)"}};
+  const std::pair<const char*, const char*> counters[] = {
+      {"steps_taken", "steps taken (a jump is one)"},
+      {"jumps", "jumps between contacts"},
+      {"deactivations", "grain deactivations"},
+      {"wakes", "grain wakes"},
+      {"vibrating_sleepers_at_end", "vibrating sleepers at the end"},
+      {"grain_mode_sets", "grain mode sets (modal sleep)"}};
   for (const auto& [key, label] : counters)
     if (const auto v = at(report, std::string("/counters/") + key)) f.push_back({label, "", v, std::nullopt});
-  if (report.contains("fidelity")) flatten(report["fidelity"], "fidelity", f);
+  // The grain models (report solver.fidelity, pipelines/run/solve_report.cpp).
+  const json::json_pointer fidelity("/solver/fidelity");
+  if (report.contains(fidelity) && report[fidelity].is_object()) flatten(report[fidelity], "fidelity", f);
   return f;
 }
 
@@ -90,8 +93,8 @@ std::vector<RunFigure> key_numbers(const json& report, const json& previous, con
                                    const fs::path& previous_run_dir) {
   std::vector<RunFigure> k;
   k.push_back({"kinetic energy at the end", "J/m", at(report, "/energy/kinetic"), at(previous, "/energy/kinetic")});
-  k.push_back({"energy balance error", "J/m", at(report, "/energy/balance_error"),
-               at(previous, "/energy/balance_error")});
+  k.push_back(
+      {"energy balance error", "J/m", at(report, "/energy/balance_error"), at(previous, "/energy/balance_error")});
   const auto ke = at(report, "/steadiness/kinetic_energy/mean"), ke0 = at(previous, "/steadiness/kinetic_energy/mean");
   if (ke || ke0) k.push_back({"kinetic energy, window mean", "J/m", ke, ke0});
   if (report.is_object() && report.contains("walls") && report["walls"].is_object())
@@ -100,8 +103,8 @@ std::vector<RunFigure> key_numbers(const json& report, const json& previous, con
       const json* p = wall(previous, name);
       for (const char* q : {"sigma", "tau"}) {
         const std::string ptr = std::string("/") + q + "/mean";
-        k.push_back({"wall " + name + (q[0] == 's' ? ": normal stress sigma" : ": shear stress tau"), "Pa",
-                     at(w, ptr), p ? at(*p, ptr) : std::nullopt});
+        k.push_back({"wall " + name + (q[0] == 's' ? ": normal stress sigma" : ": shear stress tau"), "Pa", at(w, ptr),
+                     p ? at(*p, ptr) : std::nullopt});
       }
     }
   const std::string csv = profiles_csv(report);

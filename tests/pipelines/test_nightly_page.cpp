@@ -89,8 +89,12 @@ TEST(NightlyPage, OpensInChromiumWithEveryImageAndMovieLoadedAndShowsExactlyTheC
       "histories": {"every": "0.002 ms", "walls": true}, "profiles": {"from": "0.005 ms", "every": "0.002 ms",
       "bins": 6}, "plots": true, "movie": {"frames": 4}}})";
   d.write("cfg/_base.json", tiny_with(outputs));
-  d.write("cfg/a.json", R"({"extends": "_base.json", "description": "a"})");
-  const std::string b_cfg = R"({"extends": "_base.json", "description": "b", "solver": {"activity": {"enabled": true}})";
+  // a's grains are modal (solver.fidelity), b's fem: each card lists its grain models.
+  const std::string a_cfg =
+      R"({"extends": "_base.json", "description": "a", "solver": {"fidelity": {"model": "modal", "modes": 8}})";
+  d.write("cfg/a.json", a_cfg + "}");
+  const std::string b_cfg =
+      R"({"extends": "_base.json", "description": "b", "solver": {"activity": {"enabled": true}})";
   d.write("cfg/b.json", b_cfg + R"(, "scene": {"packing": {"seed": 3}}})");
   const fs::path out = d.path / "night";
   const std::string cmd = "nightly " + (d.path / "cfg").string() + " --out " + out.string() + " --steps 300 --quiet";
@@ -99,7 +103,7 @@ TEST(NightlyPage, OpensInChromiumWithEveryImageAndMovieLoadedAndShowsExactlyTheC
 
   // Night 2: only a's colour map changes. a's fringe image changes; its plots
   // (no colour map), and everything of b, do not.
-  d.write("cfg/a.json", R"({"extends": "_base.json", "description": "a", "render": {"colormap": "viridis"}})");
+  d.write("cfg/a.json", a_cfg + R"(, "render": {"colormap": "viridis"}})");
   r = granfem_test::granfem(cmd, d.path / "log2");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string url = "file://" + (out / "index.html").string();
@@ -141,11 +145,21 @@ TEST(NightlyPage, OpensInChromiumWithEveryImageAndMovieLoadedAndShowsExactlyTheC
     EXPECT_EQ(number(row_attribute(dom, run, "fidelity", "element updates", "data-value")),
               rep["counters"]["element_updates"].get<double>())
         << run;
+    // The grain models, as the report's solver.fidelity counts them.
+    for (const char* model : {"fem", "modal", "rigid"})
+      EXPECT_EQ(number(row_attribute(dom, run, "fidelity", std::string("fidelity.grains.") + model, "data-value")),
+                rep["solver"]["fidelity"]["grains"][model].get<double>())
+          << run << " " << model;
   }
-  for (const char* key : {"kinetic energy at the end", "energy balance error", "kinetic energy, window mean",
-                          "wall bottom: normal stress sigma", "wall bottom: shear stress tau",
-                          "wall top: normal stress sigma", "wall top: shear stress tau",
-                          "velocity profile u/U: max change over the bins"})
+  // Validity: a's grains are all modal, b's all fem.
+  const json ra = read_json(out / "a/report.json");
+  EXPECT_GT(ra["solver"]["fidelity"]["grains"]["modal"].get<int>(), 0);
+  EXPECT_EQ(ra["solver"]["fidelity"]["grains"]["fem"].get<int>(), 0);
+  EXPECT_EQ(number(row_attribute(dom, "a", "fidelity", "fidelity.modes_by_shape.round", "data-value")), 8);
+  for (const char* key :
+       {"kinetic energy at the end", "energy balance error", "kinetic energy, window mean",
+        "wall bottom: normal stress sigma", "wall bottom: shear stress tau", "wall top: normal stress sigma",
+        "wall top: shear stress tau", "velocity profile u/U: max change over the bins"})
     EXPECT_EQ(row_attribute(dom, "a", "key-numbers", key, "data-difference"), "0") << key;
   // b's grains slept: the fraction of element updates skipped, as the report's counters give it.
   const json rb = read_json(out / "b/report.json");
@@ -178,12 +192,15 @@ TEST(NightlyPage, OpensInChromiumWithEveryImageAndMovieLoadedAndShowsExactlyTheC
   EXPECT_NE(page.find("id=\"nondeterminism\""), std::string::npos);
   EXPECT_EQ(changed_figures(page), std::set<std::string>{"b/fringes/fringe_000000300.png"});
 
-  // Night 4: b's grains start faster. Its key numbers change by what its
-  // reports say, and its velocity profile by what its profiles.csv say.
+  // Night 4: b's moving grains start faster, and towards the bottom wall (40
+  // m/s: they reach it within the 300 steps). Its key numbers change by what
+  // its reports say, its velocity profile by what its profiles.csv say, and
+  // its bottom wall's stresses by what its reports' window means say.
   const json before = read_json(out / "b/report.json");
   const fs::path profile_before = d.path / "profiles_before.csv";
   fs::copy_file(out / "b/profiles/profiles.csv", profile_before);
-  d.write("cfg/b.json", b_cfg + R"(, "scene": {"packing": {"seed": 3}, "initial_velocity": {"vx": "0.9 in/s"}}})");
+  d.write("cfg/b.json",
+          b_cfg + R"(, "scene": {"packing": {"seed": 3}, "initial_velocity": {"vx": "0.9 in/s", "vy": "-40 m/s"}}})");
   r = granfem_test::granfem(cmd, d.path / "log4");
   ASSERT_EQ(r.code, 0) << r.err;
   const json after = read_json(out / "b/report.json");
@@ -192,7 +209,8 @@ TEST(NightlyPage, OpensInChromiumWithEveryImageAndMovieLoadedAndShowsExactlyTheC
            {"kinetic energy at the end", "/energy/kinetic"},
            {"energy balance error", "/energy/balance_error"},
            {"kinetic energy, window mean", "/steadiness/kinetic_energy/mean"}}) {
-    const double expected = after[json::json_pointer(ptr)].get<double>() - before[json::json_pointer(ptr)].get<double>();
+    const double expected =
+        after[json::json_pointer(ptr)].get<double>() - before[json::json_pointer(ptr)].get<double>();
     EXPECT_NEAR(number(row_attribute(page4, "b", "key-numbers", key, "data-difference")), expected,
                 5e-6 * std::abs(expected))
         << key;
@@ -213,6 +231,8 @@ TEST(NightlyPage, OpensInChromiumWithEveryImageAndMovieLoadedAndShowsExactlyTheC
     for (const auto& [q, label] : {std::pair{"sigma", ": normal stress sigma"}, {"tau", ": shear stress tau"}}) {
       const double expected = wa[q]["mean"].get<double>() - wb[q]["mean"].get<double>();
       const std::string key = "wall " + wa["wall"].get<std::string>() + label;
+      // Validity: the bottom wall's load did change (night 3's grains never reached it).
+      if (i == 0) EXPECT_NE(expected, 0) << key;
       EXPECT_NEAR(number(row_attribute(page4, "b", "key-numbers", key, "data-difference")), expected,
                   5e-6 * std::abs(expected))
           << key;
