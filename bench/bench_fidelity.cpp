@@ -79,6 +79,7 @@ struct RunStats {
   Index modes = 0;
   double wall_s = 0;
   Step steps = 0;
+  Index rebuilds = 0;  // contact broad-phase rebuilds in the window
   Real dt = 0, balance = 0;
   std::string limited_by;
   std::vector<Stat> u, solid;  // per bin
@@ -218,6 +219,7 @@ RunStats run_model(const config::RunConfig& cfg, const NodeState& start, GrainMo
   }
   r.wall_s = seconds_since(t0);
   r.steps = s.step_count();
+  r.rebuilds = s.contact() ? s.contact()->stats().broad_phase_rebuilds : 0;
   r.balance = s.energy().balance_error();
   r.counts = s.fidelity_counts();
   for (Stat& st : r.u) st.finish(o.blocks);
@@ -258,7 +260,7 @@ std::string run_json(const RunStats& r, const RunStats& ref, const Options& o) {
   j.precision(6);
   j << "{\"bench\":\"fidelity\",\"config\":\"" << o.config << "\",\"model\":\"" << grain_model_name(r.model)
     << "\",\"K\":" << r.modes << ",\"wall_s\":" << r.wall_s << ",\"speedup\":" << ref.wall_s / r.wall_s
-    << ",\"steps\":" << r.steps << ",\"dt\":" << r.dt << ",\"step_limited_by\":\"" << r.limited_by
+    << ",\"steps\":" << r.steps << ",\"rebuilds\":" << r.rebuilds << ",\"dt\":" << r.dt << ",\"step_limited_by\":\"" << r.limited_by
     << "\",\"balance_error\":" << r.balance << ",\"max_engaged_nodes\":" << r.counts.max_engaged_nodes
     << ",\"grain_steps\":" << r.counts.fem_grain_steps + r.counts.modal_grain_steps + r.counts.rigid_grain_steps
     << ",\"us_per_step\":" << 1e6 * r.wall_s / static_cast<double>(std::max<Step>(r.steps, 1)) << ","
@@ -381,6 +383,7 @@ int run_fidelity(const std::vector<std::string>& args) {
     std::fflush(stdout);
   }
   if (!o.out.empty()) {
+    std::filesystem::create_directories(o.out);
     std::ofstream j(o.out + "/fidelity.json");
     j << "[\n";
     for (size_t i = 0; i < runs.size(); ++i) j << run_json(runs[i], runs.front(), o) << (i + 1 < runs.size() ? ",\n" : "\n");
