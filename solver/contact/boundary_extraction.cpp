@@ -177,6 +177,16 @@ BoundarySurface extract_boundary(const Model& model, Real penalty_scale) {
     }
     s.body_node_end[bi] = s.n_nodes();
   }
+  // The segments that end and start at each boundary node (s.node is sorted).
+  s.node_seg_in.assign(s.node.size(), -1);
+  s.node_seg_out.assign(s.node.size(), -1);
+  const auto bn_of = [&](Index nd) {
+    return static_cast<Index>(std::lower_bound(s.node.begin(), s.node.end(), nd) - s.node.begin());
+  };
+  for (Index sg = 0; sg < s.n_segments(); ++sg) {
+    s.node_seg_out[bn_of(s.seg_a[sg])] = sg;
+    s.node_seg_in[bn_of(s.seg_b[sg])] = sg;
+  }
   return s;
 }
 

@@ -39,6 +39,9 @@ struct BoundarySurface {
   std::vector<Index> node;           // node ids
   std::vector<Real> node_stiffness;  // mean k of the node's two boundary segments [N/m]
   std::vector<Real> node_size;       // mean element size of those segments [m]
+  // The segment that ends at / starts from each boundary node (-1: none; a
+  // closed chain has both), fixed by the topology.
+  std::vector<Index> node_seg_in, node_seg_out;
 
   // Per body: ranges into the segment and boundary-node arrays, and the
   // closed chains (chain c spans segments [chain_begin[c], chain_begin[c+1])).

@@ -73,17 +73,8 @@ void build_asperity_candidates(const Model& model, const BoundarySurface& surf, 
   const Index nw = static_cast<Index>(model.walls.size());
   std::vector<Index> gid0(nw + 1, 0);  // first global asperity id of each wall
   for (Index w = 0; w < nw; ++w) gid0[w + 1] = gid0[w] + static_cast<Index>(model.walls[w].asperity_s.size());
-  // Per boundary node: the segments that start and end at it.
-  const Index nbn = surf.n_nodes();
-  std::vector<Index> seg_out(nbn, -1), seg_in(nbn, -1);
-  const auto bn_of = [&](Index node) {
-    const auto it = std::lower_bound(surf.node.begin(), surf.node.end(), node);
-    return static_cast<Index>(it - surf.node.begin());
-  };
-  for (Index sg = 0; sg < surf.n_segments(); ++sg) {
-    seg_out[bn_of(surf.seg_a[sg])] = sg;
-    seg_in[bn_of(surf.seg_b[sg])] = sg;
-  }
+  const std::vector<Index>& seg_in = surf.node_seg_in;  // per boundary node (boundary_extraction.hpp)
+  const std::vector<Index>& seg_out = surf.node_seg_out;
   // (body, gid, segment) triples, then grouped.
   struct Entry {
     Index body, gid, seg;
