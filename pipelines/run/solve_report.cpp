@@ -35,6 +35,9 @@ json contact_report(ExplicitSolver& solver) {
           {"max_penetration_rel", st.max_penetration_rel},
           {"max_active_pairs", st.max_active_pairs},
           {"broad_phase_rebuilds", st.broad_phase_rebuilds},
+          // Changes of the active set (grains asleep or woken) taken by
+          // filtering the last build's lists, without a rebuild.
+          {"active_set_updates", st.active_set_updates},
           {"pass_through_events", st.pass_through_events}};
 }
 

@@ -16,6 +16,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -139,45 +140,25 @@ bool ContactSystem::Impl::needs_rebuild(const Model& model) const {
 
 void ContactSystem::Impl::rebuild(const Model& model) {
   // Keep the old lists and histories, build the new ones, then carry each
-  // history across through the explicit old -> new slot map (both lists are
-  // sorted by (node, master), so the map is one merge pass).
-  std::swap(seg_cand, seg_cand_old);
-  std::swap(wall_cand, wall_cand_old);
-  std::swap(seg_hist, seg_hist_old);
-  std::swap(wall_hist, wall_hist_old);
-  std::swap(asp_cand, asp_cand_old);
-  std::swap(asp_hist, asp_hist_old);
+  // history across (adopt_lists). With an active set the lists are built for
+  // every body (the *_full lists) and the active set's slots taken from them,
+  // so that a later change of the active set only filters them again
+  // (apply_active_set, contact_active_set.cpp).
+  keep_old_lists();
+  CandidateSlots& seg = active ? seg_full : seg_cand;
+  CandidateSlots& wall = active ? wall_full : wall_cand;
+  CandidateSlots& asp = active ? asp_full : asp_cand;
   // The candidate test measures the distance to the chord; the smooth curve
   // departs from it (update_curve_pad).
   update_curve_pad(model);
-  grid.build(model, surf, skin + curve_pad, seg_cand);
+  grid.build(model, surf, skin + curve_pad, seg);
   // Asperities are found through the nodes near them; a tip between two
   // nodes is within the sag (< one segment length) of them, so the reach adds
   // the longest boundary segment to the skin.
-  build_wall_candidates(model, surf, skin, wall_cand, skin + max_segment_length);
+  build_wall_candidates(model, surf, skin, wall, skin + max_segment_length);
+  build_asperity_candidates(model, surf, wall, asp);
+  full_valid = active != nullptr;
   if (active) filter_inactive(model);
-  build_asperity_candidates(model, surf, wall_cand, asp_cand);
-
-  auto carry = [](const std::vector<Index>& old_node, const std::vector<Index>& old_master,
-                  const std::vector<SlipHistory>& old_hist, const std::vector<Index>& new_node,
-                  const std::vector<Index>& new_master, std::vector<SlipHistory>& new_hist) {
-    new_hist.assign(new_node.size(), SlipHistory{});
-    std::size_t i = 0, j = 0;
-    while (i < old_node.size() && j < new_node.size() && i < old_hist.size()) {
-      const auto ko = std::make_pair(old_node[i], old_master[i]);
-      const auto kn = std::make_pair(new_node[j], new_master[j]);
-      if (ko == kn)
-        new_hist[j++] = old_hist[i++];
-      else if (ko < kn)
-        ++i;  // that contact is gone (separated beyond the skin)
-      else
-        ++j;  // a new candidate: no history
-    }
-  };
-  carry(seg_cand_old.slot_node, seg_cand_old.slot_body, seg_hist_old, seg_cand.slot_node, seg_cand.slot_body, seg_hist);
-  carry(wall_cand_old.slot_node, wall_cand_old.slot_wall, wall_hist_old, wall_cand.slot_node, wall_cand.slot_wall,
-        wall_hist);
-  carry(asp_cand_old.slot_body, asp_cand_old.slot_gid, asp_hist_old, asp_cand.slot_body, asp_cand.slot_gid, asp_hist);
 
   const Index n = surf.n_nodes();
   x_build.resize(n);
@@ -192,16 +173,9 @@ void ContactSystem::Impl::rebuild(const Model& model) {
     wall_ux_build[w] = model.walls[w].ux;
     wall_uy_build[w] = model.walls[w].uy;
   }
-  seg_out.resize(seg_cand.n_slots());
-  wall_out.resize(wall_cand.n_slots());
-  seg_flag.resize(seg_cand.n_slots());
-  wall_flag.resize(wall_cand.n_slots());
-  asp_out.resize(asp_cand.n_slots());
-  asp_flag.resize(asp_cand.n_slots());
+  adopt_lists();
   built = true;
   ++stats.broad_phase_rebuilds;
-  stats.candidate_pairs =
-      static_cast<Index>(seg_cand.item.size()) + wall_cand.n_slots() + static_cast<Index>(asp_cand.item.size());
 }
 
 // Broad phase for the smooth surface (smooth_segment.hpp). A node that is no
@@ -238,57 +212,7 @@ void ContactSystem::Impl::update_curve_pad(const Model& model) {
       bulge > 0 ? std::min(0.5 * skin, (skin + curve_pad - margin) / (1 + smooth_segment_motion_weight)) : 0.5 * skin;
 }
 
-namespace {
-
-// The slots i of list `in` with keep(i), in order, every column carried.
-template <class Keep>
-CandidateSlots kept_slots(const CandidateSlots& in, Keep keep) {
-  CandidateSlots f;
-  f.clear();
-  const std::pair<const std::vector<Index>*, std::vector<Index>*> columns[] = {{&in.slot_node, &f.slot_node},
-                                                                               {&in.slot_body, &f.slot_body},
-                                                                               {&in.slot_wall, &f.slot_wall},
-                                                                               {&in.slot_asperity, &f.slot_asperity},
-                                                                               {&in.slot_gid, &f.slot_gid}};
-  for (Index i = 0; i < in.n_slots(); ++i) {
-    if (!keep(i)) continue;
-    for (const auto& [from, to] : columns)
-      if (!from->empty()) to->push_back((*from)[i]);
-    for (Index c = in.slot_begin[i]; c < in.slot_begin[i + 1]; ++c) f.item.push_back(in.item[c]);
-    f.slot_begin.push_back(static_cast<Index>(f.item.size()));
-  }
-  return f;
-}
-
-}  // namespace
-
-// Drops the candidate slots that involve an inactive body (slave node's body,
-// or the master body of a segment slot), keeping the lists sorted.
-void ContactSystem::Impl::filter_inactive(const Model& model) {
-  const std::vector<std::uint8_t>& on = *active;
-  auto node_on = [&](Index bn) { return on[model.nodes.body[surf.node[bn]]] != 0; };
-  seg_cand = kept_slots(seg_cand, [&](Index i) { return node_on(seg_cand.slot_node[i]) && on[seg_cand.slot_body[i]]; });
-  wall_cand = kept_slots(wall_cand, [&](Index i) { return node_on(wall_cand.slot_node[i]); });
-}
-
 void ContactSystem::set_threads(int threads) { impl_->threads = std::max(1, threads); }
-
-void ContactSystem::set_active_bodies(const std::vector<std::uint8_t>* mask) {
-  Impl& I = *impl_;
-  I.active = mask;
-  I.active_node_ranges.clear();
-  const Index nb = static_cast<Index>(I.surf.body_node_begin.size());
-  for (Index b = 0; b < nb; ++b) {
-    if (mask && !(*mask)[b]) continue;
-    const Index first = I.surf.body_node_begin[b], last = I.surf.body_node_end[b];
-    if (last <= first) continue;
-    if (!I.active_node_ranges.empty() && I.active_node_ranges.back().second == first)
-      I.active_node_ranges.back().second = last;
-    else
-      I.active_node_ranges.push_back({first, last});
-  }
-  I.built = false;  // the candidate lists follow the active set
-}
 
 SlotContext ContactSystem::Impl::slot_context(const Model& model, Real dt) const {
   return {model,
@@ -315,7 +239,11 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
   ++I.stats.calls;
   stored_energy = 0;
   if (!I.settings.enabled || I.surf.n_nodes() == 0) return;
-  if (I.needs_rebuild(model)) I.rebuild(model);
+  if (I.needs_rebuild(model))
+    I.rebuild(model);
+  else if (I.active_set_changed)
+    I.apply_active_set(model);
+  I.active_set_changed = false;
   const SlotContext c = I.slot_context(model, dt);
   segment_slots(c, I.seg_cand, I.vertex_sharp.data(), I.offset_bound,
                 {I.seg_out.data(), I.seg_flag.data(), I.seg_hist.data()});
@@ -382,8 +310,9 @@ Index ContactSystem::n_boundary_nodes() const { return impl_->surf.n_nodes(); }
 namespace granfem {
 namespace {
 constexpr char kContactMagic[9] = "GFCONTC1";
-constexpr std::uint32_t kContactVersion =
-    4;  // 2: smooth-surface padding and rebuild travel; 3: asperity slots; 4: slip springs
+// 2: smooth-surface padding and rebuild travel; 3: asperity slots; 4: slip
+// springs; 5: the full lists of the active set (contact_active_set.cpp).
+constexpr std::uint32_t kContactVersion = 5;
 }  // namespace
 
 void ContactSystem::save_state(std::vector<char>& out) const {
@@ -431,33 +360,64 @@ void ContactSystem::save_state(std::vector<char>& out) const {
   w.put(st.candidate_pairs);
   w.put(st.calls);
   w.put_string(st.last_pass_through);
+  w.put(st.active_set_updates);
+  w.put(static_cast<std::uint8_t>(I.full_valid));
+  w.put(static_cast<std::uint8_t>(I.active_set_changed));
+  for (const CandidateSlots* l : {&I.seg_full, &I.wall_full, &I.asp_full})
+    for (const auto* v : {&l->slot_node, &l->slot_body, &l->slot_wall, &l->slot_asperity, &l->slot_gid,
+                          &l->slot_begin, &l->item})
+      w.put_vector(*v);
 }
 
 // The candidate slots index into the boundary: refuse any out of range (a
-// corrupt blob must not become an out-of-bounds read in add_forces).
+// corrupt blob must not become an out-of-bounds read in add_forces or in the
+// active-set filter).
 void ContactSystem::Impl::check_restored_slots() const {
-  for (const auto* v : {&seg_cand.slot_node, &wall_cand.slot_node})
-    for (Index n : *v)
-      if (n < 0 || n >= surf.n_nodes())
-        throw Error("contact state: a candidate slot names boundary node " + std::to_string(n) + ", out of range");
-  for (const auto* v : {&seg_cand.item, &asp_cand.item})
-    for (Index s : *v)
-      if (s < 0 || s >= surf.n_segments())
-        throw Error("contact state: a candidate names segment " + std::to_string(s) + ", out of range");
-  for (Index k = 0; k < asp_cand.n_slots(); ++k) {
-    const Index wl = asp_cand.slot_wall[k];
-    if (wl < 0 || wl >= static_cast<Index>(wall_ux_build.size()) || asp_cand.slot_asperity[k] < 0 ||
-        asp_cand.slot_body[k] < 0 || asp_cand.slot_body[k] >= static_cast<Index>(surf.body_node_begin.size()))
-      throw Error("contact state: asperity slot " + std::to_string(k) + " names a wall, asperity or body out of range");
+  const Index n_bodies = static_cast<Index>(surf.body_node_begin.size());
+  const Index n_walls = static_cast<Index>(wall_ux_build.size());
+  const auto fail = [](const std::string& what) { throw Error("contact state: " + what + " (corrupt)"); };
+  const auto in = [](Index v, Index n) { return v >= 0 && v < n; };
+  // kind: 's' segment slots, 'w' wall slots, 'a' asperity slots.
+  const auto check = [&](const CandidateSlots& l, char kind) {
+    const Index n = l.n_slots();
+    if (l.slot_begin.empty()) {  // never built: no slots at all
+      for (const auto* c : {&l.slot_node, &l.slot_body, &l.slot_wall, &l.slot_asperity, &l.slot_gid, &l.item})
+        if (!c->empty()) fail("candidates without offsets");
+      return;
+    }
+    if (l.slot_begin.front() != 0 || l.slot_begin.back() > static_cast<Index>(l.item.size()))
+      fail("candidate offsets that do not fit the candidates");
+    for (std::size_t k = 1; k < l.slot_begin.size(); ++k)
+      if (l.slot_begin[k] < l.slot_begin[k - 1]) fail("candidate offsets out of order");
+    const auto column = [&](const std::vector<Index>& c, Index range, const char* name) {
+      if (static_cast<Index>(c.size()) != n) fail(std::string("a candidate column (") + name + ") of another length");
+      for (Index v : c)
+        if (!in(v, range)) fail(std::string("a candidate slot names a ") + name + " out of range");
+    };
+    if (kind != 'a') column(l.slot_node, surf.n_nodes(), "boundary node");
+    if (kind != 'w') column(l.slot_body, n_bodies, "body");
+    if (kind != 's') column(l.slot_wall, n_walls, "wall");
+    if (kind == 'a') {
+      column(l.slot_asperity, std::numeric_limits<Index>::max(), "asperity");
+      column(l.slot_gid, std::numeric_limits<Index>::max(), "asperity id");
+    }
+    if (kind != 'w')
+      for (Index sg : l.item)
+        if (!in(sg, surf.n_segments())) fail("a candidate names a segment out of range");
+  };
+  check(seg_cand, 's');
+  check(wall_cand, 'w');
+  check(asp_cand, 'a');
+  if (full_valid) {
+    check(seg_full, 's');
+    check(wall_full, 'w');
+    check(asp_full, 'a');
   }
-  for (const auto* v : {&seg_cand.slot_begin, &wall_cand.slot_begin, &asp_cand.slot_begin})
-    for (std::size_t k = 1; k < v->size(); ++k)
-      if ((*v)[k] < (*v)[k - 1]) throw Error("contact state: candidate offsets out of order (corrupt)");
 }
 
 void ContactSystem::restore_state(const std::vector<char>& in) {
   Impl& I = *impl_;
-  StateReader r(in, kContactMagic, kContactVersion, "contact state");
+  StateReader r(in, kContactMagic, 4, kContactVersion, "contact state");
   r.expect(I.surf.n_nodes(), "boundary node count");
   r.expect(I.surf.n_segments(), "boundary segment count");
   r.expect(I.skin, "broad-phase skin");
@@ -509,6 +469,17 @@ void ContactSystem::restore_state(const std::vector<char>& in) {
   r.get(st.candidate_pairs);
   r.get(st.calls);
   st.last_pass_through = r.get_string("last pass-through");
+  // Layout 4 has no full lists: the next change of the active set rebuilds.
+  I.full_valid = I.active_set_changed = false;
+  if (r.version() >= 5) {
+    r.get(st.active_set_updates);
+    I.full_valid = r.get<std::uint8_t>() != 0;
+    I.active_set_changed = r.get<std::uint8_t>() != 0;
+    for (CandidateSlots* l : {&I.seg_full, &I.wall_full, &I.asp_full})
+      for (auto* v : {&l->slot_node, &l->slot_body, &l->slot_wall, &l->slot_asperity, &l->slot_gid, &l->slot_begin,
+                      &l->item})
+        r.get_vector(*v, "full candidate lists");
+  }
   r.finish();
   I.check_restored_slots();
   // Per-slot scratch of this step (written before it is read).

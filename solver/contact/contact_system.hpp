@@ -38,6 +38,7 @@ struct ContactStats {
   Index active_pairs = 0;          // body pairs in contact now
   Index max_active_pairs = 0;      // over the run
   Index broad_phase_rebuilds = 0;  // over the run
+  Index active_set_updates = 0;    // active-set changes taken without a rebuild, over the run
   Index pass_through_events = 0;   // nodes found on the wrong side beyond a segment
   // Added by the contact implementation (additive):
   Real penetration_now = 0;       // largest penetration at the last add_forces [m]

@@ -29,6 +29,11 @@ struct ContactSystem::Impl {
   std::vector<SlipHistory> asp_hist, asp_hist_old;    // per asperity slot
   std::vector<SlipHistory> seg_hist, seg_hist_old;    // elastic slip per body slot
   std::vector<SlipHistory> wall_hist, wall_hist_old;  // per wall slot
+  // With an active set: the lists of the last build over every body, from
+  // which the active bodies' slots are taken (contact_active_set.cpp).
+  CandidateSlots seg_full, wall_full, asp_full;
+  bool full_valid = false;          // the *_full lists are those of the last build
+  bool active_set_changed = false;  // set_active_bodies since the last add_forces
   // Per slot of this step: a flag byte (kSlotActive | kSlotDeep), written for
   // every slot, and the full result, written only where a flag is set. The
   // full 144-byte result for every slot was 80 MB written and read back per
@@ -59,7 +64,10 @@ struct ContactSystem::Impl {
   // bodies, so the per-step rebuild check visits active nodes only.
   const std::vector<std::uint8_t>* active = nullptr;
   std::vector<std::pair<Index, Index>> active_node_ranges;
-  void filter_inactive(const Model& model);
+  void filter_inactive(const Model& model);       // the active bodies' slots of the full lists
+  void apply_active_set(const Model& model);      // filter again for a changed active set
+  void keep_old_lists();                          // the lists and histories become the *_old ones
+  void adopt_lists();                             // histories carried from the *_old lists; scratch sized
 
   // Friction per pair of groups (LAMMPS init_one style table, built once).
   Index n_groups = 0;
