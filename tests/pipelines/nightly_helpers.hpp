@@ -124,5 +124,10 @@ inline std::string shell_output(const std::string& cmd) {
 // checkpoint is on disk, for a signal or a failure to land mid-run.
 inline const char* kLongRun = R"({"solver": {"t_end": "20 ms", "threads": 1},
     "outputs": {"plots": false, "histories": {"every": "0.05 ms"}, "checkpoints": {"every": "1 ms"}}})";
+// A run that no signal's delivery outlasts (about 50 s alone): a test that
+// stops it after its first checkpoint never sees it end first, whatever the
+// machine's load (kLongRun's 2 s could end before scancel took effect).
+inline const char* kRunToInterrupt = R"({"solver": {"t_end": "500 ms", "threads": 1},
+    "outputs": {"plots": false, "histories": {"every": "0.05 ms"}, "checkpoints": {"every": "1 ms"}}})";
 
 }  // namespace granfem_test

@@ -34,9 +34,9 @@ TEST(NightlyJobs, TwoSideBySideGiveTheBytesOfOneAfterAnother) {
 
 TEST(NightlyJobs, ASignalReachesEveryRunningRunOnceAndNoOtherRunStarts) {
   TempDir d;
-  d.write("cfg/a.json", tiny_with(kLongRun));
-  d.write("cfg/b.json", tiny_with(kLongRun));
-  d.write("cfg/c.json", tiny_with(kLongRun));
+  d.write("cfg/a.json", tiny_with(kRunToInterrupt));
+  d.write("cfg/b.json", tiny_with(kRunToInterrupt));
+  d.write("cfg/c.json", tiny_with(kRunToInterrupt));
   const fs::path out = d.path / "night";
   const pid_t night = start_granfem({"nightly", (d.path / "cfg").string(), "--out", out.string(), "--quiet", "--jobs",
                                      "2"},

@@ -232,7 +232,9 @@ TEST(NightlyPage, OpensInChromiumWithEveryImageAndMovieLoadedAndShowsExactlyTheC
       const double expected = wa[q]["mean"].get<double>() - wb[q]["mean"].get<double>();
       const std::string key = "wall " + wa["wall"].get<std::string>() + label;
       // Validity: the bottom wall's load did change (night 3's grains never reached it).
-      if (i == 0) EXPECT_NE(expected, 0) << key;
+      if (i == 0) {
+        EXPECT_NE(expected, 0) << key;
+      }
       EXPECT_NEAR(number(row_attribute(page4, "b", "key-numbers", key, "data-difference")), expected,
                   5e-6 * std::abs(expected))
           << key;

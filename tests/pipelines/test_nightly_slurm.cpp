@@ -184,8 +184,8 @@ TEST(NightlySlurm, ASignalToTheNightlyCancelsTheArrayAndNamesTheRunsItStoppedAnd
   TempDir d;
   const SlurmCluster cluster(d.path / "cluster");
   ASSERT_TRUE(cluster.up) << "the single-node Slurm cluster did not start: " << cluster.start_log;
-  d.write("cfg/a.json", tiny_with(kLongRun));
-  d.write("cfg/b.json", tiny_with(kLongRun));
+  d.write("cfg/a.json", tiny_with(kRunToInterrupt));
+  d.write("cfg/b.json", tiny_with(kRunToInterrupt));
   const fs::path out = d.path / "night";
   // Each task asks for every core of the node: a runs, b waits for it.
   const std::string cores = std::to_string(::sysconf(_SC_NPROCESSORS_ONLN));
