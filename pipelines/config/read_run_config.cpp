@@ -10,6 +10,7 @@
 #include "pipelines/config/element_table.hpp"
 #include "pipelines/config/json_reader.hpp"
 #include "pipelines/config/material_table.hpp"
+#include "pipelines/config/read_restitution.hpp"
 #include "pipelines/config/read_wall_outputs.hpp"
 #include "pipelines/config/run_config.hpp"
 #include "pipelines/config/run_limits.hpp"
@@ -297,6 +298,7 @@ void read_contact(const JsonReader& k, RunConfig& c, const std::vector<std::stri
       cs.friction.push_back({static_cast<Index>(ia - groups.begin()), static_cast<Index>(ib - groups.begin()), law});
     }
   }
+  read_restitution(k, c, groups);
   k.reject_unknown_keys();
 }
 

@@ -19,6 +19,15 @@
 
 namespace granfem::config {
 
+// contact.restitution: a target coefficient of restitution for one pair of
+// contact groups, met by calibrating that pair's normal damping on a binary
+// impact of the scene's own grains (pipelines/run/restitution_stage.hpp).
+struct RestitutionTarget {
+  std::string pair;  // the key as written, "<group>-<group>"
+  Index group_a = 0, group_b = 0;
+  Real e = 0;  // target, in (0, 1] [-]
+};
+
 struct RunConfig {
   std::string description;  // what the config reproduces (one line)
   DisplayUnits display_units = DisplayUnits::si;
@@ -26,6 +35,7 @@ struct RunConfig {
   std::vector<std::string> material_names;  // parallel to scene.materials
   SolverSettings solver;
   ContactSettings contact;
+  std::vector<RestitutionTarget> restitution;  // contact.restitution, in the key order
   RenderSpec render;
   OutputsSpec outputs;
 };

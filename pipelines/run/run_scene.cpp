@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "frame/frame.hpp"
+#include "pipelines/config/config_error.hpp"
 #include "pipelines/output/atomic_file.hpp"
 #include "pipelines/output/vtu_writer.hpp"
 #include "pipelines/run/cache_key.hpp"
@@ -21,6 +22,7 @@
 #include "pipelines/run/profile_sampler.hpp"
 #include "pipelines/run/progress.hpp"
 #include "pipelines/run/render_stage.hpp"
+#include "pipelines/run/restitution_stage.hpp"
 #include "pipelines/run/run_recorder.hpp"
 #include "pipelines/run/solve_report.hpp"
 #include "pipelines/run/window_report.hpp"
@@ -173,6 +175,14 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   if (opt.threads > 0) ss.threads = opt.threads;
   std::optional<ContactSettings> cs;
   if (c.contact.enabled) cs = c.contact;
+  std::optional<RestitutionOutcome> restitution;
+  if (cs && !c.restitution.empty()) {
+    doing = "calibrating the restitution";
+    const auto t_cal = Clock::now();
+    restitution = calibrate_restitution(c, run.document.doc, dir, *cs);
+    r.stages["restitution_seconds"] = seconds_since(t_cal);
+    r.outputs.push_back("restitution.json");
+  }
   ExplicitSolver solver(model, ss, cs);
   if (ss.threads > 0) solver.set_threads(ss.threads);
   doing = "making the plan";
@@ -255,6 +265,10 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   totals.frames_recorded = recorder.frames_recorded();
   totals.history_von_mises_cost = recorder.history_von_mises_cost();
   solver_report(solver, c, totals, r.solver, r.energy, r.contact, r.counters);
+  if (restitution) {
+    r.contact["restitution"] = restitution->pairs;
+    r.counters["restitution_impacts"] = restitution->impacts;
+  }
   if (const HistorySampler* h = recorder.histories())
     r.statistics = window_report(*h, c.outputs.histories, solver.model(), solver.time());
   if (!damaged.empty()) r.solver["resume"]["skipped_damaged"] = damaged;
@@ -376,6 +390,12 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
     outputs.insert(outputs.end(), r.outputs.begin(), r.outputs.end());
     for (const auto& f : r.frames) outputs.push_back(f.file);
     if (std::find(outputs.begin(), outputs.end(), e.checkpoint()) == outputs.end()) outputs.push_back(e.checkpoint());
+  } catch (const config::ConfigError& e) {
+    // Bad input found late (a restitution target out of reach, known only
+    // once its impacts ran): exit 2, as for any config error.
+    report["status"] = e.what();
+    out.exit_code = 2;
+    outputs.insert(outputs.end(), r.outputs.begin(), r.outputs.end());
   } catch (const std::exception& e) {
     report["status"] = failure_text(e, doing);
     out.exit_code = 1;

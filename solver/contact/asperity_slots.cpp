@@ -25,8 +25,9 @@ void asperity_slots(const SlotContext& c, const CandidateSlots& slots, SlotOutpu
       const Real k = S.seg_stiffness[q.seg];
       const Real vrx = (1 - xi) * c.VX[a] + xi * c.VX[b] - w.vx, vry = (1 - xi) * c.VY[a] + xi * c.VY[b] - w.vy;
       const Real m_eff = (1 - xi) * c.M[a] + xi * c.M[b];  // against a rigid (infinitely heavy) wall
-      const ContactResponse cr =
-          c.respond(pen, k, q.nx, q.ny, vrx, vry, m_eff, c.model.bodies[slots.slot_body[i]].group, w.group, o.hist[i]);
+      const Index bg = slots.slot_body[i];
+      const ContactResponse cr = c.respond(pen, k, q.nx, q.ny, vrx, vry, c.body_vx(bg) - w.vx, c.body_vy(bg) - w.vy,
+                                           m_eff, c.model.bodies[bg].group, w.group, o.hist[i]);
       r.deep = pen > pass_through_depth * S.seg_size[q.seg];
       r.master = q.seg;
       r.xi = xi;

@@ -69,6 +69,10 @@ struct ContactSystem::Impl::Gather {
   }
   // An open slot that let its elastic slip go: only its energy (contact_slot.hpp, run_slots).
   void add_released(const SlotResult& r) { fric += r.friction; }
+  // The body dashpot's force against a wall: its power on the wall's motion.
+  void keep_wall_power(const SlotResult& r, Index w) {
+    I.dashpot.wall_power += r.fd * (r.nx * model.walls[w].vx + r.ny * model.walls[w].vy);
+  }
   // Power of a driven wall on the grains: F . v_wall; and the wall's resultant.
   void add_wall_work(const SlotResult& r, Index w) {
     work += (r.fx * model.walls[w].vx + r.fy * model.walls[w].vy) * dt;
@@ -97,6 +101,11 @@ struct ContactSystem::Impl::Gather {
       FX[id[q]] -= r.w[q] * r.fx;
       FY[id[q]] -= r.w[q] * r.fy;
     }
+    if (r.fd != 0) {  // the body dashpot's force, distributed as the contact force is
+      const Real gx = r.fd * r.nx, gy = r.fd * r.ny;
+      I.dashpot.keep(ns, gx, gy);
+      for (int q = 0; q < 4; ++q) I.dashpot.keep(id[q], -r.w[q] * gx, -r.w[q] * gy);
+    }
     const Index ba = model.nodes.body[ns], bb = S.seg_body[r.master];
     add_touching(r, ba, bb, static_cast<std::int64_t>(std::min(ba, bb)) * key_base + std::max(ba, bb));
   }
@@ -111,6 +120,10 @@ struct ContactSystem::Impl::Gather {
     if (!r.active) return add_released(r);
     FX[ns] += r.fx;
     FY[ns] += r.fy;
+    if (r.fd != 0) {
+      I.dashpot.keep(ns, r.fd * r.nx, r.fd * r.ny);
+      keep_wall_power(r, w);
+    }
     add_wall_work(r, w);
     // Wall pairs sort after all body pairs of the same body: key (a, nb + w).
     const Index ba = model.nodes.body[ns];
@@ -136,6 +149,11 @@ struct ContactSystem::Impl::Gather {
     FY[a] += (1 - r.xi) * r.fy;
     FX[b] += r.xi * r.fx;
     FY[b] += r.xi * r.fy;
+    if (r.fd != 0) {
+      I.dashpot.keep(a, (1 - r.xi) * r.fd * r.nx, (1 - r.xi) * r.fd * r.ny);
+      I.dashpot.keep(b, r.xi * r.fd * r.nx, r.xi * r.fd * r.ny);
+      keep_wall_power(r, w);
+    }
     add_wall_work(r, w);
     add_touching(r, body, nb + w, static_cast<std::int64_t>(body) * key_base + nb + w);
   }

@@ -27,6 +27,7 @@ struct SlotResult {
   Real xi = 0;                                 // master segment coordinate (body contacts) [-]
   Real stored = 0, friction = 0, damping = 0;  // [J/m]
   Real penetration = 0, penetration_rel = 0;   // [m], [-]
+  Real fd = 0, nx = 0, ny = 0;                 // body dashpot's part of fn [N/m] (0: none), the normal [-]
   Index master = -1;                           // master segment (body contact) or asperity (wall; -1 = line)
   Real w[4] = {0, 0, 0, 0};                    // master weights of (prev, a, b, next) (smooth_segment.hpp) [-]
   char active = 0;                             // 1 = force applied
@@ -65,6 +66,9 @@ inline void set_touching(SlotResult& r, const ContactResponse& cr, Real nx, Real
   r.damping = cr.damping_dissipated;
   r.penetration = pen;
   r.penetration_rel = pen / size;
+  r.fd = cr.fd;
+  r.nx = nx;
+  r.ny = ny;
 }
 
 // The flag byte of a slot's result: nonzero when the gather must read it.
@@ -86,30 +90,46 @@ struct SlotContext {
   bool periodic;
   Real period;  // [m]
   Real dt;      // [s]
-  Real zeta;    // damping ratio [-]
   Real tscale;  // tangential penalty / normal penalty [-]
   Index n_groups;
   const FrictionLaw* law;  // [n_groups^2]
   const char* has_law;
+  const Real* zeta;          // [n_groups^2] normal damping ratio [-]
+  const char* body_dashpot;  // [n_groups^2] 1: the dashpot damps the bodies' velocity (DashpotVelocity::body)
+  // Per body, the mass-weighted mean velocity of its boundary nodes at
+  // t - dt/2 [m/s]; nullptr when no pair uses the body dashpot.
+  const Real* BVX;
+  const Real* BVY;
   int threads;  // of the slot loops
+
+  Real body_vx(Index b) const { return BVX ? BVX[b] : 0; }
+  Real body_vy(Index b) const { return BVY ? BVY[b] : 0; }
 
   // The response of one touching slot of any kind: penetration pen [m],
   // penalty k [N/m], unit normal (nx, ny) towards the slave, slave-minus-master
-  // velocity (vrx, vry) [m/s], effective mass [kg], the two contact groups;
-  // the slot's friction history h (elastic slip force) is updated.
-  ContactResponse respond(Real pen, Real k, Real nx, Real ny, Real vrx, Real vry, Real m_eff, Index group_a,
-                          Index group_b, SlipHistory& h) const {
+  // velocity (vrx, vry) and the same of the two bodies (vbx, vby; body_vx,
+  // body_vy, a rigid wall's own) [m/s], effective mass [kg], the two contact
+  // groups; the slot's friction history h (elastic slip force) is updated.
+  ContactResponse respond(Real pen, Real k, Real nx, Real ny, Real vrx, Real vry, Real vbx, Real vby, Real m_eff,
+                          Index group_a, Index group_b, SlipHistory& h) const {
     const Real tx = -ny, ty = nx;
     const Real vn = vrx * nx + vry * ny, vt = vrx * tx + vry * ty;
     const Index gp = group_a * n_groups + group_b;
+    const Real vd = body_dashpot[gp] ? vbx * nx + vby * ny : vn;
     // The penalty of the contact's onset holds until it opens: the master
     // face's k differs from face to face, and a node pressed at a vertex
     // moving to the next face at unchanged depth made the booked (1/2) k p^2
     // jump with no work done. A constant k keeps the energy continuous and
     // the force its exact gradient.
     const Real k_held = h.k > 0 ? h.k : k;
-    const ContactResponse cr =
-        contact_response(pen, k_held, tscale * k_held, vn, vt, m_eff, zeta, law[gp], has_law[gp], h, dt);
+    ContactResponse cr =
+        contact_response(pen, k_held, tscale * k_held, vn, vt, vd, m_eff, zeta[gp], law[gp], has_law[gp], h, dt);
+    if (body_dashpot[gp]) {
+      // Its work is booked in halves (body_dashpot.hpp): this one at
+      // v^{n-1/2}, the gather keeps the force for the other at v^{n+1/2}.
+      cr.damping_dissipated *= 0.5;
+      cr.fd = cr.fn - k_held * pen;
+    }
     h = {cr.ft, tscale * k_held, k_held};
     return cr;
   }

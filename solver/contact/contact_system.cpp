@@ -54,7 +54,23 @@ ContactSystem::ContactSystem(const Model& model, const ContactSettings& settings
   for (const Body& b : model.bodies) ng = std::max(ng, b.group + 1);
   for (const RigidWall& w : model.walls) ng = std::max(ng, w.group + 1);
   for (const FrictionPair& fp : settings.friction) ng = std::max({ng, fp.group_a + 1, fp.group_b + 1});
+  for (const DampingPair& dp : settings.damping) ng = std::max({ng, dp.group_a + 1, dp.group_b + 1});
   I.n_groups = ng;
+  // Normal damping per pair of groups: the scene's ratio with the node
+  // dashpot, unless the pair is listed (contact_settings.hpp, DampingPair).
+  I.zeta.assign(ng * ng, settings.damping_ratio);
+  I.body_dashpot.assign(ng * ng, 0);
+  for (const DampingPair& dp : settings.damping) {
+    if (dp.group_a < 0 || dp.group_b < 0) throw SceneError("contact: damping pair with a negative group");
+    if (!(dp.ratio >= 0))
+      throw SceneError("contact: damping between groups " + std::to_string(dp.group_a) + " and " +
+                       std::to_string(dp.group_b) + ": ratio = " + std::to_string(dp.ratio) + ": must be >= 0 [-]");
+    for (Index k : {I.group_pair(dp.group_a, dp.group_b), I.group_pair(dp.group_b, dp.group_a)}) {
+      I.zeta[k] = dp.ratio;
+      I.body_dashpot[k] = dp.velocity == DashpotVelocity::body;
+      I.any_body_dashpot = I.any_body_dashpot || I.body_dashpot[k];
+    }
+  }
   I.law.assign(ng * ng, FrictionLaw{});
   I.has_law.assign(ng * ng, 0);
   for (const FrictionPair& fp : settings.friction) {
@@ -301,11 +317,14 @@ SlotContext ContactSystem::Impl::slot_context(const Model& model, Real dt) const
           model.periodic_x,
           model.x_max - model.x_min,
           dt,
-          settings.damping_ratio,
           settings.tangential_scale,
           n_groups,
           law.data(),
           has_law.data(),
+          zeta.data(),
+          body_dashpot.data(),
+          any_body_dashpot ? dashpot.vx.data() : nullptr,
+          any_body_dashpot ? dashpot.vy.data() : nullptr,
           threads};
 }
 
@@ -315,6 +334,13 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
   ++I.stats.calls;
   stored_energy = 0;
   if (!I.settings.enabled || I.surf.n_nodes() == 0) return;
+  // The body dashpot: the second half of the last step's damping work (at
+  // v^{n+1/2}, now the nodes' velocities; body_dashpot.hpp), then this
+  // step's velocities.
+  if (I.any_body_dashpot) {
+    damping_dissipated += I.dashpot.settle(model, dt);
+    I.dashpot.update_velocities(model, I.surf, I.active);
+  }
   if (I.needs_rebuild(model)) I.rebuild(model);
   const SlotContext c = I.slot_context(model, dt);
   segment_slots(c, I.seg_cand, I.vertex_sharp.data(), I.offset_bound,
@@ -431,6 +457,7 @@ void ContactSystem::save_state(std::vector<char>& out) const {
   w.put(st.candidate_pairs);
   w.put(st.calls);
   w.put_string(st.last_pass_through);
+  if (I.any_body_dashpot) I.dashpot.save(w);  // only with a body dashpot: other runs keep their layout
 }
 
 // The candidate slots index into the boundary: refuse any out of range (a
@@ -509,6 +536,8 @@ void ContactSystem::restore_state(const std::vector<char>& in) {
   r.get(st.candidate_pairs);
   r.get(st.calls);
   st.last_pass_through = r.get_string("last pass-through");
+  // Its forces act on boundary nodes only (surf.node is sorted).
+  if (I.any_body_dashpot) I.dashpot.restore(r, I.surf.node.empty() ? 0 : I.surf.node.back() + 1);
   r.finish();
   I.check_restored_slots();
   // Per-slot scratch of this step (written before it is read).

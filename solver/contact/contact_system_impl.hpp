@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "solver/contact/body_dashpot.hpp"
 #include "solver/contact/boundary_extraction.hpp"
 #include "solver/contact/broad_phase_grid.hpp"
 #include "solver/contact/candidate_slots.hpp"
@@ -65,6 +66,12 @@ struct ContactSystem::Impl {
   Index n_groups = 0;
   std::vector<FrictionLaw> law;
   std::vector<char> has_law;
+  // Normal damping per pair of groups (DampingPair), and the body dashpot's
+  // state (body_dashpot.hpp).
+  std::vector<Real> zeta;
+  std::vector<char> body_dashpot;
+  bool any_body_dashpot = false;
+  BodyDashpot dashpot;
 
   // Scratch for the active-pair count.
   std::vector<Index> stamp, dir_begin, dir_master;

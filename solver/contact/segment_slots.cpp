@@ -155,8 +155,10 @@ struct SegmentSlot {
     const Real vry = c.VY[ns] - (w[0] * c.VY[id[0]] + w[1] * c.VY[a] + w[2] * c.VY[b] + w[3] * c.VY[id[3]]);
     const Real mm = (1 - xi) * c.M[a] + xi * c.M[b];
     const Real m_eff = (c.M[ns] > 0 && mm > 0) ? c.M[ns] * mm / (c.M[ns] + mm) : 0;
+    const Index bs = c.model.nodes.body[ns], bm = S.seg_body[f.seg];
     const ContactResponse cr =
-        c.respond(pen, k, nx, ny, vrx, vry, m_eff, c.group_of_node(ns), c.model.bodies[S.seg_body[f.seg]].group, hist);
+        c.respond(pen, k, nx, ny, vrx, vry, c.body_vx(bs) - c.body_vx(bm), c.body_vy(bs) - c.body_vy(bm), m_eff,
+                  c.model.bodies[bs].group, c.model.bodies[bm].group, hist);
     r.master = f.seg;
     r.xi = xi;
     for (int j = 0; j < 4; ++j) r.w[j] = w[j];

@@ -16,8 +16,10 @@ void wall_slots(const SlotContext& c, const CandidateSlots& slots, SlotOutput o)
     const WallDistance d = wall_distance(w, wall_wraps(c.model, w), c.period, c.X[ns], c.Y[ns], nullptr, 0);
     if (d.phi < 0) {
       const Real pen = -d.phi;
-      const ContactResponse cr = c.respond(pen, S.node_stiffness[bn], d.nx, d.ny, c.VX[ns] - w.vx, c.VY[ns] - w.vy,
-                                           c.M[ns], c.group_of_node(ns), w.group, o.hist[i]);
+      const Index bs = c.model.nodes.body[ns];
+      const ContactResponse cr =
+          c.respond(pen, S.node_stiffness[bn], d.nx, d.ny, c.VX[ns] - w.vx, c.VY[ns] - w.vy, c.body_vx(bs) - w.vx,
+                    c.body_vy(bs) - w.vy, c.M[ns], c.model.bodies[bs].group, w.group, o.hist[i]);
       // A half-plane has no wrong side to push towards, so a deep node is
       // still pushed out, and reported.
       r.deep = pen > pass_through_depth * S.node_size[bn];

@@ -126,6 +126,13 @@ TEST(CliWallOutputs, SteadyCouetteValidationConfigRunsWithTouchingAsperities) {
     EXPECT_NEAR(ratio, 6.7527 / 22 / 0.29854, 1e-4) << w;
     EXPECT_GE(ratio, 1.0) << w;
   }
+  // e = 0.9 for both pairs, calibrated at the top wall's 1 m/s (the
+  // calibration's tolerance, 1e-3).
+  ASSERT_EQ(rep["contact"]["restitution"].size(), 2u);
+  for (const auto& p : rep["contact"]["restitution"]) {
+    EXPECT_NEAR(p["e"].get<double>(), 0.9, 1e-3) << p.dump();
+    EXPECT_EQ(p["speed"].get<double>(), 1.0);
+  }
 }
 
 TEST(CliWallOutputs, TouchingAsperitiesWithARoughnessAreRefused) {

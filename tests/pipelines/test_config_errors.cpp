@@ -157,3 +157,22 @@ TEST(ConfigErrors, FidelityModelsModesAndShapes) {
   EXPECT_EQ(c.solver.fidelity.choice_for("round").modes, 12);
   EXPECT_EQ(c.solver.fidelity.choice_for("diamond").model, granfem::GrainModelKind::fem);
 }
+
+TEST(ConfigErrors, RestitutionTargetGroupsAndGrains) {
+  EXPECT_EQ(error_of(json::parse(R"({"contact": {"restitution": {"grain-grain": 0}}})")),
+            "config error: /contact/restitution/grain-grain = 0: must be in (0, 1] [-]");
+  EXPECT_EQ(error_of(json::parse(R"({"contact": {"restitution": {"grain-wall": 1.2}}})")),
+            "config error: /contact/restitution/grain-wall = 1.2: must be in (0, 1] [-]");
+  EXPECT_EQ(error_of(json::parse(R"({"contact": {"restitution": {"grain-sand": 0.9}}})")),
+            "config error: /contact/restitution/grain-sand = 0.9: the key must be \"<group>-<group>\" with "
+            "groups from: grain, wall");
+  EXPECT_EQ(error_of(json::parse(R"({"contact": {"restitution": {"wall-wall": 0.9}}})")),
+            "config error: /contact/restitution/wall-wall = 0.9: no grain kind is in group \"wall\" or \"wall\": "
+            "restitution is calibrated on an impact of grains (grain-grain or grain-wall)");
+  const RunConfig c = read_run_config(json::parse(R"({"contact": {"restitution": {"grain-wall": 0.9}}})"));
+  ASSERT_EQ(c.restitution.size(), 1u);
+  EXPECT_EQ(c.restitution[0].pair, "grain-wall");
+  EXPECT_EQ(c.restitution[0].group_a, 0);
+  EXPECT_EQ(c.restitution[0].group_b, 1);
+  EXPECT_EQ(c.restitution[0].e, 0.9);
+}
