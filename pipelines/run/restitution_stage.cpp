@@ -149,13 +149,14 @@ RestitutionOutcome calibrate_restitution(const config::RunConfig& c, const json&
     } else {
       r = calibrate_pair(c, t, speed, out.impacts);
       cache["pairs"][key] = r;
+      // Written at once: a later pair's refusal keeps this one's impacts.
+      output::write_file_atomic(file, cache.dump(2) + "\n");
       r["cached"] = false;
     }
     r["key"] = key;
     cs.damping.push_back({t.group_a, t.group_b, r["damping_ratio"].get<Real>(), DashpotVelocity::body});
     out.pairs.push_back(r);
   }
-  if (out.impacts > 0) output::write_file_atomic(file, cache.dump(2) + "\n");
   return out;
 }
 

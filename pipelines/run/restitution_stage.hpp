@@ -29,7 +29,7 @@ struct RestitutionOutcome {
 
 // [in] c: the run's config; doc: its document; dir: the run folder (existing).
 // [out] cs: one DampingPair per target appended; restitution.json written
-// when an impact ran. Throws config::ConfigError naming the pair's JSON
+// after each pair calibrated now. Throws config::ConfigError naming the pair's JSON
 // path, the target and the reachable range when the target is out of reach.
 RestitutionOutcome calibrate_restitution(const config::RunConfig& c, const nlohmann::json& doc,
                                          const std::filesystem::path& dir, ContactSettings& cs);

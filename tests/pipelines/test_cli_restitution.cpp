@@ -1,8 +1,9 @@
 // contact.restitution through the CLI (pipelines/run/restitution_stage.hpp):
 // the report gives per pair the target, the damping ratio found and the e
 // measured at the reference speed and at a tenth of it; a re-solve (changed
-// t_end) takes the calibration from restitution.json and runs no impact; a
-// target out of reach is refused with exit 2 and the reachable range.
+// t_end) and a resumed run take the calibration from restitution.json and
+// run no impact; a target out of reach is refused with exit 2 and the
+// reachable range.
 #include <gtest/gtest.h>
 
 #include "cli_helpers.hpp"
@@ -74,11 +75,13 @@ TEST(CliRestitution, TargetOutOfReachIsRefusedWithTheRange) {
   EXPECT_EQ(r["status"].get<std::string>().substr(0, expected.size()), expected);
 }
 
-// The body dashpot keeps the last step's damping forces for the second half
-// of their work (solver/contact/body_dashpot.hpp), which the checkpoint
-// carries: killed after its second checkpoint and resumed, the run writes
-// the uninterrupted run's energy history, bit for bit.
-TEST(CliRestitution, ResumeKeepsTheLedgerBitForBit) {
+// A run killed after its second checkpoint and resumed takes the
+// calibration from restitution.json (no impact) and writes the
+// uninterrupted run's energy history, bit for bit. (The body dashpot's kept
+// forces in the solver's blob are proven by
+// SolverState.RestartContinuesBitwiseWithTheBodyDashpot: a checkpoint here
+// need not land in a contact.)
+TEST(CliRestitution, ResumeReusesTheCalibrationAndGivesTheSameBytes) {
   TempDir d;
   const fs::path cfg = d.write("r.json", tiny_with(R"({"solver": {"t_end": "5 ms", "threads": 1},
       "contact": {"restitution": {"grain-grain": 0.5, "grain-wall": 0.5}},

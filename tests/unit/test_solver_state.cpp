@@ -43,10 +43,11 @@ Model scene(int n_grains = 4) {
 }
 
 struct Case {
-  bool activity;        // quiescent grains on (damping must be off then)
-  bool ledger_at_save;  // a ledger pass just before the save (forces of step N valid)
+  bool activity;                               // quiescent grains on (damping must be off then)
+  bool ledger_at_save;                         // a ledger pass just before the save (forces of step N valid)
   GrainModelKind model = GrainModelKind::fem;  // every grain's (solver/fidelity/)
   Step n_save = 40;                            // the save's step: mid-contact
+  bool body_dashpot = false;                   // the pairs' damping: body dashpot (its kept forces in the blob)
 };
 
 SolverSettings settings(const Case& c) {
@@ -61,13 +62,16 @@ SolverSettings settings(const Case& c) {
   return ss;
 }
 
-ContactSettings contact() {
+ContactSettings contact(const Case& c) {
   ContactSettings cs;
   FrictionLaw law;
   law.mu_static = law.mu_dynamic = 0.2;  // below the impacts' tangential/normal speed ratios (0.31, 0.5): they slide
   cs.friction.push_back({0, 0, law});
   cs.friction.push_back({0, 1, law});
   cs.damping_ratio = 0.05;
+  // The body dashpot keeps the step's damping forces for the second half of
+  // their work (solver/contact/body_dashpot.hpp): state the blob must carry.
+  if (c.body_dashpot) cs.damping = {{0, 0, 0.5, DashpotVelocity::body}, {0, 1, 0.5, DashpotVelocity::body}};
   return cs;
 }
 
@@ -103,11 +107,12 @@ void expect_same_ledger(const EnergyLedger& a, const EnergyLedger& b) {
 
 void run_case(const Case& c) {
   SCOPED_TRACE(std::string("activity ") + (c.activity ? "on" : "off") + ", ledger pass at save " +
-               (c.ledger_at_save ? "yes" : "no") + ", grains " + grain_model_name(c.model));
+               (c.ledger_at_save ? "yes" : "no") + ", grains " + grain_model_name(c.model) +
+               (c.body_dashpot ? ", body dashpot" : ""));
   const Step N = c.n_save, M = 960;
   // Uninterrupted run (saved at N on the way).
   Model ma = scene();
-  ExplicitSolver a(ma, settings(c), contact());
+  ExplicitSolver a(ma, settings(c), contact(c));
   a.run(N);
   if (c.ledger_at_save) a.update_energy();
   std::vector<char> blob;
@@ -128,7 +133,7 @@ void run_case(const Case& c) {
 
   // Restart: a fresh model and a new solver with the same settings.
   Model mb = scene();
-  ExplicitSolver b(mb, settings(c), contact());
+  ExplicitSolver b(mb, settings(c), contact(c));
   copy_public_state(saved, mb);
   b.restore_state(blob);
   EXPECT_EQ(b.step_count(), N);
@@ -184,6 +189,13 @@ TEST(SolverState, RestartContinuesBitwiseWithQuiescentGrains) {
   run_case({true, true});
 }
 
+TEST(SolverState, RestartContinuesBitwiseWithTheBodyDashpot) {
+  for (const bool activity : {false, true}) {
+    run_case({activity, false, GrainModelKind::fem, 40, true});
+    run_case({activity, true, GrainModelKind::fem, 40, true});
+  }
+}
+
 // Reduced-order grains (modal K = 6, rigid): their coordinates, live flags,
 // stale interiors and counters are in the blob; with activity on they also
 // sleep and are projected again on waking.
@@ -204,13 +216,13 @@ TEST(SolverState, RestartContinuesBitwiseWithReducedGrains) {
 TEST(SolverState, BlobOfAnotherSceneIsRefusedWithAClearMessage) {
   const Case c{false, false};
   Model ma = scene(4);
-  ExplicitSolver a(ma, settings(c), contact());
+  ExplicitSolver a(ma, settings(c), contact(c));
   a.run(10);
   std::vector<char> blob;
   a.save_state(blob);
 
   Model mb = scene(3);
-  ExplicitSolver b(mb, settings(c), contact());
+  ExplicitSolver b(mb, settings(c), contact(c));
   try {
     b.restore_state(blob);
     FAIL() << "a blob of a 4-grain scene was accepted by a 3-grain solver";
@@ -221,7 +233,7 @@ TEST(SolverState, BlobOfAnotherSceneIsRefusedWithAClearMessage) {
   EXPECT_EQ(b.step_count(), 0);  // refused before anything changed
 
   Model mc = scene(4);
-  ExplicitSolver cut(mc, settings(c), contact());
+  ExplicitSolver cut(mc, settings(c), contact(c));
   std::vector<char> truncated(blob.begin(), blob.end() - 9);
   try {
     cut.restore_state(truncated);
@@ -241,7 +253,7 @@ TEST(SolverState, BlobOfAnotherSceneIsRefusedWithAClearMessage) {
   SolverSettings other = settings(c);
   other.dt_safety = 0.5;
   Model md = scene(4);
-  ExplicitSolver d(md, other, contact());
+  ExplicitSolver d(md, other, contact(c));
   EXPECT_THROW(d.restore_state(blob), Error);
 }
 
