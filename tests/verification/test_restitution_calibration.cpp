@@ -40,6 +40,25 @@ TEST(RestitutionCalibration, BodyDashpotHitsTheTargetFromHalfToNearlyOne) {
   }
 }
 
+// The calibration runs the scene's grain model (solver.fidelity): modal
+// (K = 8) and rigid grains reach the targets too, with ratios of their own
+// (a reduced grain's boundary node has the grain's inertia behind it).
+TEST(RestitutionCalibration, ReducedGrainModelsHitTheTarget) {
+  for (const GrainModelKind model : {GrainModelKind::modal, GrainModelKind::rigid})
+    for (const bool wall : {true, false}) {
+      ImpactSpec spec = paper_grain(wall, 1.0);
+      spec.solver.fidelity.grains = {model, 8};
+      for (const Real target : {0.5, 0.9}) {
+        const RestitutionCalibration c = calibrate_damping_ratio(spec, target, 1e-3);
+        std::printf("%s %s: target %.3f -> zeta %.6f, e %.5f (undamped %.5f, %d impacts, %s)\n",
+                    grain_model_name(model), wall ? "grain-wall" : "grain-grain", target, c.damping_ratio, c.e,
+                    c.e_undamped, c.impacts, c.reached ? "reached" : "NOT reached");
+        EXPECT_TRUE(c.reached);
+        EXPECT_NEAR(measured_restitution(spec, c.damping_ratio), target, 0.005);  // as for fem
+      }
+    }
+}
+
 TEST(RestitutionCalibration, LedgerClosesInADampedImpactAtHalf) {
   for (const bool wall : {true, false}) {
     ImpactSpec spec = paper_grain(wall, 1.0);
