@@ -42,7 +42,10 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "run one config (every run of its sweep)");
   run->add_option("CONFIG", config, "config file (JSON)")->required();
   run->add_option("--out", out, "output folder (default: out)");
-  run->add_option("--threads", opt.threads, "OpenMP threads (overrides solver.threads)")->check(CLI::Range(1, 1024));
+  run->add_option("--threads", opt.threads,
+                  "most threads a step uses (default: solver.threads, else every core; a loop takes a team only "
+                  "when its work pays for one, so more threads never slow a run)")
+      ->check(CLI::Range(1, 1024));
   run->add_option("--set", opt.sets, "override a key: key.path=value (repeatable)");
   run->add_option("--steps", opt.max_steps, "stop after N steps, writing every requested output of that state")
       ->check(CLI::Range(static_cast<long long>(1), static_cast<long long>(1) << 62));

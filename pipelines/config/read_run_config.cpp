@@ -308,7 +308,9 @@ void read_solver(const JsonReader& s, SolverSettings& st) {
            "mass-proportional damping C = alpha M (paper eq. (1)-(4))");
   s.number("hourglass_coefficient", st.hourglass_coefficient, Quantity::none, in_range(0, 1),
            "Flanagan-Belytschko hourglass stiffness coefficient");
-  s.integer("threads", st.threads, in_range(0, 1024), "OpenMP threads; 0 = OpenMP's default (--threads overrides)");
+  s.integer("threads", st.threads, in_range(0, 1024),
+            "most OpenMP threads a step uses (each parallel loop takes a team only when its work pays for one, so more "
+            "threads never slow a run down); 0 = every core (OMP_NUM_THREADS); --threads overrides");
   s.number("energy_alarm", st.energy_alarm, Quantity::none, non_negative(),
            "stop when the energy balance error exceeds this; 0 = off");
   s.integer("energy_check_interval", st.energy_check_interval, in_range(1, 1e9), "steps between energy-balance checks");

@@ -65,6 +65,9 @@ int nightly_task_command(const fs::path& plan_path, long long index, bool resume
     return 2;
   }
   run::RunOptions opt = task_options(plan);
+  // The cores the scheduler counted for this run (solver.threads, 0 = 1):
+  // a run's own default (every core) beside others would oversubscribe them.
+  if (opt.threads <= 0) opt.threads = plan.runs[static_cast<std::size_t>(index)].threads;
   opt.resume = resume;
   return run_task(plan, static_cast<std::size_t>(index), opt).at("exit_code").get<int>();
 }

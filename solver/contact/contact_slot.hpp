@@ -14,6 +14,7 @@
 #include "solver/contact/candidate_slots.hpp"
 #include "solver/contact/contact_response.hpp"
 #include "solver/contact/contact_settings.hpp"
+#include "solver/core/team_chooser.hpp"
 #include "solver/core/types.hpp"
 #include "solver/model/model.hpp"
 
@@ -121,12 +122,18 @@ struct SlotContext {
 struct SlotOutput {
   SlotResult* out;
   std::uint8_t* flag;
-  SlipHistory* hist;  // elastic slip per slot
+  SlipHistory* hist;     // elastic slip per slot
+  TeamChooser* chooser;  // this slot kind's: team or calling thread (solver/core/team_chooser.hpp)
 };
 
+// Below this many slots the loop never takes a team.
+constexpr Index kTeamSlots = 256;
+
 // Runs contact(i) for every slot i in [0, n) and stores its result: across
-// threads for many slots, else serially without entering any OpenMP construct
-// (even a region with a false `if` clause wakes the team, a syscall per step).
+// threads for many slots when the chooser finds the team pays, else serially
+// without entering any OpenMP construct (even a region with a false `if`
+// clause wakes the team, a syscall per step). Each slot's result is its own,
+// so the bits do not depend on the choice.
 // An open contact forgets its elastic slip, and the energy its spring held
 // is booked as dissipated (the limit of the cap mu f_n -> 0 as the contact
 // opens; without it the ledger lost that energy at every release). Tested
@@ -144,12 +151,14 @@ void run_slots(int threads, Index n, SlotOutput o, const Contact& contact) {
     o.flag[i] = slot_flag(r);
     if (o.flag[i]) o.out[i] = r;
   };
-  if (threads > 1 && n > 256) {
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (Index i = 0; i < n; ++i) slot(i);
-  } else {
-    for (Index i = 0; i < n; ++i) slot(i);
-  }
+  run_chosen(*o.chooser, threads, n, kTeamSlots, [&](const int T) {
+    if (T > 1) {
+#pragma omp parallel for schedule(static) num_threads(T)
+      for (Index i = 0; i < n; ++i) slot(i);
+    } else {
+      for (Index i = 0; i < n; ++i) slot(i);
+    }
+  });
 }
 
 // The three narrow phases, each over its whole slot list.

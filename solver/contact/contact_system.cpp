@@ -272,6 +272,9 @@ void ContactSystem::Impl::filter_inactive(const Model& model) {
 }
 
 void ContactSystem::set_threads(int threads) { impl_->threads = std::max(1, threads); }
+void ContactSystem::set_team_adaptive(bool adaptive) {
+  for (TeamChooser* c : {&impl_->seg_chooser, &impl_->wall_chooser, &impl_->asp_chooser}) c->set_adaptive(adaptive);
+}
 
 void ContactSystem::set_active_bodies(const std::vector<std::uint8_t>* mask) {
   Impl& I = *impl_;
@@ -318,9 +321,9 @@ void ContactSystem::add_forces(Model& model, Real dt, Real& stored_energy, Real&
   if (I.needs_rebuild(model)) I.rebuild(model);
   const SlotContext c = I.slot_context(model, dt);
   segment_slots(c, I.seg_cand, I.vertex_sharp.data(), I.offset_bound,
-                {I.seg_out.data(), I.seg_flag.data(), I.seg_hist.data()});
-  wall_slots(c, I.wall_cand, {I.wall_out.data(), I.wall_flag.data(), I.wall_hist.data()});
-  asperity_slots(c, I.asp_cand, {I.asp_out.data(), I.asp_flag.data(), I.asp_hist.data()});
+                {I.seg_out.data(), I.seg_flag.data(), I.seg_hist.data(), &I.seg_chooser});
+  wall_slots(c, I.wall_cand, {I.wall_out.data(), I.wall_flag.data(), I.wall_hist.data(), &I.wall_chooser});
+  asperity_slots(c, I.asp_cand, {I.asp_out.data(), I.asp_flag.data(), I.asp_hist.data(), &I.asp_chooser});
   I.gather(model, dt, stored_energy, friction_dissipated, damping_dissipated, wall_work);
 }
 

@@ -79,6 +79,9 @@ class ContactSystem {
   // OpenMP threads of the contact loops (default: OpenMP's maximum); the
   // results are the same bits at any count.
   void set_threads(int threads);
+  // false: the slot loops take the team whenever they have many slots,
+  // without timing whether it pays (solver/core/team_chooser.hpp); for tests.
+  void set_team_adaptive(bool adaptive);
 
   const ContactStats& stats() const;
   void set_record_pair_forces(bool on);

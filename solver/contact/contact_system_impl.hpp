@@ -54,6 +54,7 @@ struct ContactSystem::Impl {
   // OpenMP threads of the slot loops (results do not depend on it: the gather
   // is serial in slot order). The solver sets its own count.
   int threads = 1;
+  TeamChooser seg_chooser, wall_chooser, asp_chooser;  // of the slot loops (team_chooser.hpp)
 
   // Active bodies (quiescent grains sleep): nullptr = all. Boundary-node ranges of the active
   // bodies, so the per-step rebuild check visits active nodes only.

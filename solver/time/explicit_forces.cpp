@@ -28,8 +28,9 @@ void ExplicitSolver::Impl::fail(const std::string& what) const { throw Stability
 // in sms_fx/fy (nodes.fx/fy stay physical).
 Real* ExplicitSolver::Impl::update_fx() {
   if (!control.sms) return model.nodes.fx.data();
+  // A team only for as many nodes as pay for one (phase_work.hpp's floor; per body, the same bits either way).
   control.sms->effective_forces(model, control.dt, model.nodes.fx.data(), model.nodes.fy.data(), sms_fx, sms_fy,
-                                threads);
+                                model.nodes.n_nodes() >= team_nodes ? threads : 1);
   return sms_fx.data();
 }
 
@@ -65,40 +66,36 @@ Real ExplicitSolver::Impl::sms_ledger_kinetic(const Real* ufx, const Real* ufy, 
 void ExplicitSolver::Impl::element_pass(bool with_energy, bool from_mirror) {
   const Real* x = model.nodes.x.data();
   const Real* y = model.nodes.y.data();
-  const int T = threads;
-  std::vector<int> bad(T, 0);
-  std::vector<corotational::Energies> en(static_cast<size_t>(T));
+  const size_t np = elem_work.n_pieces();
+  piece_bad.assign(np, 0);
+  piece_energy.assign(np, {});
+  piece_power.assign(np, 0);
   bool book_bulk = false;
   bulk_begin_pass(book_bulk);
-  std::vector<Real> bulk_power(T, 0);
-  for_each_thread(T, [&](const int t) {
-    for (size_t b = 0; b < refs.size(); ++b) {
-      Real* block_cf = corner_forces(b);
-      corotational::BulkKernelView bv{};
-      if (!bulk.empty()) bv = bulk_view(b);
-      const corotational::BulkKernelView* bvp = bulk.empty() ? nullptr : &bv;
-      for (const IndexRange& r : elem_ranges[b]) {
-        Index begin, end;
-        chunk(r.end - r.begin, t, T, begin, end);
-        if (from_mirror && refs[b].kind == ElementKind::quad4_1pt)
-          bad[t] |= quad4_1pt_forces_from_pairs(refs[b], mirror.pairs(), r.begin + begin, r.begin + end, block_cf, bvp,
-                                                &bulk_power[t]) != 0;
-        else
-          bad[t] |= element_forces(refs[b], x, y, r.begin + begin, r.begin + end, block_cf,
-                                   with_energy ? &en[t] : nullptr, bvp, &bulk_power[t]) != 0;
-      }
-    }
+  std::vector<corotational::BulkKernelView> bv(bulk.empty() ? 0 : refs.size());
+  for (size_t b = 0; b < bv.size(); ++b) bv[b] = bulk_view(b);
+  run_phase(elem_chooser, elem_work, team_elements, [&](const size_t p) {
+    const WorkPiece& w = elem_work.piece(p);
+    const auto b = static_cast<size_t>(w.group);
+    Real* block_cf = corner_forces(b);
+    const corotational::BulkKernelView* bvp = bulk.empty() ? nullptr : &bv[b];
+    if (from_mirror && refs[b].kind == ElementKind::quad4_1pt)
+      piece_bad[p] =
+          quad4_1pt_forces_from_pairs(refs[b], mirror.pairs(), w.begin, w.end, block_cf, bvp, &piece_power[p]) != 0;
+    else
+      piece_bad[p] = element_forces(refs[b], x, y, w.begin, w.end, block_cf, with_energy ? &piece_energy[p] : nullptr,
+                                    bvp, &piece_power[p]) != 0;
   });
-  bulk_end_pass(book_bulk, bulk_power);
+  bulk_end_pass(book_bulk, piece_power);
   counters.element_updates += n_active_elements;
   if (from_mirror) mirror.note_read();
-  for (int t = 0; t < T; ++t)
-    if (bad[t]) report_inverted_element();
+  for (const int bad : piece_bad)
+    if (bad) report_inverted_element();
   if (with_energy) {
     elem_energy = {};
-    for (int t = 0; t < T; ++t) {  // chunk order: deterministic
-      elem_energy.internal += en[t].internal;
-      elem_energy.hourglass += en[t].hourglass;
+    for (const corotational::Energies& e : piece_energy) {  // piece order: deterministic at any thread count
+      elem_energy.internal += e.internal;
+      elem_energy.hourglass += e.hourglass;
     }
   }
 }
@@ -123,13 +120,9 @@ void ExplicitSolver::Impl::compute_forces(bool with_energy) {
   add_contact_forces();
   Nodes& nd = model.nodes;
   const bool with_contact = contact != nullptr;
-  const int T = threads;
-  for_each_thread(T, [&](const int t) {
-    for (const IndexRange& r : node_ranges) {
-      Index begin, end;
-      chunk(r.end - r.begin, t, T, begin, end);
-      gather_corner_forces(r.begin + begin, r.begin + end, map, cf.data(), with_contact, nd.fx.data(), nd.fy.data());
-    }
+  run_phase(gather_chooser, node_work, team_nodes, [&](const size_t p) {
+    const WorkPiece& w = node_work.piece(p);
+    gather_corner_forces(w.begin, w.end, map, cf.data(), with_contact, nd.fx.data(), nd.fy.data());
   });
   forces_valid = true;
   forces_have_energy = with_energy;
@@ -173,35 +166,31 @@ void ExplicitSolver::Impl::ledger_pass() {
   const Nodes& nd = model.nodes;
   const CentralDifferenceCoefficients& cd = control.cd;
   const Real dt = control.dt;
-  const int T = threads;
-  std::vector<Real> ke(T, 0), dtail(T, 0), kmean(T, 0);
   const Real alpha = settings.damping_alpha;
   const Real* ufx = update_fx();
   const Real* ufy = control.sms ? sms_fy.data() : nd.fy.data();
-  for_each_thread(T, [&](const int t) {
+  piece_sum.assign(3 * node_work.n_pieces(), 0);  // per piece: kinetic, damping tail, mean kinetic
+  run_phase(ledger_chooser, node_work, team_nodes, [&](const size_t p) {
+    const WorkPiece& w = node_work.piece(p);
     Real k = 0, d = 0, km = 0;
-    for (const IndexRange& r : node_ranges) {
-      Index begin, end;
-      chunk(r.end - r.begin, t, T, begin, end);
-      for (Index i = r.begin + begin; i < r.begin + end; ++i) {
-        const Real vxp = next_velocity(cd, nd.vx[i], ufx[i], inv_mass[i]);
-        const Real vyp = next_velocity(cd, nd.vy[i], ufy[i], inv_mass[i]);
-        k += 0.5 * nd.mass[i] * (nd.vx[i] * vxp + nd.vy[i] * vyp);
-        const Real bx = 0.5 * (nd.vx[i] + vxp), by = 0.5 * (nd.vy[i] + vyp);
-        km += 0.5 * nd.mass[i] * (bx * bx + by * by);
-        // damping force g = -alpha m v_bar; tail = dt/2 (alpha m v_bar) . v^{n-1/2} (dissipated)
-        d += 0.5 * dt * alpha * nd.mass[i] * (0.5 * (nd.vx[i] + vxp) * nd.vx[i] + 0.5 * (nd.vy[i] + vyp) * nd.vy[i]);
-      }
+    for (Index i = w.begin; i < w.end; ++i) {
+      const Real vxp = next_velocity(cd, nd.vx[i], ufx[i], inv_mass[i]);
+      const Real vyp = next_velocity(cd, nd.vy[i], ufy[i], inv_mass[i]);
+      k += 0.5 * nd.mass[i] * (nd.vx[i] * vxp + nd.vy[i] * vyp);
+      const Real bx = 0.5 * (nd.vx[i] + vxp), by = 0.5 * (nd.vy[i] + vyp);
+      km += 0.5 * nd.mass[i] * (bx * bx + by * by);
+      // damping force g = -alpha m v_bar; tail = dt/2 (alpha m v_bar) . v^{n-1/2} (dissipated)
+      d += 0.5 * dt * alpha * nd.mass[i] * (0.5 * (nd.vx[i] + vxp) * nd.vx[i] + 0.5 * (nd.vy[i] + vyp) * nd.vy[i]);
     }
-    ke[t] = k;
-    dtail[t] = d;
-    kmean[t] = km;
+    piece_sum[3 * p] = k;
+    piece_sum[3 * p + 1] = d;
+    piece_sum[3 * p + 2] = km;
   });
   Real kinetic = 0, d_tail = 0, kinetic_mean = 0;
-  for (int t = 0; t < T; ++t) {
-    kinetic += ke[t];
-    d_tail += dtail[t];
-    kinetic_mean += kmean[t];
+  for (size_t p = 0; p < node_work.n_pieces(); ++p) {  // piece order: the same bits at any thread count
+    kinetic += piece_sum[3 * p];
+    d_tail += piece_sum[3 * p + 1];
+    kinetic_mean += piece_sum[3 * p + 2];
   }
   if (control.sms) kinetic += sms_ledger_kinetic(ufx, ufy, kinetic_mean, d_tail);
   if (activity) {  // quiescent grains: the exact kinetic energy of their rigid motion

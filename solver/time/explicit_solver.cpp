@@ -102,23 +102,14 @@ ExplicitSolver::ExplicitSolver(Model& model, const SolverSettings& settings,
     : impl_(std::make_unique<Impl>(model, settings)) {
   Impl& s = *impl_;
   validate_settings(model, settings);
-  // Default thread count: every core, but no more threads than blocks of
-  // ~2,000 elements (a 64-element grain pair shared by two threads runs
-  // slower than one, and far slower on a loaded machine: the barrier waits).
-  set_threads(settings.threads > 0 ? settings.threads
-                                   : std::clamp(model.n_elements() / 2000, 1, omp_get_max_threads()));
+  // Default thread count: every core. It is an upper bound: each phase takes
+  // a team only when its work of the step pays for one (phase_work.hpp), so a
+  // dilute cell of a few awake grains runs on one thread and a dense one on all.
+  set_threads(settings.threads > 0 ? settings.threads : omp_get_max_threads());
   s.build_elements();
   s.build_bulk_viscosity();
   s.build_masses();
   s.build_reduced();
-  if (settings.threads <= 0 && s.reduced) {
-    // The same rule over the elements the step updates: the reduced grains'
-    // are none of them (a team that only shares contact spins at its barrier).
-    Index fem_elements = 0;
-    for (Index b = 0; b < model.n_bodies(); ++b)
-      if (!s.reduced->reduced(b)) fem_elements += model.bodies[b].elem_end - model.bodies[b].elem_begin;
-    set_threads(std::clamp(fem_elements / 2000, 1, omp_get_max_threads()));
-  }
   if (contact && contact->enabled) s.build_contact(*contact);
   s.control.choose_step(settings);
   s.prescribed.merge(model);
@@ -190,13 +181,16 @@ void ExplicitSolver::update_stresses() {
   s.sync_quiescent_nodes();
   const Real* x = s.model.nodes.x.data();
   const Real* y = s.model.nodes.y.data();
-  const int T = s.threads;
-  for_each_thread(T, [&](const int t) {
-    for (size_t b = 0; b < s.refs.size(); ++b) {
-      Index begin, end;
-      chunk(s.refs[b].n, t, T, begin, end);
-      element_stresses(s.refs[b], x, y, begin, end, s.model.blocks[b]);
-    }
+  Index n_elements = 0;
+  for (const ElementReference& r : s.refs) n_elements += r.n;
+  run_chosen(s.stress_chooser, s.threads, n_elements, s.team_elements, [&](const int T) {
+    for_each_thread(T, [&](const int t) {
+      for (size_t b = 0; b < s.refs.size(); ++b) {
+        Index begin, end;
+        chunk(s.refs[b].n, t, T, begin, end);
+        element_stresses(s.refs[b], x, y, begin, end, s.model.blocks[b]);
+      }
+    });
   });
   // Rigid grains carry no stress: exactly 0, not the round-off of a rigid placement.
   if (!s.reduced) return;
@@ -300,6 +294,20 @@ void ExplicitSolver::set_threads(int threads) {
   if (impl_->contact) impl_->contact->set_threads(impl_->threads);
 }
 int ExplicitSolver::threads() const { return impl_->threads; }
+void ExplicitSolver::set_team_thresholds(Index elements, Index nodes, bool adaptive) {
+  impl_->team_elements = elements;
+  impl_->team_nodes = nodes;
+  for (TeamChooser* c : impl_->choosers()) c->set_adaptive(adaptive);
+  if (impl_->contact) impl_->contact->set_team_adaptive(adaptive);
+}
+ExplicitSolver::TeamCounts ExplicitSolver::team_counts() const {
+  TeamCounts n;
+  for (const TeamChooser* c : impl_->choosers()) {
+    n.team_phases += c->team_calls();
+    n.serial_phases += c->serial_calls();
+  }
+  return n;
+}
 
 ContactSystem* ExplicitSolver::contact() { return impl_->contact.get(); }
 

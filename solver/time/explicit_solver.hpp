@@ -119,10 +119,25 @@ class ExplicitSolver {
   // recomputed before the next step.
   void invalidate_forces();
 
-  // OpenMP threads of the element and node loops (>= 1). Results are bitwise
-  // identical for a given count (forces at any count; energy sums per chunk).
+  // OpenMP threads of the element and node loops (>= 1): an upper bound, each
+  // phase of a step takes a team only when its work that step reaches a
+  // threshold (solver/time/phase_work.hpp). Results are bitwise identical at
+  // any count (forces, and energy sums added per fixed piece).
   void set_threads(int threads);
   int threads() const;
+  // The work of one phase in one step below which the element pass (active
+  // elements) and the node passes (active nodes) never take a team (defaults
+  // kTeamElements, kTeamNodes); above it each phase takes the way that costs
+  // less on this machine now (solver/core/team_chooser.hpp), or with adaptive
+  // false always the team (contact's slot loops too). For benchmarks and
+  // tests: results do not depend on it.
+  void set_team_thresholds(Index elements, Index nodes, bool adaptive = true);
+  // Calls of the step's parallel loops that ran on a team of more than one
+  // thread, and on the calling thread (since construction, not saved).
+  struct TeamCounts {
+    Step team_phases = 0, serial_phases = 0;
+  };
+  TeamCounts team_counts() const;
 
   // The load on every rigid wall (Model::walls order, from the contact forces
   // of the last force evaluation: call update_energy() first to have them at

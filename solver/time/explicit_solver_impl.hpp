@@ -23,6 +23,7 @@
 
 #include "solver/activity/activity_manager.hpp"
 #include "solver/contact/contact_system.hpp"
+#include "solver/core/team_chooser.hpp"
 #include "solver/elements/corotational_kernel.hpp"
 #include "solver/elements/element_reference.hpp"
 #include "solver/fidelity/reduced_grains.hpp"
@@ -31,6 +32,7 @@
 #include "solver/time/coordinate_mirror.hpp"
 #include "solver/time/energy_accumulators.hpp"
 #include "solver/time/explicit_solver.hpp"
+#include "solver/time/phase_work.hpp"
 #include "solver/time/prescribed_velocities.hpp"
 #include "solver/time/step_control.hpp"
 
@@ -122,6 +124,27 @@ struct ExplicitSolver::Impl {
   std::vector<IndexRange> node_ranges;
   Index n_active_elements = 0;
   Index n_active_fem_bodies = 0;  // grains the element update advances this step
+
+  // ---- the parallel phases' work (phase_work.hpp): pieces of the active
+  // ranges, rebuilt with them (build_phase_work), and per-piece sums.
+  PhaseWork elem_work;  // pieces of elem_ranges, group = block
+  PhaseWork node_work;  // pieces of node_ranges
+  std::vector<corotational::Energies> piece_energy;
+  std::vector<Real> piece_power, piece_sum;
+  std::vector<int> piece_bad;
+  // Per phase, team or calling thread (solver/core/team_chooser.hpp), above
+  // the floors team_elements, team_nodes (set_team_thresholds).
+  TeamChooser elem_chooser, gather_chooser, node_chooser, ledger_chooser, stress_chooser;
+  std::vector<TeamChooser*> choosers() {
+    return {&elem_chooser, &gather_chooser, &node_chooser, &ledger_chooser, &stress_chooser};
+  }
+  Index team_elements = kTeamElements, team_nodes = kTeamNodes;
+  void build_phase_work();  // quiescent_grains.cpp, with the ranges
+  // Runs body(p) over the pieces of w, on the team c chooses.
+  template <class Body>
+  void run_phase(TeamChooser& c, const PhaseWork& w, Index floor, Body&& body) {
+    run_chosen(c, w.n_pieces() > 1 ? threads : 1, w.n_items(), floor, [&](const int T) { run_pieces(w, T, body); });
+  }
 
   // ---- reduced-order grains (solver/fidelity/): null when every grain is
   // fem. Their elements and nodes are in none of the ranges above; their

@@ -83,15 +83,15 @@ void ExplicitSolver::Impl::update_deformable_grains(const StepPlan& p) {
   check_node_pass();
 }
 
-// The central-difference update of the active nodes, across threads (fused
-// with the corner gather on the hot path). Returns sum m |v_bar|^2 over the
-// nodes when damped [kg m^2/s^2] (per-chunk sums added in chunk order).
+// The central-difference update of the active nodes, across threads when
+// there are enough of them (fused with the corner gather on the hot path).
+// Returns sum m |v_bar|^2 over the nodes when damped [kg m^2/s^2] (per-piece
+// sums added in piece order, phase_work.hpp).
 Real ExplicitSolver::Impl::update_nodes(const StepPlan& p) {
   Nodes& nd = model.nodes;
-  const int T = threads;
   const bool with_contact = contact != nullptr;
-  step_bad.assign(T, 0);
-  step_mvv.assign(T, 0);
+  step_bad.assign(node_work.n_pieces(), 0);
+  step_mvv.assign(node_work.n_pieces(), 0);
   Real* ufx = p.fused ? nullptr : update_fx();
   Real* ufy = control.sms ? sms_fy.data() : nd.fy.data();
   if (control.sms && p.damped) {
@@ -108,22 +108,17 @@ Real ExplicitSolver::Impl::update_nodes(const StepPlan& p) {
                           .y = nd.y.data(),
                           .xy = p.write_xy ? mirror.pairs() : nullptr};
   const CentralDifferenceCoefficients& cd = control.cd;
-  for_each_thread(T, [&](const int t) {
-    for (const IndexRange& r : node_ranges) {
-      Index begin, end;
-      chunk(r.end - r.begin, t, T, begin, end);
-      begin += r.begin;
-      end += r.begin;
-      if (p.fused)
-        step_bad[t] |= gather_and_update(begin, end, map, cf.data(), with_contact, cd, arrays, p.read_xy);
-      else if (p.damped)
-        step_bad[t] |= central_difference_update_damped(begin, end, cd, arrays, &step_mvv[t]);
-      else
-        step_bad[t] |= central_difference_update(begin, end, cd, arrays);
-    }
+  run_phase(node_chooser, node_work, team_nodes, [&](const size_t k) {
+    const WorkPiece& w = node_work.piece(k);
+    if (p.fused)
+      step_bad[k] = gather_and_update(w.begin, w.end, map, cf.data(), with_contact, cd, arrays, p.read_xy);
+    else if (p.damped)
+      step_bad[k] = central_difference_update_damped(w.begin, w.end, cd, arrays, &step_mvv[k]);
+    else
+      step_bad[k] = central_difference_update(w.begin, w.end, cd, arrays);
   });
   Real mvv = 0;
-  for (int t = 0; t < T; ++t) mvv += step_mvv[t];
+  for (const Real m : step_mvv) mvv += m;
   return mvv;
 }
 

@@ -20,6 +20,18 @@ void ExplicitSolver::Impl::all_active_ranges() {
   for (size_t b = 0; b < refs.size(); ++b) elem_ranges[b].push_back({0, refs[b].n});
   node_ranges.assign(1, {0, model.nodes.n_nodes()});
   n_active_elements = model.n_elements();
+  build_phase_work();
+}
+
+// The pieces of the element and node passes over the active ranges
+// (phase_work.hpp): the same pieces at every thread count.
+void ExplicitSolver::Impl::build_phase_work() {
+  elem_work.clear();
+  for (size_t b = 0; b < elem_ranges.size(); ++b)
+    for (const IndexRange& r : elem_ranges[b])
+      elem_work.add_range(static_cast<Index>(b), r.begin, r.end, kElementPiece);
+  node_work.clear();
+  for (const IndexRange& r : node_ranges) node_work.add_range(0, r.begin, r.end, kNodePiece);
 }
 
 // The active bodies' element and node ranges (active: nullptr = every body),
@@ -53,6 +65,7 @@ void ExplicitSolver::Impl::ranges_from_mask(const std::vector<std::uint8_t>* act
     add_nodes(node_ranges, body);
     n_active_elements += body.elem_end - body.elem_begin;
   }
+  build_phase_work();
   if (reduced) reduced->set_live(model, active, control.dt);
 }
 
