@@ -319,10 +319,10 @@ int threads_main(const std::vector<std::string>& args) {
   std::string out, granfem = (fs::read_symlink("/proc/self/exe").parent_path() / "granfem").string();
   std::vector<Scene> list;
   std::string command = "granfem-bench threads";
+  for (const std::string& a : args) command += " " + a;
   for (size_t i = 0; i < args.size(); ++i) {
     const auto next = [&] { return i + 1 < args.size() ? args[++i] : std::string(); };
     const std::string& a = args[i];
-    if (a != "--default-suite") command += " " + a;
     if (a == "--phases")
       do_phases = true;
     else if (a == "--scenes")
@@ -342,7 +342,7 @@ int threads_main(const std::vector<std::string>& args) {
       }
       list.push_back({v.substr(0, eq), v.substr(eq + 1, at - eq - 1), std::stod(v.substr(at + 1)), {}});
     } else if (a == "--default-suite") {
-      rounds = 2;
+      rounds = 3;
     } else {
       std::fprintf(stderr, "threads: unknown option %s\n", a.c_str());
       return 2;

@@ -10,9 +10,11 @@ constexpr std::int64_t kFirstInterval = 8, kLongestInterval = 4096;
 constexpr double kWeight = 0.25;  // of the newest call in the recent cost (a few calls' memory)
 // A losing probe's loss (its time less what the preferred way would have
 // taken) buys no probe for kQuiet times as long: the probes of a loop cost
-// at most 1/kQuiet of the run's wall time, however bad the other way is (a
-// team's region cost 10 ms at load 8.6 on two cores, bench/results/threads.md).
-constexpr double kQuiet = 200;
+// at most 1/kQuiet of the run's wall time, however bad the other way is (an
+// empty two-thread region cost 0.2-10 ms at load 4-9 on two cores,
+// bench/results/threads.md; at 1/200 the eight loops of a dense step
+// together lost ~5 % to probes under load 5, bench/results/history.md).
+constexpr double kQuiet = 1000;
 
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

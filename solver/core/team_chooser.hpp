@@ -12,9 +12,9 @@
 // fixed floor (below which a team never pays, even idle) each loop times its
 // calls: the way it takes is the one whose recent cost per item is lower, and
 // the other way is retried now and then, less often each time it loses
-// (probe interval doubling from 8 to 4,096 calls, and never sooner than 200
-// times the time a losing probe lost: probes cost at most 0.5 % of the wall
-// time), to follow a change of load.
+// (probe interval doubling from 8 to 4,096 calls, and never sooner than 1,000
+// times the time a losing probe lost: a loop's probes cost at most 0.1 % of
+// the wall time), to follow a change of load.
 //
 // Results never depend on the choice: the loops that use a chooser split
 // their work in pieces that do not depend on the team (solver/time/phase_work.hpp,
