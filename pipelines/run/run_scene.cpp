@@ -204,7 +204,8 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   }
 
   const Step last = plan.last_step;
-  Progress progress(label, 0, last, solver.dt(), opt.quiet);
+  // The rate counts the steps this process solves (a resumed run's from its checkpoint).
+  Progress progress(label, solver.step_count(), last, solver.dt(), opt.quiet);
   t0 = Clock::now();
   const Step updates0 = solver.counters().element_updates;
   const Step steps0 = solver.step_count();
