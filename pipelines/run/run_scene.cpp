@@ -248,6 +248,10 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
     }
     r.solver["steps"] = solver.step_count();
     r.solver["time_reached"] = solver.time();
+    r.solver["wall_seconds"] = seconds_since(t0);
+    // How far the balance held: the ledger of the last energy pass (every
+    // solver.energy_check_interval steps) before the stop.
+    r.energy = ledger_json(solver.energy(), c.solver.bulk_viscosity.on());
     throw;
   }
   doing = "writing the solver report";

@@ -52,6 +52,13 @@ TEST(CliInterrupt, SigtermWritesACheckpointAndResumeGivesTheSameBytes) {
   ASSERT_LT(step, last) << "the run finished before the signal: the test proves nothing";
   const std::string ckpt = rep["interrupted"]["checkpoint"];
   EXPECT_TRUE(fs::exists(run / ckpt)) << ckpt;
+  // How far it got and how the balance stood there: the solver's time and
+  // the ledger of its last energy pass, a balance error at most the
+  // uninterrupted run's alarm (it did not stop on one).
+  EXPECT_EQ(rep["solver"]["steps"].get<std::int64_t>(), step);
+  ASSERT_TRUE(rep["energy"].is_object()) << rep.dump();
+  EXPECT_TRUE(rep["energy"]["balance_error"].is_number()) << rep["energy"].dump();
+  EXPECT_LT(rep["energy"]["balance_error"].get<double>(), 0.05);
   const auto& outs = rep["outputs"];
   EXPECT_NE(std::find(outs.begin(), outs.end(), ckpt), outs.end()) << "report.json does not list " << ckpt;
   for (const auto& o : outs) EXPECT_TRUE(fs::exists(run / o.get<std::string>())) << o;
