@@ -185,11 +185,13 @@ void plot_csvs(LazyContext& lc, const fs::path& run_dir, const config::RunConfig
     const fs::path p = run_dir / o.profiles.folder / "profiles.csv";
     if (fs::exists(p)) {
       const output::CsvTable t = output::read_csv(p);
-      auto one = [&](std::size_t yc, const std::string& title, const std::string& name) {
-        render::PlotSeries s{"this run", column(t, yc), column(t, 0), true};  // quantity along x, y/H up
+      // The quantity along x, y/H up, empty bins left out; axes as the
+      // papers label them (u/U, y/H), not the CSV's column names.
+      auto one = [&](std::size_t yc, const std::string& title, const std::string& xlabel, const std::string& name) {
+        const render::PlotSeries s = profile_series("this run", column(t, yc), column(t, 0));
         render::PlotSettings ps;
         ps.title = title;
-        ps.x_label = label_of(t.columns()[yc]);
+        ps.x_label = xlabel;
         ps.y_label = "y/H [-]";
         ps.legend = false;
         const fs::path png = run_dir / o.profiles.folder / name;
@@ -200,9 +202,10 @@ void plot_csvs(LazyContext& lc, const fs::path& run_dir, const config::RunConfig
       if (o.profiles.by_grain_centre && fs::exists(g)) {
         plot_grain_profiles(lc, t, output::read_csv(g), run_dir / o.profiles.folder, o.profiles, out);
       } else if (o.profiles.velocity) {
-        one(2, "velocity profile across the gap", "velocity_profile.png");
+        one(2, "velocity profile across the gap", "u/U [-]", "velocity_profile.png");
       }
-      if (o.profiles.solid_fraction) one(4, "solid fraction across the gap", "solid_fraction_profile.png");
+      if (o.profiles.solid_fraction)
+        one(4, "solid fraction across the gap", "solid fraction [-]", "solid_fraction_profile.png");
     }
   }
 }
