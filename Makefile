@@ -56,10 +56,18 @@ fuzz: deps
 bench: build
 	$(BUILD)/granfem-bench all --out bench/results
 
-figures: build
-	@for c in configs/paper/*.json; do \
-	  echo "granfem: $$c"; $(BUILD)/granfem run $$c --out out/figures/$$(basename $$c .json) || exit $$?; \
-	done
+# One run per shipped paper config, each its own target, so `make -j2 figures`
+# runs two at once; FIGURE_THREADS caps each run's threads (with -jN, N runs
+# share the cores: FIGURE_THREADS=1 keeps them from contending).
+FIGURE_CONFIGS := $(wildcard configs/paper/*.json)
+FIGURE_RUNS := $(patsubst configs/paper/%.json,figure-%,$(FIGURE_CONFIGS))
+FIGURE_THREADS ?=
+.PHONY: $(FIGURE_RUNS)
+figures: $(FIGURE_RUNS)
+$(FIGURE_RUNS): figure-%: build
+	@echo "granfem: configs/paper/$*.json"
+	@$(BUILD)/granfem run configs/paper/$*.json --out out/figures/$* \
+	  $(if $(FIGURE_THREADS),--threads $(FIGURE_THREADS))
 
 install: build
 	cmake --install $(BUILD) --prefix $(PREFIX)
