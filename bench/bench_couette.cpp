@@ -16,8 +16,9 @@
 // mean); the tables give the difference in standard errors so a reader can
 // judge at any other level.
 //
-//   granfem-bench couette [--config PATH] [--run DIR] [--set key=value]... [--threads N]
-//                         [--compare DIR] [--fidelity FILE] [--out DIR]
+//   granfem-bench couette [--config PATH | --run DIR] [--set key=value]... [--threads N]
+//                         [--compare DIR | --compare-config PATH] [--fidelity FILE]
+//                         [--runs DIR (default out/bench)] [--out DIR] [--default-suite]
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -47,7 +48,8 @@ namespace fs = std::filesystem;
 
 struct Options {
   std::string config = "configs/validation/couette_steady.json";
-  std::string run, compare, fidelity, out;
+  std::string run, compare, compare_config, fidelity, out;
+  std::string runs = "out/bench";  // where runs it makes go (checkpoints, frames: not in bench/results)
   std::vector<std::string> sets;
   int threads = 1;
 };
@@ -317,44 +319,65 @@ std::string summary_json(const RunSummary& s) {
 }
 
 bool parse(const std::vector<std::string>& args, Options& o) {
-  for (size_t i = 0; i + 1 < args.size(); i += 2) {
+  for (size_t i = 0; i < args.size(); ++i) {
     const std::string& k = args[i];
-    const std::string& v = args[i + 1];
+    if (k == "--default-suite") {  // `make bench`: both shipped runs, compared, and the fem window if measured
+      o.compare_config = "configs/validation/couette_steady_u025.json";
+      if (fs::exists("bench/results/couette_fem.json")) o.fidelity = "bench/results/couette_fem.json";
+      continue;
+    }
+    if (i + 1 >= args.size()) return false;
+    const std::string& v = args[++i];
     if (k == "--config")
       o.config = v;
     else if (k == "--run")
       o.run = v;
     else if (k == "--compare")
       o.compare = v;
+    else if (k == "--compare-config")
+      o.compare_config = v;
     else if (k == "--fidelity")
       o.fidelity = v;
     else if (k == "--set")
       o.sets.push_back(v);
     else if (k == "--threads")
       o.threads = std::stoi(v);
+    else if (k == "--runs")
+      o.runs = v;
     else if (k == "--out")
       o.out = v;
     else
       return false;
   }
-  return args.size() % 2 == 0;
+  return true;
+}
+
+// Runs a config into dir unless a finished run of it is there (the run's own
+// cache: an unchanged config is not solved again). Returns the exit code.
+int run_into(const std::string& config, const fs::path& dir, const Options& o) {
+  run::RunOptions ro;
+  ro.out = dir;
+  ro.threads = o.threads;
+  ro.sets = o.sets;
+  return run::run_command(config, ro);
 }
 
 int run_couette(const std::vector<std::string>& args) {
   Options o;
   if (!parse(args, o)) {
     std::fprintf(stderr,
-                 "couette: usage: couette [--config PATH] [--run DIR] [--set key=value]... [--threads N] "
-                 "[--compare DIR] [--fidelity FILE] [--out DIR]\n");
+                 "couette: usage: couette [--config PATH | --run DIR] [--set key=value]... [--threads N] "
+                 "[--compare DIR | --compare-config PATH] [--fidelity FILE] [--runs DIR] [--out DIR] "
+                 "[--default-suite]\n");
     return 2;
   }
-  if (o.run.empty()) {  // run the config (hours: README, "Steady Couette validation")
-    o.run = (o.out.empty() ? fs::path("out") : fs::path(o.out)) / "couette_run";
-    run::RunOptions ro;
-    ro.out = o.run;
-    ro.threads = o.threads;
-    ro.sets = o.sets;
-    if (const int rc = run::run_command(o.config, ro); rc != 0) return rc;
+  if (o.run.empty()) {  // run the config (README, "Steady Couette validation": its cost)
+    o.run = (fs::path(o.runs) / fs::path(o.config).stem()).string();
+    if (const int rc = run_into(o.config, o.run, o); rc != 0) return rc;
+  }
+  if (o.compare.empty() && !o.compare_config.empty()) {
+    o.compare = (fs::path(o.runs) / fs::path(o.compare_config).stem()).string();
+    if (const int rc = run_into(o.compare_config, o.compare, o); rc != 0) return rc;
   }
   const RunSummary s = load_run(o.run);
   std::printf("%s\n", summary_json(s).c_str());

@@ -43,9 +43,9 @@ struct Options {
   std::string config = "configs/validation/couette_steady.json";
   Real spinup = 0.3, window = 0.2, sample = 0.002;
   int blocks = 10, bins = 10;
-  std::vector<std::pair<GrainModelKind, Index>> models = {
-      {GrainModelKind::fem, 0},    {GrainModelKind::modal, 32}, {GrainModelKind::modal, 16},
-      {GrainModelKind::modal, 8},  {GrainModelKind::modal, 4},  {GrainModelKind::rigid, 0}};
+  std::vector<std::pair<GrainModelKind, Index>> models = {{GrainModelKind::fem, 0},    {GrainModelKind::modal, 32},
+                                                          {GrainModelKind::modal, 16}, {GrainModelKind::modal, 8},
+                                                          {GrainModelKind::modal, 4},  {GrainModelKind::rigid, 0}};
   std::string out;
 };
 
@@ -260,8 +260,8 @@ std::string run_json(const RunStats& r, const RunStats& ref, const Options& o) {
   j.precision(6);
   j << "{\"bench\":\"fidelity\",\"config\":\"" << o.config << "\",\"model\":\"" << grain_model_name(r.model)
     << "\",\"K\":" << r.modes << ",\"wall_s\":" << r.wall_s << ",\"speedup\":" << ref.wall_s / r.wall_s
-    << ",\"steps\":" << r.steps << ",\"rebuilds\":" << r.rebuilds << ",\"dt\":" << r.dt << ",\"step_limited_by\":\"" << r.limited_by
-    << "\",\"balance_error\":" << r.balance << ",\"max_engaged_nodes\":" << r.counts.max_engaged_nodes
+    << ",\"steps\":" << r.steps << ",\"rebuilds\":" << r.rebuilds << ",\"dt\":" << r.dt << ",\"step_limited_by\":\""
+    << r.limited_by << "\",\"balance_error\":" << r.balance << ",\"max_engaged_nodes\":" << r.counts.max_engaged_nodes
     << ",\"grain_steps\":" << r.counts.fem_grain_steps + r.counts.modal_grain_steps + r.counts.rigid_grain_steps
     << ",\"us_per_step\":" << 1e6 * r.wall_s / static_cast<double>(std::max<Step>(r.steps, 1)) << ","
     << error_json("error_u", profile_error(r.u, ref.u)) << ","
@@ -332,36 +332,50 @@ void write_pareto(const std::string& path, const std::vector<RunStats>& runs) {
 }
 
 bool parse(const std::vector<std::string>& args, Options& o) {
-  for (size_t i = 0; i + 1 < args.size(); i += 2) {
+  for (size_t i = 0; i < args.size(); ++i) {
     const std::string& k = args[i];
-    const std::string& v = args[i + 1];
-    if (k == "--config") o.config = v;
-    else if (k == "--spinup") o.spinup = std::stod(v);
-    else if (k == "--window") o.window = std::stod(v);
-    else if (k == "--sample") o.sample = std::stod(v);
-    else if (k == "--blocks") o.blocks = std::stoi(v);
-    else if (k == "--out") o.out = v;
+    if (k == "--default-suite") continue;  // `make bench`: the defaults above are the suite
+    if (i + 1 >= args.size()) return false;
+    const std::string& v = args[++i];
+    if (k == "--config")
+      o.config = v;
+    else if (k == "--spinup")
+      o.spinup = std::stod(v);
+    else if (k == "--window")
+      o.window = std::stod(v);
+    else if (k == "--sample")
+      o.sample = std::stod(v);
+    else if (k == "--blocks")
+      o.blocks = std::stoi(v);
+    else if (k == "--out")
+      o.out = v;
     else if (k == "--models") {
       o.models.clear();
       std::stringstream ss(v);
       std::string item;
       while (std::getline(ss, item, ',')) {
-        if (item == "fem") o.models.push_back({GrainModelKind::fem, 0});
-        else if (item == "rigid") o.models.push_back({GrainModelKind::rigid, 0});
-        else if (item.rfind("modal:", 0) == 0) o.models.push_back({GrainModelKind::modal, std::stoi(item.substr(6))});
-        else return false;
+        if (item == "fem")
+          o.models.push_back({GrainModelKind::fem, 0});
+        else if (item == "rigid")
+          o.models.push_back({GrainModelKind::rigid, 0});
+        else if (item.rfind("modal:", 0) == 0)
+          o.models.push_back({GrainModelKind::modal, std::stoi(item.substr(6))});
+        else
+          return false;
       }
       if (o.models.empty() || o.models.front().first != GrainModelKind::fem) return false;  // fem is the reference
-    } else return false;
+    } else
+      return false;
   }
-  return args.size() % 2 == 0;
+  return true;
 }
 
 int run_fidelity(const std::vector<std::string>& args) {
   Options o;
   if (!parse(args, o)) {
-    std::fprintf(stderr, "fidelity: usage: fidelity [--config PATH] [--spinup S] [--window S] [--sample S] "
-                         "[--blocks B] [--models fem,modal:K,...,rigid (fem first)] [--out DIR]\n");
+    std::fprintf(stderr,
+                 "fidelity: usage: fidelity [--config PATH] [--spinup S] [--window S] [--sample S] "
+                 "[--blocks B] [--models fem,modal:K,...,rigid (fem first)] [--out DIR]\n");
     return 2;
   }
   const config::RunConfig cfg = config::read_run_config(config::load_config(o.config));
@@ -386,7 +400,8 @@ int run_fidelity(const std::vector<std::string>& args) {
     std::filesystem::create_directories(o.out);
     std::ofstream j(o.out + "/fidelity.json");
     j << "[\n";
-    for (size_t i = 0; i < runs.size(); ++i) j << run_json(runs[i], runs.front(), o) << (i + 1 < runs.size() ? ",\n" : "\n");
+    for (size_t i = 0; i < runs.size(); ++i)
+      j << run_json(runs[i], runs.front(), o) << (i + 1 < runs.size() ? ",\n" : "\n");
     j << "]\n";
     write_markdown(o.out + "/fidelity.md", runs, o);
     write_pareto(o.out + "/fidelity_pareto.png", runs);

@@ -279,6 +279,135 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   if (!damaged.empty()) r.solver["resume"]["skipped_damaged"] = damaged;
 }
 
+// The cached solver results when they are current and whole (solve.json's key
+// and every file it lists), else nullopt with why in `damaged`.
+std::optional<SolveResult> cached_solve(const fs::path& dir, const RunOptions& opt, const std::string& skey,
+                                        std::string& damaged) {
+  const auto stamp = read_stamp(dir / "solve.json", damaged);
+  if (!stamp || opt.force || opt.resume || stamp->value("key", "") != skey || stamp->value("status", "") != "ok")
+    return std::nullopt;
+  SolveResult old;
+  try {
+    old = solve_from_json(*stamp);
+  } catch (const json::exception& e) {
+    damaged = std::string("solve.json is damaged (") + e.what() + ")";
+    return std::nullopt;
+  }
+  for (const auto& o : old.outputs)
+    if (!fs::exists(dir / o)) return std::nullopt;
+  for (const auto& f : old.frames)
+    if (!fs::exists(dir / f.file)) return std::nullopt;
+  damaged = damaged_frame(dir, old.frames);
+  if (!damaged.empty()) return std::nullopt;
+  return old;
+}
+
+// The solve stage: the cached results, or a solve (solve.json written either
+// way a solve ends; a failed one's status keeps it from ever being a hit).
+void solve_or_reuse(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, const std::string& skey,
+                    const std::string& label, SolveResult& r, Plan& plan, std::string& doing, RunOutcome& out) {
+  std::string damaged;  // a damaged stamp or frame: why the cache is not used
+  const bool had_stamp = fs::exists(dir / "solve.json");
+  if (auto old = cached_solve(dir, opt, skey, damaged)) {
+    r = std::move(*old);
+    out.solve_note = "re-solve skipped: solver key " + skey + " unchanged (solve.json)";
+    // The plan again, from the stored dt (same config, same dt).
+    plan = make_plan(run.config, r.solver.at("dt").get<Real>(), opt.max_steps, true);
+    return;
+  }
+  out.solve_note = opt.force          ? "solved (--force)"
+                   : opt.resume       ? "solved (--resume)"
+                   : !damaged.empty() ? "solved again: " + damaged + "; its results are regenerated"
+                   : had_stamp        ? "solved: solver-relevant settings or granfem version changed"
+                                      : "solved: no cached results";
+  std::error_code ec;
+  fs::remove(dir / "solve.json", ec);
+  fs::remove(dir / "render.json", ec);
+  r = SolveResult{};
+  try {
+    solve(run, dir, opt, skey, label, r, plan, doing);
+  } catch (const std::exception& e) {
+    r.status = failure_text(e, doing);
+    try {
+      write_json(dir / "solve.json", to_json(r, skey));  // status != ok: never a cache hit
+    } catch (const Error&) {
+      // (a full disk): the failure's own message is the one to report
+    }
+    throw;
+  }
+  write_json(dir / "solve.json", to_json(r, skey));
+  out.solved = true;
+}
+
+void no_gl_counters(SolveResult& r) {
+  r.counters["gl_contexts_created"] = 0;
+  r.counters["encoders_opened"] = 0;
+}
+
+// The render stage: nothing to render, the cached render (render.json's key,
+// after a cached solve), or a render. Appends the rendered files to outputs.
+void render_or_reuse(const fs::path& dir, const config::RunConfig& c, const std::string& rkey, const Plan& plan,
+                     SolveResult& r, std::vector<std::string>& outputs, std::string& doing, RunOutcome& out) {
+  std::string render_damaged;
+  auto rstamp = read_stamp(dir / "render.json", render_damaged);
+  if (rstamp && !(rstamp->contains("outputs") && (*rstamp)["outputs"].is_array())) {
+    render_damaged = "render.json is damaged (no outputs list)";
+    rstamp.reset();
+  }
+  if (!plan.needs_gl()) {
+    out.render_note = "render skipped: nothing to render";
+    r.stages["render_seconds"] = 0.0;
+    no_gl_counters(r);
+    return;
+  }
+  if (rstamp && !out.solved && rstamp->value("key", "") == rkey) {
+    out.render_note = "re-render skipped: render key " + rkey + " unchanged (render.json)";
+    for (const auto& o : rstamp->at("outputs")) outputs.push_back(o.get<std::string>());
+    no_gl_counters(r);
+    return;
+  }
+  out.render_note = out.solved                ? "rendered"
+                    : !render_damaged.empty() ? "re-rendered: " + render_damaged + ", solver results reused"
+                                              : "re-rendered (render settings changed), solver results reused";
+  doing = "rendering";
+  const auto t0 = Clock::now();
+  const RenderOutcome ro = render_stage(dir, c, r.frames, plan);
+  r.stages["render_seconds"] = seconds_since(t0);
+  std::vector<std::string> rendered;
+  for (const auto& p : ro.outputs) rendered.push_back(rel(p, dir));
+  outputs.insert(outputs.end(), rendered.begin(), rendered.end());
+  r.counters["gl_contexts_created"] = ro.gl_contexts;
+  r.counters["encoders_opened"] = ro.encoders;
+  for (const auto& s : ro.skipped) r.skipped.push_back(s);
+  write_json(dir / "render.json", json{{"key", rkey}, {"outputs", rendered}});
+  out.rendered = true;
+}
+
+// report.json's sections after the status: the solve stage's, the stages'
+// notes, the window statistics, and every file the run wrote.
+void finish_report(json& report, const SolveResult& r, const RunOutcome& out, const std::string& skey,
+                   std::vector<std::string> outputs) {
+  report["scene"] = r.scene;
+  report["solver"] = r.solver;
+  report["solver"]["cache"] = out.solve_note;
+  report["solver"]["key"] = skey;
+  report["energy"] = r.energy;
+  report["contact"] = r.contact;
+  report["stages"] = r.stages;
+  report["stages"]["skipped"] = skipped_json(r.skipped);
+  report["stages"]["render"] = out.render_note;
+  report["counters"] = r.counters;
+  for (const auto& [name, section] : r.statistics.items()) report[name] = section;
+  outputs.push_back("config.json");
+  outputs.push_back("report.json");
+  report["outputs"] = std::move(outputs);
+}
+
+// What a run that stopped early wrote (its solve stage's files and frames).
+void append_solve_outputs(const SolveResult& r, std::vector<std::string>& outputs) {
+  outputs.insert(outputs.end(), r.outputs.begin(), r.outputs.end());
+}
+
 }  // namespace
 
 RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, const std::string& label) {
@@ -294,95 +423,10 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
   try {
     fs::create_directories(dir);
     write_json(dir / "config.json", run.document.doc);  // the run's own document: --set applied, sweep expanded
-    // Solve, or reuse the cached results.
-    std::string damaged;  // a damaged stamp or frame: why the cache is not used
-    const auto stamp = read_stamp(dir / "solve.json", damaged);
-    bool cached = false;
-    if (stamp && !opt.force && !opt.resume && stamp->value("key", "") == skey && stamp->value("status", "") == "ok") {
-      SolveResult old;
-      bool complete = true;
-      try {
-        old = solve_from_json(*stamp);
-      } catch (const json::exception& e) {
-        damaged = std::string("solve.json is damaged (") + e.what() + ")";
-        complete = false;
-      }
-      for (const auto& o : old.outputs) complete = complete && fs::exists(dir / o);
-      for (const auto& f : old.frames) complete = complete && fs::exists(dir / f.file);
-      if (complete) damaged = damaged_frame(dir, old.frames);
-      if (complete && !damaged.empty()) complete = false;
-      if (complete) {
-        r = std::move(old);
-        cached = true;
-        out.solve_note = "re-solve skipped: solver key " + skey + " unchanged (solve.json)";
-      }
-    }
-    if (!cached) {
-      out.solve_note = opt.force          ? "solved (--force)"
-                       : opt.resume       ? "solved (--resume)"
-                       : !damaged.empty() ? "solved again: " + damaged + "; its results are regenerated"
-                       : stamp            ? "solved: solver-relevant settings or granfem version changed"
-                                          : "solved: no cached results";
-      std::error_code ec;
-      fs::remove(dir / "solve.json", ec);
-      fs::remove(dir / "render.json", ec);
-      r = SolveResult{};
-      try {
-        solve(run, dir, opt, skey, label, r, plan, doing);
-      } catch (const std::exception& e) {
-        r.status = failure_text(e, doing);
-        try {
-          write_json(dir / "solve.json", to_json(r, skey));  // status != ok: never a cache hit
-        } catch (const Error&) {
-          // (a full disk): the failure's own message is the one to report
-        }
-        throw;
-      }
-      write_json(dir / "solve.json", to_json(r, skey));
-      out.solved = true;
-    } else {
-      // The plan again, from the stored dt (same config, same dt).
-      plan = make_plan(c, r.solver.at("dt").get<Real>(), opt.max_steps, true);
-    }
+    solve_or_reuse(run, dir, opt, skey, label, r, plan, doing, out);
     outputs = r.outputs;
     for (const auto& f : r.frames) outputs.push_back(f.file);
-
-    // Render, or reuse.
-    std::string render_damaged;
-    auto rstamp = read_stamp(dir / "render.json", render_damaged);
-    if (rstamp && !(rstamp->contains("outputs") && (*rstamp)["outputs"].is_array())) {
-      render_damaged = "render.json is damaged (no outputs list)";
-      rstamp.reset();
-    }
-    json render_json = {{"key", rkey}};
-    if (!plan.needs_gl()) {
-      out.render_note = "render skipped: nothing to render";
-      r.stages["render_seconds"] = 0.0;
-      r.counters["gl_contexts_created"] = 0;
-      r.counters["encoders_opened"] = 0;
-    } else if (rstamp && out.solved == false && rstamp->value("key", "") == rkey && !opt.force) {
-      out.render_note = "re-render skipped: render key " + rkey + " unchanged (render.json)";
-      for (const auto& o : rstamp->at("outputs")) outputs.push_back(o.get<std::string>());
-      r.counters["gl_contexts_created"] = 0;
-      r.counters["encoders_opened"] = 0;
-    } else {
-      out.render_note = out.solved                ? "rendered"
-                        : !render_damaged.empty() ? "re-rendered: " + render_damaged + ", solver results reused"
-                                                  : "re-rendered (render settings changed), solver results reused";
-      doing = "rendering";
-      const auto t0 = Clock::now();
-      const RenderOutcome ro = render_stage(dir, c, r.frames, plan);
-      r.stages["render_seconds"] = seconds_since(t0);
-      std::vector<std::string> rendered;
-      for (const auto& p : ro.outputs) rendered.push_back(rel(p, dir));
-      outputs.insert(outputs.end(), rendered.begin(), rendered.end());
-      r.counters["gl_contexts_created"] = ro.gl_contexts;
-      r.counters["encoders_opened"] = ro.encoders;
-      for (const auto& s : ro.skipped) r.skipped.push_back(s);
-      render_json["outputs"] = rendered;
-      write_json(dir / "render.json", render_json);
-      out.rendered = true;
-    }
+    render_or_reuse(dir, c, rkey, plan, r, outputs, doing, out);
     report["status"] = "ok";
   } catch (const Interrupted& e) {
     report["status"] = "interrupted";
@@ -392,7 +436,7 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
                              {"checkpoint", e.checkpoint()},
                              {"message", e.what()}};
     out.exit_code = exit_interrupted;
-    outputs.insert(outputs.end(), r.outputs.begin(), r.outputs.end());
+    append_solve_outputs(r, outputs);
     for (const auto& f : r.frames) outputs.push_back(f.file);
     if (std::find(outputs.begin(), outputs.end(), e.checkpoint()) == outputs.end()) outputs.push_back(e.checkpoint());
   } catch (const config::ConfigError& e) {
@@ -400,26 +444,13 @@ RunOutcome run_scene(const PreparedRun& run, const fs::path& dir, const RunOptio
     // once its impacts ran): exit 2, as for any config error.
     report["status"] = e.what();
     out.exit_code = 2;
-    outputs.insert(outputs.end(), r.outputs.begin(), r.outputs.end());
+    append_solve_outputs(r, outputs);
   } catch (const std::exception& e) {
     report["status"] = failure_text(e, doing);
     out.exit_code = 1;
-    outputs.insert(outputs.end(), r.outputs.begin(), r.outputs.end());
+    append_solve_outputs(r, outputs);
   }
-  report["scene"] = r.scene;
-  report["solver"] = r.solver;
-  report["solver"]["cache"] = out.solve_note;
-  report["solver"]["key"] = skey;
-  report["energy"] = r.energy;
-  report["contact"] = r.contact;
-  report["stages"] = r.stages;
-  report["stages"]["skipped"] = skipped_json(r.skipped);
-  report["stages"]["render"] = out.render_note;
-  report["counters"] = r.counters;
-  for (const auto& [name, section] : r.statistics.items()) report[name] = section;
-  outputs.push_back("config.json");
-  outputs.push_back("report.json");
-  report["outputs"] = outputs;
+  finish_report(report, r, out, skey, std::move(outputs));
   out.report = report;
   try {
     write_json(dir / "report.json", report);
