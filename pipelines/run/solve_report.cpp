@@ -134,14 +134,16 @@ json fidelity_report(const ExplicitSolver& solver, const FidelitySettings& setti
     if (k == GrainModelKind::modal) modes[m.bodies[b].shape] = solver.grain_modes(b);
   }
   const ExplicitSolver::FidelityCounts f = solver.fidelity_counts();
-  json j = {{"grains", {{"fem", n[0]}, {"modal", n[1]}, {"rigid", n[2]}}},
-            {"grain_steps", {{"fem", f.fem_grain_steps}, {"modal", f.modal_grain_steps}, {"rigid", f.rigid_grain_steps}}},
-            {"modes_by_shape", modes},
-            {"max_engaged_nodes", f.max_engaged_nodes},
-            {"engaged_nodes_assumed", settings.engaged_nodes},
-            {"projection_dropped_kinetic", f.projection_dropped}};
+  json j = {
+      {"grains", {{"fem", n[0]}, {"modal", n[1]}, {"rigid", n[2]}}},
+      {"grain_steps", {{"fem", f.fem_grain_steps}, {"modal", f.modal_grain_steps}, {"rigid", f.rigid_grain_steps}}},
+      {"modes_by_shape", modes},
+      {"max_engaged_nodes", f.max_engaged_nodes},
+      {"engaged_nodes_assumed", settings.engaged_nodes},
+      {"projection_dropped_kinetic", f.projection_dropped}};
   if (n[2] > 0)
-    j["stress"] = "rigid grains carry no stress: their von Mises field is 0 (absent), only fem and modal grains' is computed";
+    j["stress"] =
+        "rigid grains carry no stress: their von Mises field is 0 (absent), only fem and modal grains' is computed";
   return j;
 }
 
@@ -171,7 +173,24 @@ void solver_report(ExplicitSolver& solver, const config::RunConfig& c, const Sol
                   {"steps_solved", steps - t.steps0}}},
                 {"cpu", cpu_model()}};
   const BulkViscosity& bv = c.solver.bulk_viscosity;
-  if (bv.on()) solver_out["bulk_viscosity"] = {{"quadratic", bv.quadratic}, {"linear", bv.linear}};
+  if (bv.on()) {
+    const BulkStepCheck& k = solver.bulk_step_check();
+    // The quadratic term's share of the step, checked at every ledger pass
+    // (solver/elements/bulk_viscosity_step.hpp): the smallest damped limit
+    // seen against the step in use (the run stops below 1).
+    const bool seen = k.checks > 0 && std::isfinite(k.step);
+    solver_out["bulk_viscosity"] = {{"quadratic", bv.quadratic},
+                                    {"linear", bv.linear},
+                                    {"step_check",
+                                     {{"checks", k.checks},
+                                      {"max_quadratic_ratio", k.xi_quadratic},
+                                      {"min_stable_step", seen ? json(k.step) : json(nullptr)},
+                                      {"min_stable_step_over_dt", seen ? json(k.step / solver.dt()) : json(nullptr)},
+                                      {"at_step", k.step_seen},
+                                      {"block", k.block},
+                                      {"element", k.element},
+                                      {"volumetric_rate", k.rate}}}};
+  }
   solver_out["fidelity"] = fidelity_report(solver, c.solver.fidelity);
   energy = ledger_json(solver.energy(), bv.on());
   contact = contact_report(solver);

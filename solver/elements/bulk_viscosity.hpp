@@ -59,8 +59,9 @@ inline constexpr BulkViscosity bulk_viscosity_lsdyna{1.5, 0.06};
 // (bulk_viscosity_damping_ratio, step_control.cpp): LS-DYNA's Q2 when
 // 2 c / omega_max = l, and larger for a slender element, whose l = sqrt(area)
 // is far above its thin size (a quad of aspect 1e-6 has xi ~ 60 and inverts at
-// the undamped step). The quadratic term's Q1^2 l |eps_v_dot| / c is ~1e-3 at
-// the grains' impact speeds and is not in the step.
+// the undamped step). The quadratic term's Q1^2 l |eps_v_dot| / c depends on
+// the run's compression rates (2.7e-5 at most in a 1 m/s impact of two steel
+// disks): it is checked as the run goes (bulk_viscosity_step.hpp).
 // [in] xi: the damping ratio [-].
 inline Real bulk_viscosity_step_factor(Real xi) { return std::sqrt(1 + xi * xi) - xi; }
 

@@ -6,9 +6,11 @@
 // state (the ledger's energy pass after a fast one) gives the same forces and
 // books nothing.
 #include <cmath>
+#include <string>
 #include <utility>
 
 #include "solver/core/errors.hpp"
+#include "solver/core/printf_format.hpp"
 #include "solver/time/explicit_solver_impl.hpp"
 
 namespace granfem {
@@ -74,6 +76,26 @@ void ExplicitSolver::Impl::clear_bulk_of_inactive() {
         b.cur[k * n + e] = 0;
       }
   }
+}
+
+// The quadratic term's share of the stable step (bulk_viscosity_step.hpp),
+// at a ledger pass: every updated element grain (not asleep, not reduced) at
+// x^n, v^{n-1/2}; a limit below the step in use stops the run.
+void ExplicitSolver::Impl::check_bulk_viscosity_steps() {
+  if (bulk.empty()) return;
+  for (Index bd = 0; bd < model.n_bodies(); ++bd) {
+    if ((activity && !activity->active(bd)) || (reduced && reduced->reduced(bd))) continue;
+    const Body& body = model.bodies[bd];
+    check_bulk_viscosity_step(refs[body.block], bulk[body.block], model.nodes, body.block, body.elem_begin,
+                              body.elem_end, step, bulk_check);
+  }
+  ++bulk_check.checks;
+  if (bulk_check.step >= control.dt) return;
+  fail("bulk viscosity: element " + std::to_string(bulk_check.element) + " of block " +
+       std::to_string(bulk_check.block) + " compresses at " + format_printf("%.4g", -bulk_check.rate) +
+       " 1/s; with the quadratic term (solver.bulk_viscosity.quadratic) its stable step is " +
+       format_printf("%.4e", bulk_check.step) + " s, below the step in use " + format_printf("%.4e", control.dt) +
+       " s: lower solver.dt_safety or the quadratic coefficient");
 }
 
 }  // namespace granfem

@@ -337,6 +337,7 @@ void ExplicitSolver::wall_impulses(std::vector<WallLoad>& out) const {
 }
 const Model& ExplicitSolver::model() const { return impl_->model; }
 const ExplicitSolver::Counters& ExplicitSolver::counters() const { return impl_->counters; }
+const BulkStepCheck& ExplicitSolver::bulk_step_check() const { return impl_->bulk_check; }
 
 GrainModelKind ExplicitSolver::grain_model(Index body) const {
   return impl_->reduced ? impl_->reduced->model_of(body) : GrainModelKind::fem;

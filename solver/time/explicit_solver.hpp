@@ -12,6 +12,7 @@
 
 #include "solver/contact/contact_settings.hpp"
 #include "solver/contact/contact_system.hpp"
+#include "solver/elements/bulk_viscosity_step.hpp"
 #include "solver/energy/energy_ledger.hpp"
 #include "solver/model/model.hpp"
 #include "solver/time/solver_settings.hpp"
@@ -163,6 +164,9 @@ class ExplicitSolver {
                              // each over a whole number of steps
   };
   const Counters& counters() const;
+  // Bulk viscosity's step check so far (bulk_viscosity_step.hpp; checks == 0
+  // when bulk viscosity is off).
+  const BulkStepCheck& bulk_step_check() const;
 
   // The fidelity ladder (SolverSettings::fidelity): the model of each body
   // and what each model did. Grain-steps count the steps each body was

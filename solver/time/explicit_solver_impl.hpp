@@ -24,6 +24,7 @@
 #include "solver/activity/activity_manager.hpp"
 #include "solver/contact/contact_system.hpp"
 #include "solver/core/team_chooser.hpp"
+#include "solver/elements/bulk_viscosity_step.hpp"
 #include "solver/elements/corotational_kernel.hpp"
 #include "solver/elements/element_reference.hpp"
 #include "solver/fidelity/reduced_grains.hpp"
@@ -113,6 +114,7 @@ struct ExplicitSolver::Impl {
   // block, empty when off. cur holds W of the step bulk_step.
   std::vector<BulkViscosityBlock> bulk;
   Step bulk_step = -1;
+  BulkStepCheck bulk_check;  // the quadratic term's step check (bulk_viscosity_step.hpp)
 
   // ---- quiescent grains (solver/activity/). The loops run over the ranges of
   // active elements per block and of active nodes; with activity off there is
@@ -205,6 +207,7 @@ struct ExplicitSolver::Impl {
   void bulk_begin_pass(bool& book);
   void bulk_end_pass(bool book, const std::vector<Real>& power);
   void clear_bulk_of_inactive();
+  void check_bulk_viscosity_steps();
   void ledger_pass();
   void check_energy();
   std::string worst_body_text() const;

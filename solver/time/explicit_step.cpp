@@ -56,6 +56,7 @@ void ExplicitSolver::Impl::step_forces(const StepPlan& p) {
   if (p.ledger_due) {
     ledger_pass();
     check_energy();
+    check_bulk_viscosity_steps();
   } else if (p.fused) {  // the node pass gathers the corner forces itself
     element_pass(false, p.read_xy);
     add_contact_forces();

@@ -15,9 +15,10 @@ namespace {
 constexpr char kSolverMagic[9] = "GFSOLVR1";
 // 2: the walls' work tail (wall_work_step, wall_tail0); 3: bulk viscosity (its
 // ledger term, running sums and per-block W arrays); 4: the reduced-order
-// grains' section and the element grains' grain-step count. Layout 2 is
+// grains' section and the element grains' grain-step count; 5: bulk
+// viscosity's step check (what it saw so far). Layout 2 is
 // still read: its ledger lacks the last field, bulk_viscosity_dissipated (0 then).
-constexpr std::uint32_t kSolverVersion = 4;
+constexpr std::uint32_t kSolverVersion = 5;
 constexpr std::uint32_t kOldestSolverVersion = 2;
 static_assert(offsetof(EnergyLedger, bulk_viscosity_dissipated) + sizeof(Real) == sizeof(EnergyLedger),
               "a layout-2 checkpoint's ledger is the ledger without its last field");
@@ -78,6 +79,7 @@ void for_each_saved(State& s, F&& f, std::uint32_t version = kSolverVersion) {
     f(s.bulk_step);
   }
   if (version >= 4) f(s.fem_grain_steps);
+  if (version >= 5) f(s.bulk_check);
 }
 
 }  // namespace
@@ -186,6 +188,7 @@ void ExplicitSolver::restore_state(const std::vector<char>& in) {
   s.activity_generation = t.activity_generation;
   s.bulk = std::move(bulk);
   s.bulk_step = r.version() >= 3 ? t.bulk_step : -1;
+  s.bulk_check = t.bulk_check;  // layout < 5: nothing seen yet
   s.mirror.invalidate();  // the restored positions are not in the mirror
   // Forces valid means f^n at x^n is in model.nodes.fx/fy: the caller restored
   // them with the positions (the corner forces are not needed: the next step

@@ -9,9 +9,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "solver/activity/activity_manager.hpp"
+#include "solver/core/errors.hpp"
+#include "solver/elements/bulk_viscosity_step.hpp"
 #include "solver/elements/element_kernels.hpp"
 #include "solver/mesh/structured_mesh.hpp"
 #include "tests/verification/contact_test_support.hpp"
@@ -194,7 +197,10 @@ TEST(BulkViscosity, Avx512KernelHasThePortableBits) {
 // what bulk viscosity damps); [out] restitution, contact steps.
 struct Impact {
   Real restitution = 0, balance = 0, bulk = 0, imbalance = 0, scale = 0;
-  Step contact_steps = 0;
+  Step contact_steps = 0, steps = 0;
+  BulkStepCheck check;
+  Real dt = 0;
+  std::string stopped;  // a StabilityError's text ("" when the impact ran through)
 };
 Impact head_on(const BulkViscosity& bv, Real v_close) {
   Model m = steel_model();
@@ -207,8 +213,15 @@ Impact head_on(const BulkViscosity& bv, Real v_close) {
   ContactSettings cs;
   ExplicitSolver solver(m, ss, cs);
   Step first = -1, last = -1;
+  Impact out;
+  out.dt = solver.dt();
   for (Step n = 0; n < 200000; ++n) {
-    solver.step();
+    try {
+      solver.step();
+    } catch (const StabilityError& e) {
+      out.stopped = e.what();
+      break;
+    }
     const bool touching = solver.contact()->stats().active_contacts > 0;
     if (touching) {
       if (first < 0) first = n;
@@ -216,7 +229,9 @@ Impact head_on(const BulkViscosity& bv, Real v_close) {
     }
     if (first >= 0 && !touching && n - last > 3 * (last - first) + 2000) break;
   }
-  Impact out;
+  out.check = solver.bulk_step_check();
+  out.steps = solver.step_count();
+  if (!out.stopped.empty()) return out;
   Real v0x, v0y, v1x, v1y;
   solver.body_mean_velocity(0, v0x, v0y);
   solver.body_mean_velocity(1, v1x, v1y);
@@ -247,6 +262,50 @@ TEST(BulkViscosity, LedgerClosesWithItsDissipationInAHeadOnImpact) {
   EXPECT_GT(std::abs(on.imbalance - on.bulk) / on.scale, 5e-3);
   // It dissipates: restitution below the undamped run's.
   EXPECT_LT(on.restitution, off.restitution);
+}
+
+// The quadratic term's share of the stable step, checked at every ledger pass
+// (solver/elements/bulk_viscosity_step.hpp). On one element at a known rate:
+// the closed form LS-DYNA's step formula gives; none in expansion. In the
+// head-on impact: checked all along, the paper's defaults far from the step,
+// and a quadratic coefficient large enough to cross it stops the run naming it.
+TEST(BulkViscosity, QuadraticTermsStepLimitIsCheckedAsTheRunGoes) {
+  const Real c = dilatational_wave_speed(LinearElastic{210e9, 0.294, 7850.0}, PlaneMode::plane_strain);
+  for (const ElementKind kind : {ElementKind::quad4_1pt, ElementKind::quad4_full, ElementKind::tri3})
+    for (const Real rate : {-1e4, 1e4}) {
+      OneCell k(kind, rate, 2e3);
+      k.m.nodes.x = k.x, k.m.nodes.y = k.y, k.m.nodes.vx = k.vx, k.m.nodes.vy = k.vy;
+      const BulkViscosityBlock b = bulk_block(k.r, bulk_viscosity_lsdyna, k.m.thickness);
+      BulkStepCheck seen;
+      check_bulk_viscosity_step(k.r, b, k.m.nodes, 0, 0, k.r.n, 7, seen);
+      const Real area0 = kind == ElementKind::tri3 ? 0.5e-6 : 1e-6;
+      const Real l = std::sqrt(k.det() * area0), xi_q = rate < 0 ? 2.25 * l * -rate / c : 0.0;
+      // The element with the smallest limit: every element of the cell has
+      // the same rate; its limit is (2 / omega_max) (sqrt(1 + xi^2) - xi).
+      const Index e = seen.element;
+      const Real xi = 0.06 * k.r.omega_max[e] * std::sqrt(area0) / (2 * c) + xi_q;
+      // 1e-12: the rate from positions and velocities as in the pressure
+      // test above (1e-13 there), through the square root of the factor.
+      EXPECT_NEAR(seen.xi_quadratic, xi_q, 1e-12 * 2.25 * l * 1e4 / c) << static_cast<int>(kind);
+      EXPECT_NEAR(seen.step, (std::sqrt(1 + xi * xi) - xi) * 2 / k.r.omega_max[e], 1e-12 * seen.step);
+      EXPECT_NEAR(seen.rate, rate < 0 ? rate : 0.0, 1e-12 * 1e4);
+      EXPECT_EQ(seen.step_seen, 7);
+    }
+  const Impact paper = head_on(bulk_viscosity_lsdyna, 1.0);
+  std::printf("impact 1 m/s, LS-DYNA defaults: %lld checks, quadratic ratio at most %.3e, smallest limit %.4f dt\n",
+              static_cast<long long>(paper.check.checks), paper.check.xi_quadratic, paper.check.step / paper.dt);
+  EXPECT_TRUE(paper.stopped.empty()) << paper.stopped;
+  EXPECT_EQ(paper.check.checks, paper.steps / 100 + 1);  // every ledger pass, steps 0, 100, ...
+  EXPECT_GT(paper.check.xi_quadratic, 0.0);              // the impact compresses
+  EXPECT_GT(paper.check.step, paper.dt);
+  // A quadratic coefficient 67x LS-DYNA's (4,400x its term) at 4 m/s lowers an
+  // element's limit below the step (dt_safety 0.9): the run stops and says so.
+  const Impact big = head_on({100, 0.06}, 4.0);
+  std::printf("impact 4 m/s, Q1 = 100: stopped at step %lld (%s)\n", static_cast<long long>(big.steps),
+              big.stopped.c_str());
+  EXPECT_NE(big.stopped.find("bulk viscosity"), std::string::npos) << big.stopped;
+  EXPECT_NE(big.stopped.find("solver.bulk_viscosity.quadratic"), std::string::npos);
+  EXPECT_LT(big.check.step, big.dt);
 }
 
 // N + M steps in one go against N steps, save, a new solver on a fresh model,
