@@ -1,6 +1,7 @@
 // The solve stage's report sections (see solve_report.hpp).
 #include "pipelines/run/solve_report.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -192,6 +193,14 @@ void solver_report(ExplicitSolver& solver, const config::RunConfig& c, const Sol
                                       {"volumetric_rate", k.rate}}}};
   }
   solver_out["fidelity"] = fidelity_report(solver, c.solver.fidelity);
+  // How far a shear cell has been sheared: a flow that started from rest
+  // needs tens of strain units to level off (its steadiness section judges).
+  const Real wall_speed = std::abs(c.scene.cell.top.vx - c.scene.cell.bottom.vx);
+  if (wall_speed > 0 && c.scene.cell.gap > 0)
+    solver_out["shear"] = {{"strain_units", wall_speed * solver.time() / c.scene.cell.gap},
+                           {"wall_speed", wall_speed},
+                           {"gap", c.scene.cell.gap},
+                           {"definition", "U t / H: U the walls' relative x speed [m/s], H the gap [m], t the time reached"}};
   energy = ledger_json(solver.energy(), bv.on());
   contact = contact_report(solver);
   counters = counters_report(solver, t);

@@ -150,7 +150,7 @@ TEST(CliWallOutputs, SteadyCouetteValidationConfigRunsWithTouchingAsperities) {
   const json rep = read_json(out / "report.json");
   ASSERT_EQ(rep["status"], "ok");
   EXPECT_EQ(rep["scene"]["particles"], 72);
-  // Solid fraction 0.50 as the cell (grain area / cell area; the
+  // Solid fraction 0.50 as the validation cell (grain area / cell area; the
   // packing places all 72 grains of exactly that area: 1e-3 is the config's
   // 5-digit cell dimensions).
   EXPECT_NEAR(rep["scene"]["solid_fraction"].get<double>(), 0.50, 1e-3);
@@ -168,6 +168,14 @@ TEST(CliWallOutputs, SteadyCouetteValidationConfigRunsWithTouchingAsperities) {
     EXPECT_NEAR(p["e"].get<double>(), 0.9, 1e-3) << p.dump();
     EXPECT_EQ(p["speed"].get<double>(), 1.0);
   }
+  // The grain model the fidelity ladder measured within its errors on this
+  // cell (bench/results/couette.md): modal, K = 8, every grain.
+  EXPECT_EQ(rep["solver"]["fidelity"]["grains"]["modal"], 72);
+  EXPECT_EQ(rep["solver"]["fidelity"]["modes_by_shape"]["round"], 8);
+  // U t / H: the top wall's 1 m/s over the gap 1.4927 in, at the time reached
+  // (one rounding of each factor: 1e-15 relative).
+  const double t = rep["solver"]["time_reached"].get<double>();
+  EXPECT_NEAR(rep["solver"]["shear"]["strain_units"].get<double>(), t / (1.4927 * 0.0254), 1e-15 * t / 0.0379);
 }
 
 TEST(CliWallOutputs, TouchingAsperitiesWithARoughnessAreRefused) {
