@@ -69,6 +69,53 @@ struct SegmentSlot {
     }
   }
 
+  // A sharp reflex vertex (a concave notch's, where the boundary turns right
+  // by more than 30 degrees) seen from a node inside the body behind it: in
+  // that cone the foot of the node on either flank lies beyond the vertex, so
+  // no face accepts it, yet the node is inside. Its closest boundary point is
+  // the vertex itself: gap = -|x_s - V|, normal (V - x_s) / |V - x_s|, the
+  // exact gradient of that distance (dg/dx_s = n, dg/dV = -n), which meets the
+  // flanks' gaps continuously on the cone's edges (there the foot is V and a
+  // sharp end's curve has the chord's tangent, smooth_segment.hpp). Without
+  // it a corner driven onto a notch's vertex went unresisted into the cone
+  // and was then pushed out by whatever face it met, deep: energy created.
+  // Keeps the vertex in f when it is nearer than the face found.
+  void reflex_vertex(const CandidateSlots& C, Index i, Index ns, NearestFace& f) const {
+    const BoundarySurface& S = c.surf;
+    for (Index k = C.slot_begin[i]; k < C.slot_begin[i + 1]; ++k) {
+      const Index s = C.item[k];
+      if (!sharp[s]) continue;  // the vertex at the start of s
+      const Index v = S.seg_a[s], a = S.seg_a[S.seg_prev[s]], b = S.seg_b[s];
+      const Real shift = c.periodic ? nearest_image(c.X[ns] - c.X[v], c.period) - (c.X[ns] - c.X[v]) : 0;
+      const Real px = c.X[ns] + shift - c.X[v], py = c.Y[ns] - c.Y[v];
+      const Real e1x = c.X[v] - c.X[a], e1y = c.Y[v] - c.Y[a];  // incoming flank
+      const Real e2x = c.X[b] - c.X[v], e2y = c.Y[b] - c.Y[v];  // outgoing flank
+      if (e1x * e2y - e1y * e2x >= 0) continue;                 // a left turn: convex (body on the left)
+      // Behind both feet (beyond the incoming flank's end, before the
+      // outgoing's start) and on the inner side of both flank lines (the
+      // outward normals are the right-hand perpendiculars (e_y, -e_x)).
+      if (!(px * e1x + py * e1y > 0 && px * e2x + py * e2y < 0)) continue;
+      if (!(px * e1y - py * e1x < 0 && px * e2y - py * e2x < 0)) continue;
+      const Real d = std::sqrt(px * px + py * py);
+      if (!(d > 0) || d >= f.best_abs) continue;
+      CurveProjection q;
+      q.ok = true;
+      q.t = 0;
+      q.gap = -d;
+      q.cx = c.X[v];
+      q.cy = c.Y[v];
+      q.nx = -px / d;
+      q.ny = -py / d;
+      q.tx = -q.ny;  // (nx, ny) is the right-hand perpendicular of (tx, ty)
+      q.ty = q.nx;
+      q.w[1] = 1;  // all of the reaction on the vertex node (node a of segment s)
+      f.best_abs = d;
+      f.best = q;
+      f.seg = s;
+      f.shift = shift;
+    }
+  }
+
   // Cheap bounds from the chord: the curve's offset from the chord along its
   // normal lies in [lo, hi] (curve_offset_range, smooth_segment.hpp), so an
   // accepted closest point has |gap| >= the distance from the chord gap to
@@ -133,6 +180,7 @@ struct SegmentSlot {
         near[k].lb = 1e300;  // done
       }
     }
+    if (may_touch) reflex_vertex(C, i, ns, f);
     return f;
   }
 
