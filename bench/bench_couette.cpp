@@ -52,7 +52,16 @@ struct Options {
   std::string runs = "out/bench";  // where runs it makes go (checkpoints, frames: not in bench/results)
   std::vector<std::string> sets;
   int threads = 1;
+  std::string command;  // as typed, for the write-up
 };
+
+// The load average over the last minute (/proc/loadavg; "unknown" elsewhere):
+// the run time is the machine's as shared.
+std::string load_average() {
+  std::ifstream f("/proc/loadavg");
+  std::string one;
+  return f >> one ? one : "unknown";
+}
 
 // A mean and its standard error.
 struct Value {
@@ -152,7 +161,7 @@ std::string model_name(const RunSummary& s) {
   return g.model == GrainModelKind::rigid ? "rigid" : "fem";
 }
 
-void write_header(std::ostream& f, const RunSummary& s) {
+void write_header(std::ostream& f, const RunSummary& s, const Options& o) {
   const json& sv = s.report.at("solver");
   const Real t_end = sv.at("time_reached").get<Real>();
   const json& win = s.report.at("walls").at("window");
@@ -168,7 +177,9 @@ void write_header(std::ostream& f, const RunSummary& s) {
     << num(sv.at("wall_seconds").get<Real>(), "%.0f") << " s wall on " << sv.value("threads", 0) << " thread(s), "
     << sv.value("cpu", "") << "; energy balance error " << num(s.report.at("energy").at("balance_error").get<Real>())
     << ". Errors are the standard errors of block means; \"in SE\" is |difference| / its standard error "
-       "(within errors: <= 2).\n\n";
+       "(within errors: <= 2).\n\nCommand: `"
+    << o.command << "`; written " << utc_date() << ", load average " << load_average() << " on " << cpu_model()
+    << " (the run time is the machine's as shared: other runs beside it).\n\n";
 }
 
 void write_profile_table(std::ostream& f, const RunSummary& s) {
@@ -364,6 +375,8 @@ int run_into(const std::string& config, const fs::path& dir, const Options& o) {
 
 int run_couette(const std::vector<std::string>& args) {
   Options o;
+  o.command = "build/granfem-bench couette";
+  for (const std::string& a : args) o.command += " " + a;
   if (!parse(args, o)) {
     std::fprintf(stderr,
                  "couette: usage: couette [--config PATH | --run DIR] [--set key=value]... [--threads N] "
@@ -384,7 +397,7 @@ int run_couette(const std::vector<std::string>& args) {
   if (o.out.empty()) return 0;
   fs::create_directories(o.out);
   std::ofstream f(fs::path(o.out) / "couette.md");
-  write_header(f, s);
+  write_header(f, s, o);
   write_profile_table(f, s);
   write_walls(f, s);
   write_steadiness(f, s);

@@ -49,6 +49,16 @@ TEST(FuzzCorpus, FrameInputsEndInAFrameOrARefusal) { EXPECT_GT(feed_all("frame",
 TEST(FuzzCorpus, CheckpointInputsEndInARestoreOrARefusal) {
   EXPECT_GT(feed_all("checkpoint", granfem::fuzz::checkpoint_input), 0);
 }
+
+// The run seeds must be what this granfem reads whole: a seed it refuses (a
+// new checkpoint layout or version, another config's key) starts every
+// mutation on the refusal path, and the readers' insides go unfuzzed. When
+// this fails, `make fuzz` has written fresh ones (build-fuzz/seed_run/) to
+// commit in their place.
+TEST(FuzzCorpus, RunSeedsAreReadWholeByThisVersion) {
+  EXPECT_EQ(feed(granfem::fuzz::checkpoint_input, corpus / "checkpoint" / "seed_run_step130.ckpt"), "");
+  EXPECT_EQ(feed(granfem::fuzz::frame_input, corpus / "frame" / "seed_run_step130.gfr"), "");
+}
 TEST(FuzzCorpus, OutlineInputsEndInARunOrARefusal) { EXPECT_GT(feed_all("outline", granfem::fuzz::outline_input), 0); }
 
 // Findings, each input in the corpus under the name of what it found.
