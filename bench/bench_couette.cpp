@@ -11,7 +11,7 @@
 //   - optional: a second run of the same cell (--compare, e.g. U = 0.25 m/s:
 //     in the rigid limit its u/U, T/U^2 and tau/(rho U^2) are the same), and the
 //     fidelity ladder's fem comparison (--fidelity, granfem-bench fidelity's
-//     JSON over a shorter window from a steady state) for the model used.
+//     JSON: both models from one state over a shorter window) for the model used.
 // "Within errors" is |difference| <= 2 standard errors (95 % for a normal
 // mean); the tables give the difference in standard errors so a reader can
 // judge at any other level.
@@ -247,15 +247,17 @@ void write_fidelity(std::ostream& f, const RunSummary& s, const std::string& fil
   std::ifstream in(file);
   const json rows = json::parse(in);
   const std::string name = model_name(s);
-  f << "## Against full FEM (`" << file << "`, a shorter window from a steady state)\n\n";
+  f << "## Against full FEM (`" << file << "`: both models from one state, over a shorter window)\n\n";
   for (const json& r : rows) {
     const std::string m = r.value("model", "");
     const std::string label = m == "modal" ? "modal K=" + std::to_string(r.value("K", 0)) : m;
     if (label != name) continue;
-    f << label << " against fem over " << r.value("window_s", 0.0) << " s after a " << r.value("spinup_s", 0.0)
-      << " s spin-up, relative differences +- combined standard error: u/U (largest bin) "
+    f << label << " against fem over " << r.value("window_s", 0.0) << " s from the state of a "
+      << r.value("spinup_s", 0.0) << " s spin-up with rigid grains (granfem-bench fidelity), differences +- "
+      << "combined standard error: u/U (largest bin, absolute) "
       << cell({r.value("error_u", NAN), r.value("error_u_se", NAN)}) << ", solid fraction "
-      << cell({r.value("error_solid_fraction", NAN), r.value("error_solid_fraction_se", NAN)}) << ", tau top "
+      << cell({r.value("error_solid_fraction", NAN), r.value("error_solid_fraction_se", NAN)})
+      << " (largest bin, absolute); relative: tau top "
       << cell({r.value("error_tau_top", NAN), r.value("error_tau_top_se", NAN)}) << ", sigma top "
       << cell({r.value("error_sigma_top", NAN), r.value("error_sigma_top_se", NAN)}) << ", kinetic energy "
       << cell({r.value("error_kinetic", NAN), r.value("error_kinetic_se", NAN)}) << "; speed-up "

@@ -168,10 +168,9 @@ TEST(CliWallOutputs, SteadyCouetteValidationConfigRunsWithTouchingAsperities) {
     EXPECT_NEAR(p["e"].get<double>(), 0.9, 1e-3) << p.dump();
     EXPECT_EQ(p["speed"].get<double>(), 1.0);
   }
-  // The grain model the fidelity ladder measured within its errors on this
-  // cell (bench/results/couette.md): modal, K = 8, every grain.
-  EXPECT_EQ(rep["solver"]["fidelity"]["grains"]["modal"], 72);
-  EXPECT_EQ(rep["solver"]["fidelity"]["modes_by_shape"]["round"], 8);
+  // Full FEM, the reference: no reduced model is within the fidelity
+  // ladder's tolerance on this cell (bench/results/couette.md).
+  EXPECT_EQ(rep["solver"]["fidelity"]["grains"]["fem"], 72);
   // U t / H: the top wall's 1 m/s over the gap 1.4927 in, at the time reached
   // (one rounding of each factor: 1e-15 relative).
   const double t = rep["solver"]["time_reached"].get<double>();
