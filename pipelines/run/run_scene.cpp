@@ -157,6 +157,40 @@ Step resume_from_newest_intact(const fs::path& folder, const std::string& key, M
   return -1;
 }
 
+// The event loop: one solver call per event, from the step of one event to
+// the next step that records something (a jump between contacts lands there
+// at the latest), with the contact pair resultants recorded by the step that
+// lands on a frame drawing force chains. SIGTERM / SIGINT (interrupt.hpp):
+// the advance ends after the step it is in, a checkpoint of it is written and
+// Interrupted thrown. Returns the steps solved here that lie at or before the
+// restored checkpoint's step: 0 by construction (the report proves it).
+Step run_events(ExplicitSolver& solver, RunRecorder& recorder, const Plan& plan, const config::RunConfig& c,
+                Step resume_step, Progress& progress, std::string& doing) {
+  Step steps_replayed = 0;
+  bool restored_step = resume_step >= 0;  // its samples, frames, checkpoint are in the checkpoint
+  const auto stop = [] { return interrupt_signal() != 0; };
+  // A checkpoint between two events continues that event's advance.
+  if (resume_step > 0 && plan.next_event(resume_step - 1) != resume_step) solver.continue_interrupted_advance();
+  bool interrupted = false;
+  for (;;) {
+    const Step k = solver.step_count();
+    if (!restored_step) recorder.record(k);  // nothing is due at a step between events
+    restored_step = false;
+    if (k >= plan.last_step) break;
+    if ((interrupted = stop())) break;
+    const Step next = plan.next_event(k);
+    if (k < resume_step) steps_replayed += std::min(next, resume_step) - k;
+    solver.advance_to(
+        next, plan.chains_due(next, c.outputs), [&](Step n) { progress.update(n); }, stop);
+  }
+  if (interrupted) {
+    doing = "writing the checkpoint of an interrupted run";
+    const std::string checkpoint = recorder.checkpoint_now(solver.step_count());
+    throw Interrupted(interrupt_signal(), solver.step_count(), solver.time(), checkpoint);
+  }
+  return steps_replayed;
+}
+
 // The solve stage. Fills r; throws on failure (the caller reports it), after
 // writing whatever was recorded so far (histories, frames index).
 void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, const std::string& key,
@@ -203,43 +237,16 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
     resume_step = resume_from_newest_intact(dir / c.outputs.checkpoints.folder, key, model, solver, recorder, damaged);
   }
 
-  const Step last = plan.last_step;
   // The rate counts the steps this process solves (a resumed run's from its checkpoint).
-  Progress progress(label, solver.step_count(), last, solver.dt(), opt.quiet);
+  Progress progress(label, solver.step_count(), plan.last_step, solver.dt(), opt.quiet);
   t0 = Clock::now();
-  const Step updates0 = solver.counters().element_updates;
-  const Step steps0 = solver.step_count();
-  // Steps solved here that lie at or before the restored checkpoint's step: 0
-  // by construction (the report proves it; the replay era solved them all).
-  Step steps_replayed = 0;
-  bool restored_step = resume_step >= 0;  // its samples, frames, checkpoint are in the checkpoint
-  // One solver call per event: from the step of one event to the next step
-  // that records something (a jump between contacts lands there at the
-  // latest), with the contact pair resultants recorded by the step that lands
-  // on a frame drawing force chains.
+  SolveTotals totals;
+  totals.updates0 = solver.counters().element_updates;
+  totals.steps0 = solver.step_count();
+  totals.resume_step = resume_step;
   doing = "solving";
-  // SIGTERM / SIGINT (interrupt.hpp): the advance ends after the step it is
-  // in. A checkpoint between two events continues that event's advance.
-  const auto stop = [] { return interrupt_signal() != 0; };
-  if (resume_step > 0 && plan.next_event(resume_step - 1) != resume_step) solver.continue_interrupted_advance();
-  bool interrupted = false;
   try {
-    for (;;) {
-      const Step k = solver.step_count();
-      if (!restored_step) recorder.record(k);  // nothing is due at a step between events
-      restored_step = false;
-      if (k >= last) break;
-      if ((interrupted = stop())) break;
-      const Step next = plan.next_event(k);
-      if (k < resume_step) steps_replayed += std::min(next, resume_step) - k;
-      solver.advance_to(
-          next, plan.chains_due(next, c.outputs), [&](Step n) { progress.update(n); }, stop);
-    }
-    if (interrupted) {
-      doing = "writing the checkpoint of an interrupted run";
-      const std::string checkpoint = recorder.checkpoint_now(solver.step_count());
-      throw Interrupted(interrupt_signal(), solver.step_count(), solver.time(), checkpoint);
-    }
+    totals.steps_replayed = run_events(solver, recorder, plan, c, resume_step, progress, doing);
   } catch (...) {
     try {
       recorder.flush(true);
@@ -256,17 +263,11 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
   }
   doing = "writing the solver report";
   progress.finish(solver.step_count());
-  const double wall = seconds_since(t0);
-  r.stages["solve_seconds"] = wall;
+  totals.wall_s = seconds_since(t0);
+  r.stages["solve_seconds"] = totals.wall_s;
   recorder.flush(true);
 
   solver.update_energy();
-  SolveTotals totals;
-  totals.wall_s = wall;
-  totals.updates0 = updates0;
-  totals.steps0 = steps0;
-  totals.resume_step = resume_step;
-  totals.steps_replayed = steps_replayed;
   totals.frames_recorded = recorder.frames_recorded();
   totals.history_von_mises_cost = recorder.history_von_mises_cost();
   solver_report(solver, c, totals, r.solver, r.energy, r.contact, r.counters);
