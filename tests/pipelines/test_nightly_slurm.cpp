@@ -5,11 +5,13 @@
 // fields aside), a second night re-solves nothing, and a failing run is named
 // with a non-zero exit code. Where the cluster cannot start the test fails
 // with the script's reason: it never skips. A task whose node fails is
-// retried once and resumes to the same bytes; a signal to a nightly waiting
+// retried once and resumes to the same bytes, one past its time limit is
+// retried once and resumes to its end; a signal to a nightly waiting
 // on Slurm cancels the array and names the runs it stopped.
 #include <unistd.h>
 
 #include <cstdlib>
+#include <functional>
 
 #include "nightly_helpers.hpp"
 
@@ -117,14 +119,56 @@ TEST(NightlySlurm, OneJobArrayOfThreeTasksGivesTheLocalBytesReSolvesNothingTheSe
   EXPECT_EQ(r.err.find("submitting them once more"), std::string::npos) << r.err;
 }
 
+// A night of one long run through Slurm whose task is made to end outside
+// its run once its first checkpoint is on disk (end_task, given the task's
+// job id), until Slurm shows `state` (at most wait_seconds). [out] code: the nightly's exit code;
+// err: its log. Returns whether the task ran and ended so.
+bool night_with_a_task_ended(const TempDir& d, const fs::path& out,
+                             const std::function<void(const std::string&)>& end_task, const std::string& state,
+                             int& code, std::string& err, int wait_seconds = 90) {
+  const pid_t night =
+      start_granfem({"nightly", (d.path / "cfg").string(), "--out", out.string(), "--scheduler", "slurm", "--quiet"},
+                    d.path / "log_slurm");
+  const bool running = wait_until([&] { return has_checkpoint(out / "long/checkpoints"); }, 120);
+  if (running) end_task(read_json(out / ".nightly/slurm/job.json")["job_ids"][0].get<std::string>() + "_0");
+  const bool ended =
+      running &&
+      wait_until([&] { return shell_output("scontrol -o show job").find("JobState=" + state) != std::string::npos; },
+                 wait_seconds);
+  if (shell_output("sinfo -h -n " + SlurmCluster::node() + " -o %T").find("down") != std::string::npos)
+    shell_output("scontrol update NodeName=" + SlurmCluster::node() + " State=RESUME");
+  code = exit_code_of(night);
+  err = read_text(d.path / "log_slurm");
+  if (!ended) err += "\nscontrol: " + shell_output("scontrol -o show job");
+  return ended;
+}
+
+// What every retried night shows: two arrays, the night's and the retry's,
+// the retry resuming the run to its end.
+void expect_retried_once_and_resumed(const fs::path& out, const std::string& err) {
+  const json job = read_json(out / ".nightly/slurm/job.json");
+  ASSERT_EQ(job["job_ids"].size(), 2u) << job.dump();
+  EXPECT_TRUE(job["retried"].get<bool>());
+  EXPECT_EQ(job["indices"][1], json::array({0}));
+  EXPECT_NE(err.find("1 task(s) ended outside their run (node failure, time limit): submitting them once more"),
+            std::string::npos)
+      << err;
+  const std::string retry_log = read_text(out / ".nightly/slurm" / (job["job_ids"][1].get<std::string>() + "_0.log"));
+  EXPECT_NE(retry_log.find("long: ok; solved (--resume)"), std::string::npos) << retry_log;
+  const json n = read_json(out / "nightly.json");
+  EXPECT_EQ(n["configs"][0]["status"], "ok");
+  EXPECT_EQ(n["solved"], 1);
+  EXPECT_GT(read_json(out / "long/report.json")["solver"]["resumed_from_step"].get<long long>(), 0);
+}
+
 TEST(NightlySlurm, ATaskWhoseNodeFailsIsRetriedOnceAndResumesToTheBytesOfTheLocalNight) {
   TempDir d;
   const SlurmCluster cluster(d.path / "cluster");
   ASSERT_TRUE(cluster.up) << "the single-node Slurm cluster did not start: " << cluster.start_log;
   d.write("cfg/long.json", tiny_with(kLongRun));
   const fs::path local = d.path / "local", slurm = d.path / "slurm";
-  Result r = granfem("nightly " + (d.path / "cfg").string() + " --out " + local.string() + " --quiet",
-                     d.path / "log_local");
+  Result r =
+      granfem("nightly " + (d.path / "cfg").string() + " --out " + local.string() + " --quiet", d.path / "log_local");
   ASSERT_EQ(r.code, 0) << r.err;
 
   // The node fails under the running task (its first checkpoint is on disk):
@@ -132,45 +176,20 @@ TEST(NightlySlurm, ATaskWhoseNodeFailsIsRetriedOnceAndResumesToTheBytesOfTheLoca
   // answering, and the task ends NODE_FAIL, its run stopped mid-way. The node
   // comes back (slurm_local.sh's ReturnToService=2 returns it once slurmd
   // registers; RESUME where it is still down) for the retry to run on.
-  const pid_t night = start_granfem({"nightly", (d.path / "cfg").string(), "--out", slurm.string(), "--scheduler",
-                                     "slurm", "--quiet"},
-                                    d.path / "log_slurm");
-  const bool running = wait_until([&] { return has_checkpoint(slurm / "long/checkpoints"); }, 120);
-  const std::string node = SlurmCluster::node();
-  if (running) shell_output("scontrol update NodeName=" + node + " State=DOWN Reason=granfem-test");
-  const bool failed = running && wait_until(
-                                     [&] {
-                                       return shell_output("scontrol -o show job").find("JobState=NODE_FAIL") !=
-                                              std::string::npos;
-                                     },
-                                     60);
-  if (shell_output("sinfo -h -n " + node + " -o %T").find("down") != std::string::npos)
-    shell_output("scontrol update NodeName=" + node + " State=RESUME");
-  const int code = exit_code_of(night);
-  r.err = read_text(d.path / "log_slurm");
-  ASSERT_TRUE(running) << "no checkpoint of the task appeared: " << r.err;
-  ASSERT_TRUE(failed) << "the task did not end NODE_FAIL: " << shell_output("scontrol -o show job");
+  int code = 0;
+  const bool failed = night_with_a_task_ended(
+      d, slurm,
+      [](const std::string&) {
+        shell_output("scontrol update NodeName=" + SlurmCluster::node() + " State=DOWN Reason=granfem-test");
+      },
+      "NODE_FAIL", code, r.err);
+  ASSERT_TRUE(failed) << "the task did not end NODE_FAIL: " << r.err;
   ASSERT_EQ(code, 0) << r.err;
-
-  // Two arrays: the night's and the retry's, the retry resuming.
-  const json job = read_json(slurm / ".nightly/slurm/job.json");
-  ASSERT_EQ(job["job_ids"].size(), 2u) << job.dump();
-  EXPECT_TRUE(job["retried"].get<bool>());
-  EXPECT_EQ(job["indices"][1], json::array({0}));
-  EXPECT_NE(r.err.find("1 task(s) ended outside their run (node failure, time limit): submitting them once more"),
-            std::string::npos)
-      << r.err;
-  const std::string retry_log =
-      read_text(slurm / ".nightly/slurm" / (job["job_ids"][1].get<std::string>() + "_0.log"));
-  EXPECT_NE(retry_log.find("long: ok; solved (--resume)"), std::string::npos) << retry_log;
-  const json n = read_json(slurm / "nightly.json");
-  EXPECT_EQ(n["configs"][0]["status"], "ok");
-  EXPECT_EQ(n["solved"], 1);
+  expect_retried_once_and_resumed(slurm, r.err);
   // The resumed run wrote the bytes of the uninterrupted one (checkpoints,
   // histories, report and solve stamp, the resume bookkeeping aside). One
   // file more: the checkpoint the first attempt wrote at the step Slurm's
   // SIGTERM stopped it, between two scheduled ones.
-  EXPECT_GT(read_json(slurm / "long/report.json")["solver"]["resumed_from_step"].get<long long>(), 0);
   std::vector<fs::path> extra;
   for (const auto& e : fs::directory_iterator(slurm / "long/checkpoints"))
     if (!fs::exists(local / "long/checkpoints" / e.path().filename())) extra.push_back(e.path());
@@ -178,6 +197,36 @@ TEST(NightlySlurm, ATaskWhoseNodeFailsIsRetriedOnceAndResumesToTheBytesOfTheLoca
   EXPECT_EQ(extra[0].extension(), ".ckpt");
   fs::remove(extra[0]);
   expect_same_outputs(local, slurm, true);
+}
+
+// A task that outlives its time limit: Slurm ends it TIMEOUT (SIGTERM, then
+// KillWait later SIGKILL: the run writes its checkpoint on the first), and
+// the night retries it once with the limit it asked for, resuming. The limit
+// is lowered under the running task to Slurm's smallest, one minute
+// (`scontrol update TimeLimit=1`, as an operator would; slurmctld enforces
+// limits on a periodic check, up to about 30 s late), for a run of about
+// 100 s alone: it is past its limit before it can end, at any load.
+TEST(NightlySlurm, ATaskPastItsTimeLimitIsRetriedOnceAndResumesToItsEnd) {
+  TempDir d;
+  const SlurmCluster cluster(d.path / "cluster");
+  ASSERT_TRUE(cluster.up) << "the single-node Slurm cluster did not start: " << cluster.start_log;
+  d.write("cfg/long.json", tiny_with(R"({"solver": {"t_end": "1000 ms", "threads": 1},
+      "outputs": {"plots": false, "histories": {"every": "0.05 ms"}, "checkpoints": {"every": "1 ms"}}})"));
+  const fs::path out = d.path / "slurm";
+  int code = 0;
+  std::string err;
+  const bool timed_out = night_with_a_task_ended(
+      d, out, [](const std::string& task) { shell_output("scontrol update JobId=" + task + " TimeLimit=1"); },
+      "TIMEOUT", code, err, 180);
+  ASSERT_TRUE(timed_out) << "the task did not end TIMEOUT: " << err;
+  ASSERT_EQ(code, 0) << err;
+  expect_retried_once_and_resumed(out, err);
+  // The first attempt: Slurm cancelled it for its limit, and the run stopped
+  // on the SIGTERM with a checkpoint ("interrupted"), which the retry resumed.
+  const json job = read_json(out / ".nightly/slurm/job.json");
+  const std::string first_log = read_text(out / ".nightly/slurm" / (job["job_ids"][0].get<std::string>() + "_0.log"));
+  EXPECT_NE(first_log.find("DUE TO TIME LIMIT"), std::string::npos) << first_log;
+  EXPECT_NE(first_log.find("long: interrupted"), std::string::npos) << first_log;
 }
 
 TEST(NightlySlurm, ASignalToTheNightlyCancelsTheArrayAndNamesTheRunsItStoppedAndThoseItKeptFromStarting) {
