@@ -144,6 +144,17 @@ std::unique_ptr<ExplicitSolver> make_solver(Model& m, const Choice& c, SolverSet
 
 // ---- one measurement ---------------------------------------------------------
 
+// What every problem records of its run: wall and CPU time since (w0, c0),
+// steps, the step, the added mass and the elements.
+void record_run(Result& r, const ExplicitSolver& s, const Model& m, Clock::time_point w0, double c0) {
+  r.wall_s = seconds_since(w0);
+  r.cpu_s = cpu_seconds() - c0;
+  r.steps = s.step_count();
+  r.dt = s.dt();
+  r.added_mass = s.added_mass_fraction();
+  r.elements = m.n_elements();
+}
+
 Real body_mass(const Model& m, Index b) {
   Real s = 0;
   for (Index i = m.bodies[b].node_begin; i < m.bodies[b].node_end; ++i) s += m.nodes.mass[i];
@@ -199,12 +210,7 @@ Result impact(const Choice& c, const std::string& problem, Real vt, Real mu, Rea
     if (first >= 0 && !touching && n - last > (last - first) + 100) break;
     if (first < 0 && n > 200000) break;
   }
-  r.wall_s = seconds_since(w0);
-  r.cpu_s = cpu_seconds() - c0;
-  r.steps = s->step_count();
-  r.dt = s->dt();
-  r.added_mass = s->added_mass_fraction();
-  r.elements = m.n_elements();
+  record_run(r, *s, m, w0, c0);
   if (first < 0 || last - first < 3) {
     r.ok = false;
     r.failure = "contact not resolved";
@@ -346,12 +352,7 @@ Result hertz(const Choice& c, int h_div) {
   s->von_mises(vm);
   const Real vm_fe = *std::max_element(vm.begin(), vm.end());
   const Real vm_h = hertz_axis_von_mises_max(nu) * p0_h;
-  r.wall_s = seconds_since(w0);
-  r.cpu_s = cpu_seconds() - c0;
-  r.steps = s->step_count();
-  r.dt = s->dt();
-  r.added_mass = s->added_mass_fraction();
-  r.elements = m.n_elements();
+  record_run(r, *s, m, w0, c0);
   const Real ea = std::abs(a_fe / a_h - 1), ep = std::abs(p0_fe / p0_h - 1), ev = std::abs(vm_fe / vm_h - 1);
   r.error = std::max({ea, ep, ev});
   r.figures = {{"half_width_error", ea},
@@ -412,12 +413,7 @@ Result grain_contact_stress(const Choice& c) {
   const Real estar = 210e9 / (1 - 0.294 * 0.294);
   const Real p0 = std::sqrt(f * estar / (pi * R));
   const Real vm_h = hertz_axis_von_mises_max(0.294) * p0;
-  r.wall_s = seconds_since(w0);
-  r.cpu_s = cpu_seconds() - c0;
-  r.steps = s->step_count();
-  r.dt = s->dt();
-  r.elements = m.n_elements();
-  r.added_mass = s->added_mass_fraction();
+  record_run(r, *s, m, w0, c0);
   r.error = std::abs(vm_fe / vm_h - 1);
   r.figures = {{"vm_max_over_hertz", vm_fe / vm_h},
                {"force_N_per_m", f},
@@ -472,12 +468,7 @@ Result wave(const Choice& c, Index nx) {
     v_prev = v;
     t_prev = t;
   }
-  r.wall_s = seconds_since(w0);
-  r.cpu_s = cpu_seconds() - c0;
-  r.steps = s->step_count();
-  r.dt = s->dt();
-  r.elements = model.n_elements();
-  r.added_mass = s->added_mass_fraction();
+  record_run(r, *s, model, w0, c0);
   if (t_arrival < 0) {
     r.ok = false;
     r.failure = "front never arrived";
@@ -552,12 +543,7 @@ Result shear_cell(const Choice& c, Real window, Real sample, CellHistory& h) {
     }
   }
   for (int b = 0; b < bins; ++b) h.profile.push_back(mass[b] > 0 ? mom[b] / mass[b] / kCellSpeed : 0);
-  r.wall_s = seconds_since(w0);
-  r.cpu_s = cpu_seconds() - c0;
-  r.steps = s->step_count();
-  r.dt = s->dt();
-  r.elements = m.n_elements();
-  r.added_mass = s->added_mass_fraction();
+  record_run(r, *s, m, w0, c0);
   r.figures = {{"balance_error", s->energy().balance_error()},
                {"max_penetration_rel", s->contact()->stats().max_penetration_rel}};
   return r;
