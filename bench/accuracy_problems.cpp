@@ -30,6 +30,7 @@
 #include "solver/scene/scene_spec.hpp"
 #include "solver/time/explicit_solver.hpp"
 #include "tests/support/hertz_reference.hpp"
+#include "tests/support/hertz_segment.hpp"
 
 namespace granfem::bench::accuracy {
 
@@ -271,7 +272,6 @@ Result impact_oblique(const Choice& c) {
 }
 
 // ---- Hertz: refined cylinder segment on a rigid flat (test_hertz.cpp) --------
-using hertz::graded;
 
 Real hertz_axis_von_mises_max(Real nu) {  // per p0 (Johnson eq. 4.49), depths 1e-4 a ... 3 a
   Real depth = 0;
@@ -284,38 +284,10 @@ Result hertz(const Choice& c, int h_div) {
   r.c = c;
   r.resolution = "h = a/" + std::to_string(h_div);
   const Real R = 0.01, nu = 0.3, a_design = 0.02 * R, h = a_design / h_div;
-  const Real W = 0.6 * R, H = 0.6 * R;
-  Model m;
-  m.materials = {LinearElastic{210e9, nu, 7850.0}};
-  const std::vector<Real> half = graded(h, 2.0 * a_design, W, 1.15);
-  std::vector<Real> xs;
-  for (std::size_t i = half.size(); i-- > 1;) xs.push_back(-half[i]);
-  for (Real v : half) xs.push_back(v);
-  const std::vector<Real> ds = graded(h, 1.6 * a_design, H, 1.15);
-  const Index nx = static_cast<Index>(xs.size()), ny = static_cast<Index>(ds.size());
-  Body body;
-  for (Index j = 0; j < ny; ++j)
-    for (Index i = 0; i < nx; ++i) {
-      const Real yb = R - std::sqrt(R * R - xs[i] * xs[i]);
-      m.nodes.add(xs[i], yb + ds[j] * (H - yb) / H, 0);
-    }
-  body.node_end = m.nodes.n_nodes();
-  ElementBlock blk;
-  blk.kind = c.kind == ElementKind::tri3 ? ElementKind::quad4_1pt : c.kind;
-  blk.material = 0;
-  for (Index j = 0; j + 1 < ny; ++j)
-    for (Index i = 0; i + 1 < nx; ++i) {
-      const Index n0 = j * nx + i;
-      blk.conn.insert(blk.conn.end(), {n0, n0 + 1, n0 + 1 + nx, n0 + nx});
-      blk.body.push_back(0);
-    }
-  body.elem_end = blk.n_elements();
-  m.blocks.push_back(blk);
-  m.bodies.push_back(body);
-  for (Index i = 0; i < nx; ++i) m.prescribed.push_back({(ny - 1) * nx + i, true, true, 0, 0});
-  RigidWall flat;
-  flat.name = "bottom";
-  m.walls.push_back(flat);
+  hertz::Segment seg =
+      hertz::cylinder_segment(R, nu, a_design, h, c.kind == ElementKind::tri3 ? ElementKind::quad4_1pt : c.kind);
+  Model& m = seg.model;
+  const Index nx = seg.nx;
   const Real travel = 1.3e-5, t_ramp = 3e-6, t_hold = 3e-6;
   SolverSettings ss = solver_settings(c);
   ss.damping_alpha = 3e6;
@@ -347,7 +319,7 @@ Result hertz(const Choice& c, int h_div) {
   const Real estar = 210e9 / (1 - nu * nu);
   const Real a_h = std::sqrt(4 * f_sum * R / (pi * estar)), p0_h = 2 * f_sum / (pi * a_h);
   const Real a_fe = 2 * std::sqrt(fx2 / f_sum);
-  const Real p0_fe = probe.nodes.fy[centre] / (0.5 * (xs[centre + 1] - xs[centre - 1]));
+  const Real p0_fe = probe.nodes.fy[centre] / (0.5 * (m.nodes.x0[centre + 1] - m.nodes.x0[centre - 1]));
   std::vector<Real> vm;
   s->von_mises(vm);
   const Real vm_fe = *std::max_element(vm.begin(), vm.end());

@@ -29,6 +29,7 @@
 #include "solver/contact/contact_system.hpp"
 #include "solver/time/explicit_solver.hpp"
 #include "tests/support/hertz_reference.hpp"
+#include "tests/support/hertz_segment.hpp"
 #include "tests/verification/contact_test_support.hpp"
 
 namespace granfem {
@@ -38,8 +39,6 @@ constexpr Real R = 0.01;             // cylinder radius [m]
 constexpr Real E = 210e9;            // [Pa]
 constexpr Real nu = 0.3;             // Johnson's tabulated case
 constexpr Real a_design = 0.02 * R;  // half-width the load is designed for [m]
-
-using hertz::graded;
 
 // Von Mises on the axis per p0 (Johnson eq. 4.49) and its maximum over
 // depth ([out] depth / a), in steps of 1e-5 a.
@@ -56,48 +55,12 @@ struct HertzResult {
 };
 
 HertzResult run_hertz(Real h) {
-  // Block size 30 a_design: the traction-free sides perturb the half-space
-  // field by O(a / W) (measured: von Mises peak +6 % at W = 0.3 R, +3 % at 0.6 R).
-  const Real W = 0.6 * R, H = 0.6 * R;
-  Model m = contact_test::steel_model(nu);
-  // Columns symmetric about x = 0 (a node on the axis), rows from the bottom.
-  const std::vector<Real> half = graded(h, 2.0 * a_design, W, 1.15);
-  std::vector<Real> xs;
-  for (std::size_t i = half.size(); i-- > 1;) xs.push_back(-half[i]);
-  for (Real v : half) xs.push_back(v);
-  const std::vector<Real> ds = graded(h, 1.6 * a_design, H, 1.15);
-  const Index nx = static_cast<Index>(xs.size()), ny = static_cast<Index>(ds.size());
-  Body body;
-  body.node_begin = 0;
-  for (Index j = 0; j < ny; ++j)
-    for (Index i = 0; i < nx; ++i) {
-      const Real x = xs[i];
-      const Real yb = R - std::sqrt(R * R - x * x);  // the cylinder's surface
-      m.nodes.add(x, yb + ds[j] * (H - yb) / H, 0);
-    }
-  body.node_end = m.nodes.n_nodes();
-  ElementBlock blk;
-  blk.kind = ElementKind::quad4_1pt;
-  blk.material = 0;
-  for (Index j = 0; j + 1 < ny; ++j)
-    for (Index i = 0; i + 1 < nx; ++i) {
-      const Index n0 = j * nx + i;
-      blk.conn.insert(blk.conn.end(), {n0, n0 + 1, n0 + 1 + nx, n0 + nx});
-      blk.body.push_back(0);
-    }
-  body.block = 0;
-  body.elem_begin = 0;
-  body.elem_end = blk.n_elements();
-  m.blocks.push_back(blk);
-  m.bodies.push_back(body);
-  for (Index i = 0; i < nx; ++i) m.prescribed.push_back({(ny - 1) * nx + i, true, true, 0, 0});  // clamped top
-  RigidWall flat;
-  flat.name = "bottom";
-  flat.px = 0;
-  flat.py = 0;
-  flat.nx = 0;
-  flat.ny = 1;
-  m.walls.push_back(flat);
+  // Block size 30 a_design (hertz_segment.hpp): the traction-free sides
+  // perturb the half-space field by O(a / W) (measured: von Mises peak +6 % at
+  // W = 0.3 R, +3 % at 0.6 R).
+  hertz::Segment seg = hertz::cylinder_segment(R, nu, a_design, h, ElementKind::quad4_1pt);
+  Model& m = seg.model;
+  const Index nx = seg.nx;
 
   // Wall travel that gives a ~ a_design (calibrated once; the checks use the
   // measured force, so only the fine zone's coverage depends on it).
@@ -143,10 +106,10 @@ HertzResult run_hertz(Real h) {
     fx2 += f * x * x;
   }
   const Index centre = nx / 2;
-  EXPECT_EQ(xs[centre], 0.0);
+  EXPECT_EQ(m.nodes.x0[centre], 0.0);
   r.force = f_sum;
   r.a_fe = 2 * std::sqrt(fx2 / f_sum);
-  r.p0_fe = probe.nodes.fy[centre] / (0.5 * (xs[centre + 1] - xs[centre - 1]));
+  r.p0_fe = probe.nodes.fy[centre] / (0.5 * (m.nodes.x0[centre + 1] - m.nodes.x0[centre - 1]));
   const Real estar = E / (1 - nu * nu);
   r.a_hertz = std::sqrt(4 * f_sum * R / (pi * estar));
   r.p0_hertz = 2 * f_sum / (pi * r.a_hertz);
