@@ -8,8 +8,9 @@
 //     and the momentum balance tau_top - tau_bottom with its standard error;
 //   - the kinetic energy per grain over m U^2 and its drift over the window;
 //   - the run time, steps, step and grain model;
-//   - optional: a second run of the same cell (--compare, e.g. U = 0.25 m/s:
-//     in the rigid limit its u/U, T/U^2 and tau/(rho U^2) are the same), and the
+//   - optional: other runs of the same cell (--compare, repeatable: at U = 0.25
+//     m/s, whose u/U, T/U^2 and tau/(rho U^2) the rigid limit makes the same; with
+//     another grain model, whose difference is that model's error), and the
 //     fidelity ladder's fem comparison (--fidelity, granfem-bench fidelity's
 //     JSON: both models from one state over a shorter window) for the model used.
 // "Within errors" is |difference| <= 2 standard errors (95 % for a normal
@@ -48,8 +49,9 @@ namespace fs = std::filesystem;
 
 struct Options {
   std::string config = "configs/validation/couette_steady.json";
-  std::string run, compare, compare_config, fidelity, out;
-  std::string runs = "out/bench";  // where runs it makes go (checkpoints, frames: not in bench/results)
+  std::string run, compare_config, fidelity, out;
+  std::vector<std::string> compare;  // runs of the same cell to difference against the run
+  std::string runs = "out/bench";    // where runs it makes go (checkpoints, frames: not in bench/results)
   std::vector<std::string> sets;
   int threads = 1;
   std::string command;  // as typed, for the write-up
@@ -224,8 +226,11 @@ void write_steadiness(std::ostream& f, const RunSummary& s) {
 }
 
 void write_compare(std::ostream& f, const RunSummary& s, const RunSummary& c) {
-  f << "## Rigid limit: against `" << c.dir.string() << "` (U = " << num(c.U) << " m/s, "
-    << num(c.U * c.report.at("solver").at("time_reached").get<Real>() / c.H, "%.0f") << " strain units)\n\n"
+  // Another speed: the rigid limit's check; another model: its error.
+  const char* what = std::abs(c.U - s.U) > 1e-12 * s.U ? "Rigid limit" : "Grain model";
+  f << "## " << what << ": `" << c.dir.string() << "` (U = " << num(c.U) << " m/s, "
+    << num(c.U * c.report.at("solver").at("time_reached").get<Real>() / c.H, "%.0f") << " strain units, "
+    << model_name(c) << ") less this run\n\n"
     << "| y/H | d(u/U) | in SE | d(T/U^2) | in SE | d(solid fraction) | in SE |\n|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < s.bins.size() && i < c.bins.size(); ++i) {
     const Value du = c.bins[i].u - s.bins[i].u, dt = c.bins[i].temperature - s.bins[i].temperature,
@@ -346,7 +351,7 @@ bool parse(const std::vector<std::string>& args, Options& o) {
     else if (k == "--run")
       o.run = v;
     else if (k == "--compare")
-      o.compare = v;
+      o.compare.push_back(v);
     else if (k == "--compare-config")
       o.compare_config = v;
     else if (k == "--fidelity")
@@ -391,8 +396,8 @@ int run_couette(const std::vector<std::string>& args) {
     if (const int rc = run_into(o.config, o.run, o); rc != 0) return rc;
   }
   if (o.compare.empty() && !o.compare_config.empty()) {
-    o.compare = (fs::path(o.runs) / fs::path(o.compare_config).stem()).string();
-    if (const int rc = run_into(o.compare_config, o.compare, o); rc != 0) return rc;
+    o.compare.push_back((fs::path(o.runs) / fs::path(o.compare_config).stem()).string());
+    if (const int rc = run_into(o.compare_config, o.compare.back(), o); rc != 0) return rc;
   }
   const RunSummary s = load_run(o.run);
   std::printf("%s\n", summary_json(s).c_str());
@@ -403,7 +408,7 @@ int run_couette(const std::vector<std::string>& args) {
   write_profile_table(f, s);
   write_walls(f, s);
   write_steadiness(f, s);
-  if (!o.compare.empty()) write_compare(f, s, load_run(o.compare));
+  for (const std::string& c : o.compare) write_compare(f, s, load_run(c));
   if (!o.fidelity.empty()) write_fidelity(f, s, o.fidelity);
   write_csv(fs::path(o.out) / "couette.csv", s);
   write_plot(fs::path(o.out) / "couette.png", s);
