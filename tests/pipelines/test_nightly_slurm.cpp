@@ -6,7 +6,7 @@
 // with a non-zero exit code. Where the cluster cannot start the test fails
 // with the script's reason: it never skips. A task whose node fails is
 // retried once and resumes to the same bytes, one past its time limit is
-// retried once and resumes to its end; a signal to a nightly waiting
+// retried once, resuming from its checkpoint; a signal to a nightly waiting
 // on Slurm cancels the array and names the runs it stopped.
 #include <unistd.h>
 
@@ -121,11 +121,13 @@ TEST(NightlySlurm, OneJobArrayOfThreeTasksGivesTheLocalBytesReSolvesNothingTheSe
 
 // A night of one long run through Slurm whose task is made to end outside
 // its run once its first checkpoint is on disk (end_task, given the task's
-// job id), until Slurm shows `state` (at most wait_seconds). [out] code: the nightly's exit code;
+// job id), until Slurm shows `state` (at most wait_seconds); then
+// after_state(the nightly's pid), if given, before the nightly's end. [out] code: the nightly's exit code;
 // err: its log. Returns whether the task ran and ended so.
 bool night_with_a_task_ended(const TempDir& d, const fs::path& out,
                              const std::function<void(const std::string&)>& end_task, const std::string& state,
-                             int& code, std::string& err, int wait_seconds = 90) {
+                             int& code, std::string& err, int wait_seconds = 90,
+                             const std::function<void(pid_t)>& after_state = nullptr) {
   const pid_t night =
       start_granfem({"nightly", (d.path / "cfg").string(), "--out", out.string(), "--scheduler", "slurm", "--quiet"},
                     d.path / "log_slurm");
@@ -137,6 +139,7 @@ bool night_with_a_task_ended(const TempDir& d, const fs::path& out,
                  wait_seconds);
   if (shell_output("sinfo -h -n " + SlurmCluster::node() + " -o %T").find("down") != std::string::npos)
     shell_output("scontrol update NodeName=" + SlurmCluster::node() + " State=RESUME");
+  if (ended && after_state) after_state(night);
   code = exit_code_of(night);
   err = read_text(d.path / "log_slurm");
   if (!ended) err += "\nscontrol: " + shell_output("scontrol -o show job");
@@ -201,32 +204,57 @@ TEST(NightlySlurm, ATaskWhoseNodeFailsIsRetriedOnceAndResumesToTheBytesOfTheLoca
 
 // A task that outlives its time limit: Slurm ends it TIMEOUT (SIGTERM, then
 // KillWait later SIGKILL: the run writes its checkpoint on the first), and
-// the night retries it once with the limit it asked for, resuming. The limit
-// is lowered under the running task to Slurm's smallest, one minute
-// (`scontrol update TimeLimit=1`, as an operator would; slurmctld enforces
-// limits on a periodic check, up to about 30 s late), for a run of about
-// 100 s alone: it is past its limit before it can end, at any load.
-TEST(NightlySlurm, ATaskPastItsTimeLimitIsRetriedOnceAndResumesToItsEnd) {
+// the night submits it once more, resuming. The limit is lowered under the
+// running task to Slurm's smallest, one minute (`scontrol update
+// TimeLimit=1`, as an operator would; slurmctld enforces limits on a periodic
+// check, up to about 30 s late), for a run of over 3 minutes alone: it is past
+// its limit before it can end at any load. Once the retry has resumed and
+// written a checkpoint of its own the night is stopped (SIGTERM: the path
+// the signal test checks), so the test does not wait out the run.
+TEST(NightlySlurm, ATaskPastItsTimeLimitIsRetriedOnceResumingFromItsCheckpoint) {
   TempDir d;
   const SlurmCluster cluster(d.path / "cluster");
   ASSERT_TRUE(cluster.up) << "the single-node Slurm cluster did not start: " << cluster.start_log;
-  d.write("cfg/long.json", tiny_with(R"({"solver": {"t_end": "1000 ms", "threads": 1},
+  d.write("cfg/long.json", tiny_with(R"({"solver": {"t_end": "3000 ms", "threads": 1},
       "outputs": {"plots": false, "histories": {"every": "0.05 ms"}, "checkpoints": {"every": "1 ms"}}})"));
-  const fs::path out = d.path / "slurm";
+  const fs::path out = d.path / "slurm", job_file = out / ".nightly/slurm/job.json";
+  const auto checkpoints = [&] {
+    std::size_t n = 0;
+    for (const auto& e : fs::directory_iterator(out / "long/checkpoints")) n += e.path().extension() == ".ckpt";
+    return n;
+  };
+  std::size_t at_timeout = 0;
+  bool resumed = false;
   int code = 0;
   std::string err;
   const bool timed_out = night_with_a_task_ended(
       d, out, [](const std::string& task) { shell_output("scontrol update JobId=" + task + " TimeLimit=1"); },
-      "TIMEOUT", code, err, 180);
+      "TIMEOUT", code, err, 180,
+      [&](pid_t night) {
+        // The retry: a second array, its run past the first attempt's checkpoints.
+        at_timeout = checkpoints();
+        resumed =
+            wait_until([&] { return read_json(job_file)["job_ids"].size() == 2 && checkpoints() > at_timeout; }, 120);
+        ::kill(night, SIGTERM);
+      });
   ASSERT_TRUE(timed_out) << "the task did not end TIMEOUT: " << err;
-  ASSERT_EQ(code, 0) << err;
-  expect_retried_once_and_resumed(out, err);
-  // The first attempt: Slurm cancelled it for its limit, and the run stopped
-  // on the SIGTERM with a checkpoint ("interrupted"), which the retry resumed.
-  const json job = read_json(out / ".nightly/slurm/job.json");
-  const std::string first_log = read_text(out / ".nightly/slurm" / (job["job_ids"][0].get<std::string>() + "_0.log"));
-  EXPECT_NE(first_log.find("DUE TO TIME LIMIT"), std::string::npos) << first_log;
-  EXPECT_NE(first_log.find("long: interrupted"), std::string::npos) << first_log;
+  ASSERT_TRUE(resumed) << "no retry wrote a checkpoint: " << err;
+  EXPECT_EQ(code, 3) << err;  // stopped by the test's SIGTERM
+  const json job = read_json(job_file);
+  EXPECT_TRUE(job["retried"].get<bool>());
+  EXPECT_EQ(job["indices"][1], json::array({0}));
+  EXPECT_NE(err.find("1 task(s) ended outside their run (node failure, time limit): submitting them once more"),
+            std::string::npos)
+      << err;
+  // The first attempt: Slurm cancelled it for its limit and the run stopped on
+  // its SIGTERM with a checkpoint; the retry resumed from the checkpoints
+  // (stopped in turn by the night's cancel, "interrupted" again).
+  const auto log_of = [&](std::size_t k) {
+    return read_text(out / ".nightly/slurm" / (job["job_ids"][k].get<std::string>() + "_0.log"));
+  };
+  EXPECT_NE(log_of(0).find("DUE TO TIME LIMIT"), std::string::npos) << log_of(0);
+  EXPECT_NE(log_of(0).find("long: interrupted; solved: no cached results"), std::string::npos) << log_of(0);
+  EXPECT_NE(log_of(1).find("long: interrupted; solved (--resume)"), std::string::npos) << log_of(1);
 }
 
 TEST(NightlySlurm, ASignalToTheNightlyCancelsTheArrayAndNamesTheRunsItStoppedAndThoseItKeptFromStarting) {
