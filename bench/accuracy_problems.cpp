@@ -40,11 +40,6 @@ double cpu_seconds() {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-double load_average() {
-  double l[1] = {0};
-  return getloadavg(l, 1) == 1 ? l[0] : -1;
-}
-
 // ---- numerical choices ----------------------------------------------------
 
 const char* mass_name(MassScalingKind k) {

@@ -18,10 +18,9 @@ constexpr Real kU = 0.7 * 0.0254;  // paper's wall speed [m/s]
 // (at the paper's 0.0178 m/s no grain meets another within a few ms).
 constexpr Real kCellSpeed = 1.0;
 
-// CPU seconds of this process, and the load average over the last minute
-// (-1 where unknown): each measurement records both beside its wall time.
+// CPU seconds of this process: each measurement records it (and the load
+// average, bench_common.hpp) beside its wall time.
 double cpu_seconds();
-double load_average();
 
 // ---- numerical choices ----------------------------------------------------
 struct Choice {

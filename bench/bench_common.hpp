@@ -2,6 +2,7 @@
 // build, and a monotonic clock (docs/CONVENTIONS.md, Benchmarks).
 #pragma once
 #include <chrono>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <string>
@@ -21,6 +22,13 @@ inline std::string cpu_model() {
   while (std::getline(f, line))
     if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
   return "unknown";
+}
+
+// The load average over the last minute (-1 where unknown): a benchmark's
+// timings are the machine's as shared.
+inline double load_average() {
+  double l[1] = {0};
+  return getloadavg(l, 1) == 1 ? l[0] : -1;
 }
 
 inline std::string utc_date() {

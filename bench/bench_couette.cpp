@@ -57,14 +57,6 @@ struct Options {
   std::string command;  // as typed, for the write-up
 };
 
-// The load average over the last minute (/proc/loadavg; "unknown" elsewhere):
-// the run time is the machine's as shared.
-std::string load_average() {
-  std::ifstream f("/proc/loadavg");
-  std::string one;
-  return f >> one ? one : "unknown";
-}
-
 // A mean and its standard error.
 struct Value {
   Real mean = NAN, se = NAN;
@@ -180,8 +172,8 @@ void write_header(std::ostream& f, const RunSummary& s, const Options& o) {
     << sv.value("cpu", "") << "; energy balance error " << num(s.report.at("energy").at("balance_error").get<Real>())
     << ". Errors are the standard errors of block means; \"in SE\" is |difference| / its standard error "
        "(within errors: <= 2).\n\nCommand: `"
-    << o.command << "`; written " << utc_date() << ", load average " << load_average() << " on " << cpu_model()
-    << " (the run time is the machine's as shared: other runs beside it).\n\n";
+    << o.command << "`; written " << utc_date() << ", load average " << num(load_average(), "%.2f") << " on "
+    << cpu_model() << " (the run time is the machine's as shared: other runs beside it).\n\n";
 }
 
 void write_profile_table(std::ostream& f, const RunSummary& s) {

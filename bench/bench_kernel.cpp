@@ -39,15 +39,6 @@
 namespace granfem::bench {
 namespace {
 
-// 1-minute load average (/proc/loadavg): on a shared machine, wall-clock
-// figures are only comparable between runs at similar load.
-double load_average() {
-  std::ifstream f("/proc/loadavg");
-  double l = -1;
-  f >> l;
-  return l;
-}
-
 // CPU time of the whole process [s] (all threads, spinning included).
 double process_cpu_seconds() {
   timespec ts{};

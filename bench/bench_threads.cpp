@@ -51,11 +51,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-double load_average() {
-  double l[1];
-  return getloadavg(l, 1) == 1 ? l[0] : -1;
-}
-
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());

@@ -44,10 +44,15 @@ struct SegmentSlot {
     id[3] = S.seg_b[S.seg_next[s]];
   }
 
+  // The x shift that puts node ns in the periodic image nearest node a [m].
+  Real image_shift(Index ns, Index a) const {
+    return c.periodic ? nearest_image(c.X[ns] - c.X[a], c.period) - (c.X[ns] - c.X[a]) : 0;
+  }
+
   // Chord projection of node ns on segment s, with the nearest-image shift.
   SegmentProjection chord(Index ns, Index s, Real& shift) const {
     const Index a = c.surf.seg_a[s], b = c.surf.seg_b[s];
-    shift = c.periodic ? nearest_image(c.X[ns] - c.X[a], c.period) - (c.X[ns] - c.X[a]) : 0;
+    shift = image_shift(ns, a);
     return project_on_segment(c.X[ns] + shift, c.Y[ns], c.X[a], c.Y[a], c.X[b], c.Y[b]);
   }
 
@@ -86,7 +91,7 @@ struct SegmentSlot {
       const Index s = C.item[k];
       if (!sharp[s]) continue;  // the vertex at the start of s
       const Index v = S.seg_a[s], a = S.seg_a[S.seg_prev[s]], b = S.seg_b[s];
-      const Real shift = c.periodic ? nearest_image(c.X[ns] - c.X[v], c.period) - (c.X[ns] - c.X[v]) : 0;
+      const Real shift = image_shift(ns, v);
       const Real px = c.X[ns] + shift - c.X[v], py = c.Y[ns] - c.Y[v];
       const Real e1x = c.X[v] - c.X[a], e1y = c.Y[v] - c.Y[a];  // incoming flank
       const Real e2x = c.X[b] - c.X[v], e2y = c.Y[b] - c.Y[v];  // outgoing flank

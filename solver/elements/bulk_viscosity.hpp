@@ -128,6 +128,14 @@ struct BulkViscosityBlock {
   Real rho_q1sq = 0, rho_q2c = 0;
 };
 
+// The linear term's damping ratio of element e's highest mode,
+// bulk_viscosity_damping_ratio with rho Q2 c from the block state and
+// rho c^2 = lambda + 2 mu, l = sqrt(area0): what the step control sizes the
+// step with and the step check adds the quadratic term to.
+inline Real linear_damping_ratio(const BulkViscosityBlock& b, const ElementReference& r, Index e) {
+  return b.rho_q2c * r.omega_max[e] * std::sqrt(b.area0[e]) / (2 * (r.lambda + 2 * r.mu));
+}
+
 // The linear term's viscous forces g = -C v at the reference configuration
 // (F = I, l = sqrt(area0)) for the node velocities vx, vy [m/s], elements
 // [begin, end) of block r, added to the node arrays fx, fy [N]: v . C v is the

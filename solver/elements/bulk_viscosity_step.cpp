@@ -8,9 +8,8 @@ namespace granfem {
 void check_bulk_viscosity_step(const ElementReference& r, const BulkViscosityBlock& b, const Nodes& nd, Index block,
                                Index begin, Index end, Step step, BulkStepCheck& seen) {
   const Index n = r.n;
-  const Real c2 = (r.lambda + 2 * r.mu) / r.rho;  // dilatational wave speed squared [m^2/s^2]
-  const Real c = std::sqrt(c2);
-  const Real q1sq = b.rho_q1sq / r.rho, q2 = b.rho_q2c / (r.rho * c);
+  const Real c = std::sqrt((r.lambda + 2 * r.mu) / r.rho);  // dilatational wave speed [m/s]
+  const Real q1sq = b.rho_q1sq / r.rho;
   for (Index e = begin; e < end; ++e) {
     Real worst_rate = 0, worst_l = 0;  // the most compressive point's rate and size
     for (int p = 0; p < r.npt; ++p) {
@@ -30,7 +29,7 @@ void check_bulk_viscosity_step(const ElementReference& r, const BulkViscosityBlo
     }
     // The linear term's ratio of the element's highest mode, as at the start
     // (StepControl::set_element_limit), plus the quadratic term's.
-    const Real xi_lin = bulk_viscosity_damping_ratio(q2, r.omega_max[e], std::sqrt(b.area0[e]), c);
+    const Real xi_lin = linear_damping_ratio(b, r, e);
     const Real xi_q = q1sq * worst_l * -worst_rate / c;
     const Real limit = bulk_viscosity_step_factor(xi_lin + xi_q) * (2 / r.omega_max[e]);
     if (xi_q > seen.xi_quadratic) seen.xi_quadratic = xi_q;

@@ -27,10 +27,7 @@ void StepControl::set_element_limit(const std::vector<ElementReference>& refs,
         // xi = Q2 omega_max l / (2 c) = rho Q2 c omega_max l / (2 rho c^2)
         // (bulk_viscosity_damping_ratio), l = sqrt(area): Q2 x sqrt(2) for a
         // square quad, far more for a sliver, whose l is its long side.
-        const BulkViscosityBlock& bv = (*bulk)[b];
-        const Real xi =
-            bv.rho_q2c * refs[b].omega_max[e] * std::sqrt(bv.area0[e]) / (2 * (refs[b].lambda + 2 * refs[b].mu));
-        factor = bulk_viscosity_step_factor(xi);
+        factor = bulk_viscosity_step_factor(linear_damping_ratio((*bulk)[b], refs[b], e));
       }
       const Real dte = factor == 1.0 ? 2.0 / refs[b].omega_max[e] : factor * (2.0 / refs[b].omega_max[e]);
       if (dte < dtb) dtb = dte;
