@@ -44,7 +44,8 @@ void write_mesh_cells(const frame::Frame& f, std::vector<std::int32_t>& last_off
     throw RenderError("frame step " + std::to_string(f.step) + ": offset[] does not span conn[]");
   if (f.offset == last_offset && f.conn == last_conn) return;
   for (std::int32_t c = 0; c < nc; ++c) {
-    const auto k = f.offset[c + 1] - f.offset[c];
+    // In 64 bits: offsets read from a damaged file may lie far apart.
+    const std::int64_t k = std::int64_t{f.offset[c + 1]} - f.offset[c];
     if (k < 3 || k > 4)
       throw RenderError("frame step " + std::to_string(f.step) + ": cell " + std::to_string(c) + " has " +
                         std::to_string(k) + " nodes (3 or 4 expected)");

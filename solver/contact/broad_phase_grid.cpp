@@ -9,6 +9,19 @@
 
 namespace granfem {
 
+namespace {
+// floor(t) as a cell index, clamped to +-2^29 before the conversion (NaN to
+// the lower end): a node far outside the cell (a restored state, a run about
+// to trip its alarms) must not overflow the index, and two clamped indices
+// still subtract within 32 bits.
+Index floor_index(Real t) {
+  constexpr Real limit = 536870912.0;  // 2^29
+  if (!(t > -limit)) return -static_cast<Index>(limit);
+  if (!(t < limit)) return static_cast<Index>(limit);
+  return static_cast<Index>(std::floor(t));
+}
+}  // namespace
+
 // The grid over the padded segment boxes: cells of size `cell` in y, and in x
 // (cell_x >= cell when periodic, the period split into whole columns).
 struct BroadPhaseGrid::GridLayout {
@@ -17,7 +30,7 @@ struct BroadPhaseGrid::GridLayout {
   Real cell = 0, cell_x = 0, x0 = 0, y_lo = 0;  // [m]
 
   Index col_of(Real x) const {  // column of an x (wrapped when periodic)
-    Index c = static_cast<Index>(std::floor((x - x0) / cell_x));
+    Index c = floor_index((x - x0) / cell_x);
     if (periodic) {
       c %= ncx;
       if (c < 0) c += ncx;
@@ -25,14 +38,14 @@ struct BroadPhaseGrid::GridLayout {
     return std::clamp<Index>(c, 0, ncx - 1);
   }
   Index row_of(Real y) const {
-    return std::clamp<Index>(static_cast<Index>(std::floor((y - y_lo) / cell)), 0, ncy - 1);
+    return std::clamp<Index>(floor_index((y - y_lo) / cell), 0, ncy - 1);
   }
   // Visits the cells of the box [bx0, bx1] x [by0, by1] (each cell once).
   template <class Fn>
   void for_cells(Real bx0, Real bx1, Real by0, Real by1, Fn&& fn) const {
     const Index r0 = row_of(by0), r1 = row_of(by1);
-    Index c0 = static_cast<Index>(std::floor((bx0 - x0) / cell_x));
-    Index c1 = static_cast<Index>(std::floor((bx1 - x0) / cell_x));
+    Index c0 = floor_index((bx0 - x0) / cell_x);
+    Index c1 = floor_index((bx1 - x0) / cell_x);
     if (!periodic) {
       c0 = std::clamp<Index>(c0, 0, ncx - 1);
       c1 = std::clamp<Index>(c1, 0, ncx - 1);
@@ -64,9 +77,8 @@ BroadPhaseGrid::GridLayout BroadPhaseGrid::grid_layout(const Model& model, Index
   Real cell = extent;
   const double max_cells = 4.0 * ns + 1024;
   auto count_cells = [&](Real c, Index& nx, Index& ny) {
-    nx = g.periodic ? std::max<Index>(1, static_cast<Index>(std::floor(period / c)))
-                    : static_cast<Index>(std::floor((x_hi - x_lo) / c)) + 1;
-    ny = static_cast<Index>(std::floor((y_hi - y_lo) / c)) + 1;
+    nx = g.periodic ? std::max<Index>(1, floor_index(period / c)) : floor_index((x_hi - x_lo) / c) + 1;
+    ny = floor_index((y_hi - y_lo) / c) + 1;
   };
   count_cells(cell, g.ncx, g.ncy);
   while (static_cast<double>(g.ncx) * g.ncy > max_cells) {
