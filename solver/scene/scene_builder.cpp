@@ -110,37 +110,36 @@ SceneReport::GrainKindMesh grain_kind_mesh(const SceneSpec& spec, const GrainKin
   return g;
 }
 
-}  // namespace
-
-Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
-  validate(spec);
-  SceneReport report;
-  const CellSpec& cell = spec.cell;
-  const Real A = spec.grain_area;
-  const Real d = std::sqrt(4 * A / pi);  // equal-area diameter
-  const Real cell_area = cell.length * cell.gap;
-  report.grain_diameter = d;
-
-  // Grain meshes, one per kind, checked before anything else is built.
+// The grain meshes, one per kind, checked before anything else is built,
+// with their packing outlines.
+struct GrainKinds {
   std::vector<GrainMesh> meshes;
   std::vector<PackingShape> shapes;
   bool all_round = true;
+};
+
+GrainKinds mesh_grain_kinds(const SceneSpec& spec, SceneReport& report) {
+  GrainKinds g;
   for (std::size_t k = 0; k < spec.grains.size(); ++k) {
-    meshes.push_back(make_grain_mesh(spec.grains[k], A, static_cast<Index>(k), spec.mesh_quality));
-    const MeshQuality q = measure_mesh_quality(meshes.back());
+    g.meshes.push_back(make_grain_mesh(spec.grains[k], spec.grain_area, static_cast<Index>(k), spec.mesh_quality));
+    const MeshQuality q = measure_mesh_quality(g.meshes.back());
     report.min_angle_deg = std::min(report.min_angle_deg, q.min_angle_deg);
     report.max_aspect_ratio = std::max(report.max_aspect_ratio, q.max_aspect_ratio);
-    report.grain_kinds.push_back(grain_kind_mesh(spec, spec.grains[k], meshes.back(), q));
+    report.grain_kinds.push_back(grain_kind_mesh(spec, spec.grains[k], g.meshes.back(), q));
     PackingShape s;
-    s.outline = mesh_boundary_corners(meshes.back());
-    s.bound_radius = mesh_bounding_radius(meshes.back());
+    s.outline = mesh_boundary_corners(g.meshes.back());
+    s.bound_radius = mesh_bounding_radius(g.meshes.back());
     s.round = spec.grains[k].shape == GrainShape::round;
-    all_round = all_round && s.round;
-    shapes.push_back(std::move(s));
+    g.all_round = g.all_round && s.round;
+    g.shapes.push_back(std::move(s));
   }
+  return g;
+}
 
-  // Grain count, from the count or the target solid fraction, and the
-  // density bounds that make a target impossible before any packing starts.
+// Grain count, from the count or the target solid fraction, and the density
+// bounds that make a target impossible before any packing starts.
+Index grain_count(const SceneSpec& spec, bool all_round) {
+  const Real A = spec.grain_area, cell_area = spec.cell.length * spec.cell.gap;
   Index count = spec.packing.count;
   if (count == 0) {
     const Real sf = spec.packing.solid_fraction;
@@ -156,95 +155,133 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
     throw SceneError("packing: solid fraction " + format_number(target_sf) + " (" + std::to_string(count) +
                      " grains) cannot be reached: above the densest packing of equal disks, "
                      "pi/(2 sqrt 3) = 0.9069");
+  return count;
+}
 
-  // Walls: bottom (normal +y) at y = 0, top (normal -y) at y = gap.
+// The model's frame: plane, materials, groups, the cell's x extent.
+Model empty_model(const SceneSpec& spec) {
   Model model;
   model.plane = spec.plane;
   model.thickness = spec.thickness;
   model.materials = spec.materials;
   model.group_names = spec.group_names;
-  model.periodic_x = cell.periodic_x;
+  model.periodic_x = spec.cell.periodic_x;
   model.x_min = 0;
-  model.x_max = cell.length;
+  model.x_max = spec.cell.length;
+  return model;
+}
+
+// A deformable wall, laid out before any packing and added as a body after
+// the grains, so that grain body ids stay 0 .. count - 1.
+struct PendingStrip {
+  std::string name;
+  const WallSpec* spec;
+  DeformableWallLayout layout;
+};
+
+// What the walls give the rest of the build: the packing's obstacles (the
+// asperities) and the deformable walls still to add.
+struct CellWalls {
   PackingRegion region;
-  region.length = cell.length;
-  region.gap = cell.gap;
-  region.periodic_x = cell.periodic_x;
-  // Deformable walls: checked and laid out now (before any packing), added
-  // as bodies after the grains so that grain body ids stay 0 .. count - 1.
-  struct PendingStrip {
-    std::string name;
-    const WallSpec* spec;
-    DeformableWallLayout layout;
-  };
   std::vector<PendingStrip> strips;
-  const auto add_wall = [&](const std::string& name, const WallSpec& w, Real y, Real ny, Real& achieved, Real& pitch,
-                            Real& radius) {
-    // Touching asperities: said so, with the achieved pitch over the asperity diameter.
-    const auto touching_note = [&](const RoughWallLayout& l) {
-      return w.touching_asperities
-                 ? "; touching asperities: pitch / (2 r_a) = " + format_number(l.pitch / (2 * l.asperity_radius), 6)
-                 : std::string();
-    };
+};
+
+// The report's words for touching asperities, with the achieved pitch over
+// the asperity diameter.
+std::string touching_note(const WallSpec& w, const RoughWallLayout& l) {
+  return w.touching_asperities
+             ? "; touching asperities: pitch / (2 r_a) = " + format_number(l.pitch / (2 * l.asperity_radius), 6)
+             : std::string();
+}
+
+struct WallFigures {
+  Real& roughness;
+  Real& pitch;
+  Real& asperity_radius;
+};
+
+void lay_out_deformable_wall(const SceneSpec& spec, const std::string& name, const WallSpec& w, Real y,
+                             const GrainMesh& first_mesh, CellWalls& walls, WallFigures out, SceneReport& report) {
+  const CellSpec& cell = spec.cell;
+  const Real d = std::sqrt(4 * spec.grain_area / pi);
+  walls.strips.push_back({name, &w,
+                          layout_deformable_wall(w, name, y, cell.length, cell.periodic_x, d,
+                                                 mean_boundary_segment(first_mesh), spec.grains.front().material,
+                                                 static_cast<Index>(spec.materials.size()), spec.mesh_quality)});
+  const RoughWallLayout& rough = walls.strips.back().layout.rough;
+  out.roughness = rough.roughness;
+  out.pitch = rough.pitch;
+  out.asperity_radius = rough.asperity_radius;
+  for (Real x : rough.centres_x) walls.region.obstacles.push_back({x, y, rough.asperity_radius});
+  if (rough.asperity_radius > 0)
+    report.notes.push_back(name + " wall (deformable) rough: " + std::to_string(rough.centres_x.size()) +
+                           " meshed half-disk asperities of radius " + format_number(rough.asperity_radius) +
+                           " m, pitch " + format_number(rough.pitch) +
+                           " m, achieved R = " + format_number(rough.roughness) + " (requested " +
+                           format_number(w.roughness) + ")" + touching_note(w, rough));
+}
+
+void add_rigid_wall(const SceneSpec& spec, const std::string& name, const WallSpec& w, Real y, Real ny, Model& model,
+                    CellWalls& walls, WallFigures out, SceneReport& report) {
+  const CellSpec& cell = spec.cell;
+  const Real d = std::sqrt(4 * spec.grain_area / pi);
+  RigidWall wall = make_wall(name, 0, y, 0, ny, w);
+  wall.length = cell.length;
+  const RoughWallLayout layout = layout_rough_wall(w.roughness, d, w.asperity_radius, cell.length, cell.periodic_x,
+                                                   name + " wall", w.touching_asperities);
+  apply_rough_wall(layout, y, wall);
+  out.roughness = layout.roughness;
+  out.pitch = layout.pitch;
+  out.asperity_radius = layout.asperity_radius;
+  for (Real x : layout.centres_x) walls.region.obstacles.push_back({x, y, layout.asperity_radius});
+  if (layout.asperity_radius > 0) {
+    report.notes.push_back(name + " wall rough: " + std::to_string(layout.centres_x.size()) +
+                           " half-disk asperities of radius " + format_number(layout.asperity_radius) + " m, pitch " +
+                           format_number(layout.pitch) + " m, achieved R = " + format_number(layout.roughness) +
+                           " (requested " + format_number(w.roughness) +
+                           "); R = clear gap between asperities / "
+                           "grain diameter (solver/scene/rough_wall.hpp)" +
+                           touching_note(w, layout));
+  }
+  model.walls.push_back(std::move(wall));
+}
+
+// Walls: bottom (normal +y) at y = 0, top (normal -y) at y = gap, and the
+// side walls of a cell that is not periodic.
+CellWalls build_walls(const SceneSpec& spec, const GrainMesh& first_mesh, Model& model, SceneReport& report) {
+  const CellSpec& cell = spec.cell;
+  CellWalls walls;
+  walls.region.length = cell.length;
+  walls.region.gap = cell.gap;
+  walls.region.periodic_x = cell.periodic_x;
+  const auto add = [&](const std::string& name, const WallSpec& w, Real y, Real ny, WallFigures out) {
     if (!w.present) return;
-    if (w.kind == WallKind::deformable) {
-      strips.push_back({name, &w,
-                        layout_deformable_wall(w, name, y, cell.length, cell.periodic_x, d,
-                                               mean_boundary_segment(meshes.front()), spec.grains.front().material,
-                                               static_cast<Index>(spec.materials.size()), spec.mesh_quality)});
-      const RoughWallLayout& rough = strips.back().layout.rough;
-      achieved = rough.roughness;
-      pitch = rough.pitch;
-      radius = rough.asperity_radius;
-      for (Real x : rough.centres_x) region.obstacles.push_back({x, y, rough.asperity_radius});
-      if (rough.asperity_radius > 0)
-        report.notes.push_back(name + " wall (deformable) rough: " + std::to_string(rough.centres_x.size()) +
-                               " meshed half-disk asperities of radius " + format_number(rough.asperity_radius) +
-                               " m, pitch " + format_number(rough.pitch) +
-                               " m, achieved R = " + format_number(rough.roughness) + " (requested " +
-                               format_number(w.roughness) + ")" + touching_note(rough));
-      return;
-    }
-    RigidWall wall = make_wall(name, 0, y, 0, ny, w);
-    wall.length = cell.length;
-    const RoughWallLayout layout = layout_rough_wall(w.roughness, d, w.asperity_radius, cell.length, cell.periodic_x,
-                                                     name + " wall", w.touching_asperities);
-    apply_rough_wall(layout, y, wall);
-    achieved = layout.roughness;
-    pitch = layout.pitch;
-    radius = layout.asperity_radius;
-    for (Real x : layout.centres_x) region.obstacles.push_back({x, y, layout.asperity_radius});
-    if (layout.asperity_radius > 0) {
-      report.notes.push_back(name + " wall rough: " + std::to_string(layout.centres_x.size()) +
-                             " half-disk asperities of radius " + format_number(layout.asperity_radius) + " m, pitch " +
-                             format_number(layout.pitch) + " m, achieved R = " + format_number(layout.roughness) +
-                             " (requested " + format_number(w.roughness) +
-                             "); R = clear gap between asperities / "
-                             "grain diameter (solver/scene/rough_wall.hpp)" +
-                             touching_note(layout));
-    }
-    model.walls.push_back(std::move(wall));
+    if (w.kind == WallKind::deformable)
+      lay_out_deformable_wall(spec, name, w, y, first_mesh, walls, out, report);
+    else
+      add_rigid_wall(spec, name, w, y, ny, model, walls, out, report);
   };
-  add_wall("bottom", cell.bottom, 0, 1, report.roughness_bottom, report.pitch_bottom, report.asperity_radius_bottom);
-  add_wall("top", cell.top, cell.gap, -1, report.roughness_top, report.pitch_top, report.asperity_radius_top);
+  add("bottom", cell.bottom, 0, 1, {report.roughness_bottom, report.pitch_bottom, report.asperity_radius_bottom});
+  add("top", cell.top, cell.gap, -1, {report.roughness_top, report.pitch_top, report.asperity_radius_top});
   if (!cell.periodic_x) {
     model.walls.push_back(make_wall("left", 0, 0, 1, 0, cell.left));
     model.walls.push_back(make_wall("right", cell.length, 0, -1, 0, cell.right));
     model.walls[model.walls.size() - 2].length = model.walls.back().length = cell.gap;
   }
+  return walls;
+}
 
-  // Which grain is which kind: counts by weight, order shuffled from the seed.
+// Which grain is which kind: counts by weight, order shuffled from the seed.
+std::vector<Index> shuffled_kinds(const SceneSpec& spec, Index count) {
   const std::vector<Index> per_kind = counts_per_kind(spec.grains, count);
   std::vector<Index> kinds;
   for (std::size_t k = 0; k < per_kind.size(); ++k) kinds.insert(kinds.end(), per_kind[k], static_cast<Index>(k));
   RandomStream kind_rng(spec.packing.seed, stream_kinds);
   for (std::size_t i = 0; i + 1 < kinds.size(); ++i) std::swap(kinds[i], kinds[i + kind_rng.below(kinds.size() - i)]);
+  return kinds;
+}
 
-  // Clearance at t = 0: 1 % of a diameter is far above any contact skin's
-  // penetration tolerance and far below the room the packing has.
-  const Real min_gap = spec.packing.min_gap > 0 ? spec.packing.min_gap : 0.01 * d;
-  report.min_gap = min_gap;
-  const PackingResult packed = pack_grains(shapes, kinds, region, spec.packing, min_gap);
+void note_packing(const PackingSpec& spec, const PackingResult& packed, Real min_gap, SceneReport& report) {
   report.packing_method = packed.method;
   if (packed.method == "random_sequential") {
     report.notes.push_back("packing: random sequential addition, " + std::to_string(packed.attempts) +
@@ -255,16 +292,20 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
         "Monte Carlo shaking and growth to full size, acceptance " +
         format_number(packed.shake_acceptance, 3) + "), clearance " + format_number(min_gap) + " m");
   } else {
-    report.notes.push_back(
-        "packing: hexagonal lattice of " + std::to_string(packed.lattice_sites) +
-        " bounding-circle sites, random vacancies, " + std::to_string(spec.packing.shake_sweeps) +
-        " Monte Carlo shaking sweeps (acceptance " + format_number(packed.shake_acceptance, 3) + "), clearance " +
-        format_number(min_gap) + " m" +
-        (spec.packing.method == PackingMethod::automatic ? " (random sequential addition jammed first)" : ""));
+    report.notes.push_back("packing: hexagonal lattice of " + std::to_string(packed.lattice_sites) +
+                           " bounding-circle sites, random vacancies, " + std::to_string(spec.shake_sweeps) +
+                           " Monte Carlo shaking sweeps (acceptance " + format_number(packed.shake_acceptance, 3) +
+                           "), clearance " + format_number(min_gap) + " m" +
+                           (spec.method == PackingMethod::automatic ? " (random sequential addition jammed first)"
+                                                                    : ""));
   }
+}
 
-  // The grains as bodies. Reserve the node arrays once: growing ten vectors
-  // of ~1e6 entries by doubling costs more than filling them.
+// The grains as bodies, in packing order; returns their body ids and adds
+// their area to grain_area. The node arrays are reserved once: growing ten
+// vectors of ~1e6 entries by doubling costs more than filling them.
+std::vector<Index> add_grains(const SceneSpec& spec, const std::vector<GrainMesh>& meshes,
+                              const PackingResult& packed, Model& model, Real& grain_area) {
   std::size_t n_nodes_total = 0;
   for (const PlacedGrain& g : packed.grains) n_nodes_total += meshes[g.kind].x.size();
   Nodes& nodes = model.nodes;
@@ -273,15 +314,18 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
   nodes.body.reserve(n_nodes_total);
   model.bodies.reserve(packed.grains.size());
   std::vector<Index> grain_bodies;
-  Real grain_area_total = 0;
   for (const PlacedGrain& g : packed.grains) {
     const GrainKindSpec& k = spec.grains[g.kind];
     const Index b =
         add_grain(model, meshes[g.kind], g.x, g.y, g.angle, k.element, k.material, k.group, grain_shape_name(k.shape));
     grain_bodies.push_back(b);
-    grain_area_total += model.bodies[b].area0;
+    grain_area += model.bodies[b].area0;
   }
-  report.moving_grains = apply_initial_velocities(model, grain_bodies, spec.initial, spec.packing.seed);
+  return grain_bodies;
+}
+
+void add_deformable_walls(const SceneSpec& spec, const std::vector<PendingStrip>& strips, Model& model,
+                          SceneReport& report) {
   for (const PendingStrip& s : strips) {
     report.deformable_walls.push_back(add_deformable_wall(model, *s.spec, s.name, s.layout, spec.mesh_quality));
     const SceneReport::DeformableWall& r = report.deformable_walls.back();
@@ -293,9 +337,33 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
                                 : std::to_string(s.layout.nx) + " x " + std::to_string(s.layout.ny)) +
                            "), " + std::to_string(r.nodes) + " nodes, " + format_number(r.thickness) +
                            " m thick, outer face at the wall velocity" +
-                           (cell.periodic_x ? "; cut at the periodic seam (solver/scene/deformable_wall.hpp)" : ""));
+                           (spec.cell.periodic_x ? "; cut at the periodic seam (solver/scene/deformable_wall.hpp)"
+                                                 : ""));
   }
+}
 
+}  // namespace
+
+Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
+  validate(spec);
+  SceneReport report;
+  const Real cell_area = spec.cell.length * spec.cell.gap;
+  const Real d = std::sqrt(4 * spec.grain_area / pi);  // equal-area diameter
+  report.grain_diameter = d;
+  const GrainKinds kinds = mesh_grain_kinds(spec, report);
+  const Index count = grain_count(spec, kinds.all_round);
+  Model model = empty_model(spec);
+  CellWalls walls = build_walls(spec, kinds.meshes.front(), model, report);
+  // Clearance at t = 0: 1 % of a diameter is far above any contact skin's
+  // penetration tolerance and far below the room the packing has.
+  const Real min_gap = spec.packing.min_gap > 0 ? spec.packing.min_gap : 0.01 * d;
+  report.min_gap = min_gap;
+  const PackingResult packed = pack_grains(kinds.shapes, shuffled_kinds(spec, count), walls.region, spec.packing, min_gap);
+  note_packing(spec.packing, packed, min_gap, report);
+  Real grain_area_total = 0;
+  const std::vector<Index> grain_bodies = add_grains(spec, kinds.meshes, packed, model, grain_area_total);
+  report.moving_grains = apply_initial_velocities(model, grain_bodies, spec.initial, spec.packing.seed);
+  add_deformable_walls(spec, walls.strips, model, report);
   report.particles = static_cast<Index>(grain_bodies.size());
   report.elements = model.n_elements();
   report.nodes = model.nodes.n_nodes();
