@@ -191,6 +191,8 @@ struct ExplicitSolver::Impl {
   void ranges_from_mask(const std::vector<std::uint8_t>* active);
   void advance_boundaries(const StepPlan& p);
   void wrap_periodic(bool patch_xy);
+  void measure_wrap_reach();
+  std::vector<Real> wrap_reach;  // per body: bound on its centroid's distance from its first node [m] (x)
   void end_step(const StepPlan& p);
   [[noreturn]] void report_non_finite() const;
 

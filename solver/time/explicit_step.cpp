@@ -190,14 +190,25 @@ void ExplicitSolver::Impl::end_step(const StepPlan& p) {
 // A body whose centroid left [x_min, x_max) is shifted by the period as a
 // whole: F = sum x_a grad N_a is unchanged by a rigid shift (sum grad N_a = 0).
 // [in] patch_xy: the mirror was written this step (shifted pairs follow).
+//
+// The centroid is a mass-weighted mean of the nodes, so it lies within
+// reach_b = max_i |x_i - x_first| of the body's first node; reach_b is
+// measured once and doubled (a grain's nodes keep their distances to within
+// its elastic strain, far below 100 % before any element inverts). A body
+// whose first node is farther than that from both ends of the cell cannot
+// have left it: its centroid is not summed (the decision, and the bits, are
+// those of the full sum).
 void ExplicitSolver::Impl::wrap_periodic(bool patch_xy) {
   const Real len = model.x_max - model.x_min;
   Nodes& nd = model.nodes;
+  if (wrap_reach.size() != static_cast<size_t>(model.n_bodies())) measure_wrap_reach();
   for (Index id = 0; id < model.n_bodies(); ++id) {
     const Body& b = model.bodies[id];
     if (b.node_end <= b.node_begin) continue;
     if (activity && !activity->active(id)) continue;  // wraps its own rigid state
     if (reduced && reduced->reduced(id)) continue;      // wraps its own mass centre
+    const Real x0 = nd.x[b.node_begin], reach = wrap_reach[id];
+    if (x0 + reach < model.x_max && x0 - reach >= model.x_min) continue;
     Real m = 0, mx = 0;
     for (Index i = b.node_begin; i < b.node_end; ++i) {
       m += nd.mass[i];
@@ -214,6 +225,17 @@ void ExplicitSolver::Impl::wrap_periodic(bool patch_xy) {
         nd.x[i] += shift;
         if (patch_xy) mirror.set_x(i, nd.x[i]);
       }
+  }
+}
+
+void ExplicitSolver::Impl::measure_wrap_reach() {
+  const Nodes& nd = model.nodes;
+  wrap_reach.assign(static_cast<size_t>(model.n_bodies()), 0);
+  for (Index id = 0; id < model.n_bodies(); ++id) {
+    const Body& b = model.bodies[id];
+    Real r = 0;
+    for (Index i = b.node_begin; i < b.node_end; ++i) r = std::max(r, std::abs(nd.x[i] - nd.x[b.node_begin]));
+    wrap_reach[id] = 2 * r;
   }
 }
 
