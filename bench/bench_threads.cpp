@@ -14,7 +14,7 @@
 // the solve and render stages (report.json), the children's CPU time, the
 // load average. The fig6_round window is 0.5 s of the dilute paper cell (its
 // movie's frames in proportion: 25); the dense cell (fig3a_round_sf055, solid
-// fraction 0.55) runs 2 ms all-active (its grains start apart and at rest:
+// fraction 0.55) runs 10 ms all-active (its grains start apart and at rest:
 // asleep over any short window, so `solver.activity.enabled=false` makes
 // the window dense in work), the Couette cell 20 ms as shipped.
 //
@@ -210,6 +210,9 @@ json run_scene_once(const std::string& granfem, const Scene& s, const std::strin
       const json& c = rep["counters"];
       const double steps = std::max(1.0, rep["solver"].value("steps", 1.0));
       r["awake_elements_per_step"] = c.value("element_updates", 0.0) / steps;
+      const json& loops = rep["solver"].value("parallel_loops", json::object());
+      const double team = loops.value("team_calls", 0.0), serial = loops.value("serial_calls", 0.0);
+      r["team_call_fraction"] = team + serial > 0 ? team / (team + serial) : 0.0;
     }
   }
   std::printf("%s\n", r.dump().c_str());
@@ -242,15 +245,21 @@ json summary(const json& rows) {
   for (const std::string& n : names) {
     json s = {{"scene", n}};
     for (const std::string mode : {"1", "2", "default"}) {
-      std::vector<double> w;
+      std::vector<double> w, solve;
       for (const json& r : rows)
-        if (r["part"] == "scene" && r["scene"] == n && r["threads_option"] == mode) w.push_back(r["wall_s"]);
+        if (r["part"] == "scene" && r["scene"] == n && r["threads_option"] == mode) {
+          w.push_back(r["wall_s"]);
+          solve.push_back(r.value("solve_s", 0.0));
+        }
       s["wall_s_" + mode] = median(w);
       s["walls_" + mode] = w;
+      s["solve_s_" + mode] = median(solve);
     }
-    const double one = s["wall_s_1"];
+    const double one = s["wall_s_1"], solve_one = s["solve_s_1"];
     s["ratio_2"] = one > 0 ? s["wall_s_2"].get<double>() / one : 0;
     s["ratio_default"] = one > 0 ? s["wall_s_default"].get<double>() / one : 0;
+    s["solve_ratio_2"] = solve_one > 0 ? s["solve_s_2"].get<double>() / solve_one : 0;
+    s["solve_ratio_default"] = solve_one > 0 ? s["solve_s_default"].get<double>() / solve_one : 0;
     out.push_back(s);
   }
   return out;
@@ -282,8 +291,8 @@ void write_md(const fs::path& p, const json& j) {
   if (!j["summary"].empty()) {
     f << "\n## Scenes end to end (`granfem run`, solve + render)\n\nMedian wall over the rounds (each round's "
          "walls in brackets), alternated 1 / 2 / default in each round:\n\n"
-         "| scene | window | 1 thread [s] | 2 threads [s] | default [s] | 2T / 1T | default / 1T |\n"
-         "|---|---|---|---|---|---|---|\n";
+         "| scene | window | 1 thread [s] | 2 threads [s] | default [s] | 2T / 1T | default / 1T | solve 2T / 1T | "
+         "solve default / 1T |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const json& s : j["summary"]) {
       double window = 0;
       for (const json& r : j["scenes"])
@@ -295,15 +304,17 @@ void write_md(const fs::path& p, const json& j) {
           f << (i ? ", " : "") << s["walls_" + mode][i].get<double>();
         f << ")";
       }
-      f << " | " << s["ratio_2"].get<double>() << " | " << s["ratio_default"].get<double>() << " |\n";
+      f << " | " << s["ratio_2"].get<double>() << " | " << s["ratio_default"].get<double>() << " | "
+        << s["solve_ratio_2"].get<double>() << " | " << s["solve_ratio_default"].get<double>() << " |\n";
     }
-    f << "\nEvery run: threads used, awake elements per step, solve and render stages, children's CPU time, load "
-         "average before it:\n\n| scene | option | threads | awake el/step | wall [s] | solve [s] | render [s] | "
-         "cpu [s] | load |\n|---|---|---|---|---|---|---|---|---|\n";
+    f << "\nEvery run: threads used, awake elements per step, the share of the parallel loops' calls that took a "
+         "team, solve and render stages, children's CPU time, load average before it:\n\n| scene | option | threads "
+         "| awake el/step | team calls | wall [s] | solve [s] | render [s] | cpu [s] | load |\n"
+         "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const json& r : j["scenes"])
       f << "| " << r["scene"].get<std::string>() << " | " << r["threads_option"].get<std::string>() << " | "
         << r.value("threads", 0) << " | " << r.value("awake_elements_per_step", 0.0) << " | "
-        << r["wall_s"].get<double>() << " | " << r.value("solve_s", 0.0) << " | " << r.value("render_s", 0.0) << " | "
+        << r.value("team_call_fraction", 0.0) << " | " << r["wall_s"].get<double>() << " | " << r.value("solve_s", 0.0) << " | " << r.value("render_s", 0.0) << " | "
         << r["cpu_s"].get<double>() << " | " << r["load_average_before"].get<double>() << " |\n";
   }
 }
@@ -350,7 +361,7 @@ int threads_main(const std::vector<std::string>& args) {
             // dense in work: every grain's elements every step (the brute-force reference path)
             {"fig3a_round_sf055_all_active",
              "configs/paper/fig3a_round_sf055.json",
-             0.002,
+             0.01,
              {"solver.activity.enabled=false", "outputs.movie.frames=10"}},
             {"couette_steady", "configs/validation/couette_steady.json", 0.02, {}}};
   json j = {{"bench", "threads"}, {"cpu", cpu_model()},      {"date", utc_date()},     {"build", build_kind()},

@@ -46,10 +46,20 @@ for t in "${targets[@]}"; do
   log=$build/fuzz_$t.log
   echo "granfem fuzz: $t for $seconds s (log $log)"
   # -timeout: an input taking over 20 s is a hang (a seed takes well under
-  # one); -rss_limit_mb: a run that needs 2 GiB for a small input is a finding.
+  # one); -malloc_limit_mb: one allocation of 2 GiB for a small input is a
+  # finding; -rss_limit_mb: so is a process of 2 GiB, except for the outline
+  # target, whose process grows by about 0.6 MB per input over thousands of
+  # inputs (2 GiB after 2,951 of them: each input opens and closes a Gmsh
+  # session, which keeps a few kB per session even uninstrumented, and the
+  # ASan allocator keeps freed memory), while any one input alone peaks at
+  # ~260 MB: 6 GiB lets a 10-minute run finish and still catches a runaway
+  # input.
+  rss=2048
+  [ "$t" = outline ] && rss=6144
   # shellcheck disable=SC2046
-  if ! nice -n 10 "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
-      -print_final_stats=1 -artifact_prefix="$artifacts/" "$corpus" $(seeds_of "$t") >"$log" 2>&1; then
+  if ! nice -n 10 "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=$rss \
+      -malloc_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/" "$corpus" $(seeds_of "$t") \
+      >"$log" 2>&1; then
     echo "granfem fuzz: $t found a fault: $(ls "$artifacts")" | tee -a "$summary"
     status=1
   fi

@@ -163,6 +163,11 @@ void solver_report(ExplicitSolver& solver, const config::RunConfig& c, const Sol
                 {"wall_seconds", t.wall_s},
                 {"ns_per_element_step", element_steps > 0 ? 1e9 * t.wall_s / static_cast<double>(element_steps) : 0.0},
                 {"threads", solver.threads()},
+                // Calls of the step's parallel loops that took a team, and that
+                // ran on the calling thread (solver/core/team_chooser.hpp).
+                {"parallel_loops",
+                 {{"team_calls", solver.team_counts().team_phases},
+                  {"serial_calls", solver.team_counts().serial_phases}}},
                 {"added_mass_fraction", solver.added_mass_fraction()},
                 {"mass_scaling", mass_scaling_name(c)},
                 {"resumed_from_step", t.resume_step},

@@ -148,6 +148,9 @@ struct SlotOutput {
 
 // Below this many slots the loop never takes a team.
 constexpr Index kTeamSlots = 256;
+// Slots per chunk of a team's loop: a chunk's hand-out (an atomic increment,
+// ~0.1 us) is a few percent of 64 slots' work.
+constexpr Index kSlotChunk = 64;
 
 // Runs contact(i) for every slot i in [0, n) and stores its result: across
 // threads for many slots when the chooser finds the team pays, else serially
@@ -173,7 +176,9 @@ void run_slots(int threads, Index n, SlotOutput o, const Contact& contact) {
   };
   run_chosen(*o.chooser, threads, n, kTeamSlots, [&](const int T) {
     if (T > 1) {
-#pragma omp parallel for schedule(static) num_threads(T)
+      // Chunks handed out as threads free up: open slots cost a fraction of
+      // closed ones, so equal static shares leave one thread waiting.
+#pragma omp parallel for schedule(dynamic, kSlotChunk) num_threads(T)
       for (Index i = 0; i < n; ++i) slot(i);
     } else {
       for (Index i = 0; i < n; ++i) slot(i);

@@ -232,6 +232,9 @@ void ContactSystem::set_threads(int threads) { impl_->threads = std::max(1, thre
 void ContactSystem::set_team_adaptive(bool adaptive) {
   for (TeamChooser* c : {&impl_->seg_chooser, &impl_->wall_chooser, &impl_->asp_chooser}) c->set_adaptive(adaptive);
 }
+std::vector<const TeamChooser*> ContactSystem::team_choosers() const {
+  return {&impl_->seg_chooser, &impl_->wall_chooser, &impl_->asp_chooser};
+}
 
 SlotContext ContactSystem::Impl::slot_context(const Model& model, Real dt) const {
   return {model,

@@ -16,6 +16,8 @@
 
 namespace granfem {
 
+class TeamChooser;
+
 // Resultant of all contact forces between two bodies at one step (force chains).
 // body_b < 0 means wall number (-body_b - 1).
 struct PairResultant {
@@ -83,6 +85,8 @@ class ContactSystem {
   // false: the slot loops take the team whenever they have many slots,
   // without timing whether it pays (solver/core/team_chooser.hpp); for tests.
   void set_team_adaptive(bool adaptive);
+  // The slot loops' choosers (segment, wall, asperity), for their call counts.
+  std::vector<const TeamChooser*> team_choosers() const;
 
   const ContactStats& stats() const;
   void set_record_pair_forces(bool on);

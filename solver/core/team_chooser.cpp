@@ -8,6 +8,13 @@ namespace granfem {
 namespace {
 constexpr std::int64_t kFirstInterval = 8, kLongestInterval = 4096;
 constexpr double kWeight = 0.25;  // of the newest call in the recent cost (a few calls' memory)
+constexpr int kBurst = 4;         // calls of the other way per probe
+// The team is taken only when it costs less than this share of the calling
+// thread's time: where the two are close, each switch moves the loop's data
+// between the cores' caches, which the loop's own timing does not see (a free
+// plate of 4,096 elements: 23 us per step serial, 25 with the team, 28 when
+// the choice followed the timing alone, bench/results/threads.md).
+constexpr double kTeamMargin = 0.8;
 // A losing probe's loss (its time less what the preferred way would have
 // taken) buys no probe for kQuiet times as long: the probes of a loop cost
 // at most 1/kQuiet of the run's wall time, however bad the other way is (an
@@ -33,28 +40,54 @@ int TeamChooser::choose(int threads, Index items, Index floor) {
     return threads;
   }
   timing_ = true;
-  const int preferred = cost_[0] < 0 ? 0 : cost_[1] < 0 ? 1 : (cost_[1] < cost_[0] ? 1 : 0);
-  int way = preferred;
-  if (cost_[0] >= 0 && cost_[1] >= 0 && ++calls_ >= next_probe_ && now_seconds() >= quiet_until_) {
-    way = 1 - preferred;
-    probing_ = true;
+  int way = burst_way_;
+  if (burst_left_ == 0) {
+    const int preferred = cost_[1] < kTeamMargin * cost_[0] ? 1 : 0;
+    way = preferred;
+    if (cost_[0] < 0 || cost_[1] < 0)  // a way not yet measured: a burst of it
+      start_burst(way = cost_[0] < 0 ? 0 : 1);
+    else if (++calls_ >= next_probe_ && now_seconds() >= quiet_until_)
+      start_burst(way = 1 - preferred);
   }
+  probing_ = burst_left_ > 0;
   ++(way ? team_calls_ : serial_calls_);
   return way ? threads : 1;
+}
+
+void TeamChooser::start_burst(int way) {
+  burst_way_ = way;
+  burst_left_ = kBurst;
+  burst_best_ = -1;
+  burst_loss_ = 0;
 }
 
 void TeamChooser::record(int team, Index items, double seconds) {
   const int way = team > 1 ? 1 : 0;
   const Index n = std::max<Index>(1, items);
   const double c = seconds / n;
-  // A probe says what the other way costs now: it replaces the old estimate
-  // (kept from before a change of load, it would take many probes to fade).
-  cost_[way] = cost_[way] < 0 || probing_ ? c : (1 - kWeight) * cost_[way] + kWeight * c;
-  if (!probing_) return;
-  const bool still_worse = cost_[way] >= cost_[1 - way];
+  // The first team call after a serial one wakes the sleeping thread: it
+  // says nothing of what the team costs while it is kept (under load every
+  // call is slow, and the next ones say so).
+  const bool wake_up = way == 1 && last_way_ == 0;
+  last_way_ = way;
+  if (!probing_) {
+    if (!wake_up) cost_[way] = (1 - kWeight) * cost_[way] + kWeight * c;
+    return;
+  }
+  // A probe's burst says what the other way costs now: its cheapest call
+  // replaces the old estimate (kept from before a change of load, it would
+  // take many probes to fade; the first call of a team after serial calls
+  // pays the sleeping thread's wake-up, which a loop that keeps the team
+  // does not pay on every call).
+  burst_best_ = burst_best_ < 0 ? c : std::min(burst_best_, c);
+  if (cost_[1 - way] >= 0) burst_loss_ += std::max(0.0, seconds - cost_[1 - way] * n);
+  if (--burst_left_ > 0) return;
+  cost_[way] = burst_best_;
+  if (cost_[1 - way] < 0) return;  // the other way is measured next
+  const bool still_worse = way == 1 ? cost_[1] >= kTeamMargin * cost_[0] : kTeamMargin * cost_[0] >= cost_[1];
   interval_ = still_worse ? std::min(2 * interval_, kLongestInterval) : kFirstInterval;
   next_probe_ = calls_ + interval_;
-  quiet_until_ = still_worse ? now_seconds() + kQuiet * (seconds - cost_[1 - way] * n) : 0;
+  quiet_until_ = still_worse ? now_seconds() + kQuiet * burst_loss_ : 0;
 }
 
 }  // namespace granfem

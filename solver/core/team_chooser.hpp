@@ -14,7 +14,12 @@
 // the other way is retried now and then, less often each time it loses
 // (probe interval doubling from 8 to 4,096 calls, and never sooner than 1,000
 // times the time a losing probe lost: a loop's probes cost at most 0.1 % of
-// the wall time), to follow a change of load.
+// the wall time), to follow a change of load. A probe is a burst of four
+// calls judged by its cheapest: the first team call after serial ones wakes
+// a sleeping thread, and judged on that call alone the team lost to the
+// calling thread on a dense cell where it was 1.5x faster (the element
+// pass of fig3a_round_sf055, idle machine: 9.9 ns per element serial, 6.4
+// with the team, yet half the calls went serial).
 //
 // Results never depend on the choice: the loops that use a chooser split
 // their work in pieces that do not depend on the team (solver/time/phase_work.hpp,
@@ -50,6 +55,11 @@ class TeamChooser {
   std::int64_t calls_ = 0, next_probe_ = 0, interval_ = 8;
   double quiet_until_ = 0;  // no probe before this steady-clock time [s]
   bool probing_ = false, timing_ = false, adaptive_ = true;
+  // The probe in progress: its way, calls left, cheapest cost per item so
+  // far (-1 none), and what it lost against the other way [s].
+  void start_burst(int way);
+  int burst_way_ = 0, burst_left_ = 0, last_way_ = -1;  // last_way_: of the last timed call
+  double burst_best_ = -1, burst_loss_ = 0;
   std::int64_t team_calls_ = 0, serial_calls_ = 0;
 };
 

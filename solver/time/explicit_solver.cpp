@@ -302,7 +302,11 @@ void ExplicitSolver::set_team_thresholds(Index elements, Index nodes, bool adapt
 }
 ExplicitSolver::TeamCounts ExplicitSolver::team_counts() const {
   TeamCounts n;
-  for (const TeamChooser* c : impl_->choosers()) {
+  const std::vector<TeamChooser*> own = impl_->choosers();
+  std::vector<const TeamChooser*> all(own.begin(), own.end());
+  if (impl_->contact)
+    for (const TeamChooser* c : impl_->contact->team_choosers()) all.push_back(c);
+  for (const TeamChooser* c : all) {
     n.team_phases += c->team_calls();
     n.serial_phases += c->serial_calls();
   }

@@ -27,4 +27,12 @@ std::size_t PhaseWork::first_piece(int t, int T) const {
   return static_cast<std::size_t>(it - start_.begin());
 }
 
+void PhaseWork::reset_cursors(int T) const {
+  if (cursors_.size() < static_cast<std::size_t>(T)) cursors_ = std::vector<Cursor>(static_cast<std::size_t>(T));
+  for (int t = 0; t < T; ++t) {
+    cursors_[t].next.store(first_piece(t, T), std::memory_order_relaxed);
+    cursors_[t].end = first_piece(t + 1, T);
+  }
+}
+
 }  // namespace granfem

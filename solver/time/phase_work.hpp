@@ -7,9 +7,10 @@
 // its reductions per piece and adds the pieces in piece order (LULESH-style
 // fixed-order assembly, docs/CONVENTIONS.md, Deterministic assembly), so every
 // result has the same bits at any thread count, and whether or not a given
-// step ran the phase on a team. Thread t of a team of T takes the pieces whose
-// first item lies in [t W / T, (t + 1) W / T) of the phase's W items
-// (contiguous, balanced to within one piece).
+// step ran the phase on a team. Thread t of a team of T starts with the
+// pieces whose first item lies in [t W / T, (t + 1) W / T) of the phase's W
+// items (contiguous, balanced to within one piece) and then takes what is
+// left of the others' shares (run_pieces).
 //
 // Whether a call takes a team is decided per call (solver/core/team_chooser.hpp):
 // never below a floor of work, above it by what each way costs on this
@@ -19,6 +20,7 @@
 #pragma once
 #include <omp.h>
 
+#include <atomic>
 #include <cstddef>
 #include <vector>
 
@@ -59,21 +61,42 @@ class PhaseWork {
   // The first piece of thread t (0 <= t <= T; t = T gives n_pieces()).
   std::size_t first_piece(int t, int T) const;
 
+  // A thread's share of a team's call (run_pieces): pieces [next, end) left.
+  struct alignas(64) Cursor {
+    std::atomic<std::size_t> next{0};
+    std::size_t end = 0;
+  };
+  // Sets the T cursors to the T threads' shares (before the team starts).
+  void reset_cursors(int T) const;
+  Cursor& cursor(int t) const { return cursors_[static_cast<std::size_t>(t)]; }
+
  private:
   std::vector<WorkPiece> pieces_;
   std::vector<Index> start_{0};  // items before piece p, p = 0 .. n_pieces()
+  mutable std::vector<Cursor> cursors_;
 };
 
-// Runs body(p) for every piece p of w: on a team of T threads when T > 1
-// (each thread its contiguous share, first_piece), else in piece order on the
-// calling thread. body must write only to piece p's own outputs.
+// Runs body(p) for every piece p of w: on a team of T threads when T > 1,
+// else in piece order on the calling thread. body must write only to piece
+// p's own outputs. On a team each thread first takes the pieces of its own
+// contiguous share (first_piece: the same data as last step, warm in its
+// cache), then helps the others through their shares' cursors, so a thread
+// that is slower this call (a colder cache, a preempted core) holds the
+// barrier up by at most one piece. Every piece runs exactly once, whoever
+// takes it: the outputs do not depend on who.
 template <class Body>
 void run_pieces(const PhaseWork& w, int T, Body&& body) {
   if (T > 1 && w.n_pieces() > 1) {
+    w.reset_cursors(T);
 #pragma omp parallel num_threads(T)
     {
       const int n = omp_get_num_threads(), t = omp_get_thread_num();
-      for (std::size_t p = w.first_piece(t, n), e = w.first_piece(t + 1, n); p < e; ++p) body(p);
+      for (int k = 0; k < n; ++k)
+        for (PhaseWork::Cursor& c = w.cursor((t + k) % n);;) {
+          const std::size_t p = c.next.fetch_add(1, std::memory_order_relaxed);
+          if (p >= c.end) break;
+          body(p);
+        }
     }
   } else {
     for (std::size_t p = 0; p < w.n_pieces(); ++p) body(p);

@@ -12,8 +12,10 @@
 namespace granfem_test {
 
 // report.json and solve.json with their timing fields removed: every key that
-// measures time ("*seconds*", "ns_per_element_step") differs between any two
-// runs; everything else must not. With `resumed`, also the bookkeeping of a
+// measures time ("*seconds*", "ns_per_element_step") or follows it (the
+// parallel loops' team and serial calls: each call's choice follows its
+// timing, and a resumed run counts its own) differs between any two runs;
+// everything else must not. With `resumed`, also the bookkeeping of a
 // run resumed from a checkpoint (where from, how many steps this process
 // solved, the cache note "solved (--resume)"): it says how the bytes came
 // about, not what they are.
@@ -21,7 +23,7 @@ inline nlohmann::json without_timings(nlohmann::json j, bool resumed = false) {
   if (j.is_object()) {
     nlohmann::json o = nlohmann::json::object();
     for (auto& [k, v] : j.items()) {
-      if (k.find("seconds") != std::string::npos || k == "ns_per_element_step") continue;
+      if (k.find("seconds") != std::string::npos || k == "ns_per_element_step" || k == "parallel_loops") continue;
       if (resumed && (k == "resume" || k == "resumed_from_step" || k == "cache")) continue;
       o[k] = without_timings(v, resumed);
     }
