@@ -359,3 +359,51 @@ TEST(CliRuns, ResumeRefusesACheckpointOfAnotherConfigOrTheOldFormat) {
   EXPECT_NE(read_json(run / "report.json")["status"].get<std::string>().find("version-1 checkpoint"), std::string::npos)
       << read_json(run / "report.json")["status"];
 }
+
+// A checkpoint written at two threads resumes at one to the bytes of the
+// uninterrupted two-thread run: every sum of the step is taken over pieces
+// of work that do not depend on the thread count, whichever thread took them.
+// The scene is dense enough in work for the parallel loops to take their
+// team (40 grains, 2,560 elements, all active: above the 2,048-element
+// floor); the reference's report proves that they did.
+TEST(CliRuns, ACheckpointWrittenAtTwoThreadsResumesAtOneToTheSameBytes) {
+  TempDir d;
+  const fs::path cfg = d.write("r.json", tiny_with(R"({
+      "scene": {"cell": {"length": "6 in", "gap": "1.7 in"}, "packing": {"count": 40, "seed": 3},
+                "initial_velocity": {"count": 12}},
+      "solver": {"t_end": "1 ms", "activity": {"enabled": false}},
+      "outputs": {"plots": false, "histories": {"every": "0.02 ms", "grains": [0], "von_mises": [{"grain_max": 1}]},
+                  "checkpoints": {"every": "0.25 ms"}}})"));
+  const fs::path ref = d.path / "ref", run = d.path / "run";
+  ASSERT_EQ(granfem("run " + cfg.string() + " --out " + ref.string() + " --threads 2 --quiet", d.path / "log_ref").code,
+            0);
+  const json rref = read_json(ref / "report.json");
+  ASSERT_EQ(rref["solver"]["threads"], 2);
+  ASSERT_GT(rref["solver"]["parallel_loops"]["team_calls"].get<std::int64_t>(), 0) << "no team: the test proves nothing";
+
+  bool sent = false;
+  const int status = granfem_test::signal_at_checkpoint(
+      {"run", cfg.string(), "--out", run.string(), "--threads", "2", "--quiet"}, run / "checkpoints", "checkpoint_",
+      SIGTERM, sent);
+  ASSERT_TRUE(sent) << "no checkpoint appeared";
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 3) << "the run was not interrupted: the test proves nothing";
+
+  const Result r =
+      granfem("run " + cfg.string() + " --out " + run.string() + " --threads 1 --resume --quiet", d.path / "log_run");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json rep = read_json(run / "report.json");
+  EXPECT_EQ(rep["solver"]["threads"], 1);
+  EXPECT_GT(rep["solver"]["resume"]["restored_from_step"].get<std::int64_t>(), 0);
+  EXPECT_EQ(rep["energy"], rref["energy"]);
+  for (const char* f : {"histories/energy.csv", "histories/von_mises.csv", "histories/grain_kinetic_energy.csv",
+                        "histories/cell_kinetic_energy.csv"})
+    EXPECT_TRUE(!read_text(ref / f).empty() && read_text(run / f) == read_text(ref / f)) << f;  // 17-digit CSVs
+  int compared = 0;
+  for (const auto& o : rref["outputs"]) {
+    const std::string p = o;
+    if (p.rfind("checkpoints/", 0) != 0) continue;
+    EXPECT_EQ(read_text(run / p), read_text(ref / p)) << p;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 4);  // every 0.25 ms of 1 ms
+}
