@@ -12,8 +12,9 @@ constexpr int kBurst = 4;         // calls of the other way per probe
 // The team is taken only when it costs less than this share of the calling
 // thread's time: where the two are close, each switch moves the loop's data
 // between the cores' caches, which the loop's own timing does not see (a free
-// plate of 4,096 elements: 23 us per step serial, 25 with the team, 28 when
-// the choice followed the timing alone, bench/results/threads.md).
+// plate where the two ways cost about the same per step was slower when the
+// choice followed the timing alone than either way kept: bench/results/history.md,
+// "Threads on the idle VM").
 constexpr double kTeamMargin = 0.8;
 // A losing probe's loss (its time less what the preferred way would have
 // taken) buys no probe for kQuiet times as long: the probes of a loop cost

@@ -15,11 +15,11 @@
 // (probe interval doubling from 8 to 4,096 calls, and never sooner than 1,000
 // times the time a losing probe lost: a loop's probes cost at most 0.1 % of
 // the wall time), to follow a change of load. A probe is a burst of four
-// calls judged by its cheapest: the first team call after serial ones wakes
-// a sleeping thread, and judged on that call alone the team lost to the
-// calling thread on a dense cell where it was 1.5x faster (the element
-// pass of fig3a_round_sf055, idle machine: 9.9 ns per element serial, 6.4
-// with the team, yet half the calls went serial).
+// calls judged by its cheapest, and the first team call after serial ones is
+// left out of the team's running cost: it wakes a sleeping thread, and judged
+// on that call the team lost to the calling thread where it was much faster
+// (bench/results/history.md, "Threads on the idle VM"). The team is taken
+// only below 0.8 of the calling thread's cost (team_chooser.cpp).
 //
 // Results never depend on the choice: the loops that use a chooser split
 // their work in pieces that do not depend on the team (solver/time/phase_work.hpp,

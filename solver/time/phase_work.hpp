@@ -90,9 +90,10 @@ void run_pieces(const PhaseWork& w, int T, Body&& body) {
     w.reset_cursors(T);
 #pragma omp parallel num_threads(T)
     {
-      const int n = omp_get_num_threads(), t = omp_get_thread_num();
-      for (int k = 0; k < n; ++k)
-        for (PhaseWork::Cursor& c = w.cursor((t + k) % n);;) {
+      // Every one of the T shares, also when the runtime gave fewer threads.
+      const int t = omp_get_thread_num();
+      for (int k = 0; k < T; ++k)
+        for (PhaseWork::Cursor& c = w.cursor((t + k) % T);;) {
           const std::size_t p = c.next.fetch_add(1, std::memory_order_relaxed);
           if (p >= c.end) break;
           body(p);
