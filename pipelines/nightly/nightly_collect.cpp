@@ -149,8 +149,8 @@ int collect_night(const NightlyPlan& plan, const std::map<std::size_t, std::stri
       plan.configs.size(), solved, reused, rendered, (plan.out / "nightly.json").string().c_str());
   if (stop.signal) {
     std::string stopped, waiting;
-    for (const auto& r : summary["interrupted"]["runs"]) stopped += " " + r.get<std::string>();
-    for (const auto& r : summary["interrupted"]["runs_not_started"]) waiting += " " + r.get<std::string>();
+    for (const auto& r : summary["interrupted"]["runs"]) stopped.append(" ").append(r.get<std::string>());
+    for (const auto& r : summary["interrupted"]["runs_not_started"]) waiting.append(" ").append(r.get<std::string>());
     std::fprintf(stderr, "granfem nightly: interrupted by %s; stopped (resumable):%s; not started:%s\n",
                  run::signal_name(stop.signal).c_str(), stopped.empty() ? " none" : stopped.c_str(),
                  waiting.empty() ? " none" : waiting.c_str());

@@ -16,6 +16,7 @@ constexpr std::uint32_t kPipelineVersion = 1;
 
 std::vector<char> save_pipeline_state(const PipelineRecords& r) {
   std::vector<char> out;
+  out.reserve(4096);  // also keeps GCC 12's -Wstringop-overflow from a false alarm on the empty vector
   StateWriter w(out, kPipelineMagic, kPipelineVersion);
   w.put(static_cast<std::uint64_t>(r.frames.size()));
   for (const FrameEntry& e : r.frames) {
