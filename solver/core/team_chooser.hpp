@@ -6,8 +6,8 @@
 // idle machine (bench/results/kernel.md: at 1,024 elements a two-thread step
 // costs twice the one-thread step), but hundreds of microseconds to
 // milliseconds when other processes hold the cores, because the thread the
-// barrier waits for is descheduled (bench/results/threads.md, measured at load
-// 9 on two cores: 2 threads slower than 1 at every plate size up to 33,000
+// barrier waits for is descheduled (bench/results/history.md, measured at load
+// 8-9 on two cores: 2 threads slower than 1 at every plate size up to 33,000
 // elements). No fixed threshold is right on a shared machine, so above a
 // fixed floor (below which a team never pays, even idle) each loop times its
 // calls: the way it takes is the one whose recent cost per item is lower, and
