@@ -88,9 +88,14 @@ TEST(TeamChooser, TheChoiceFollowsAChangeOfCost) {
     return k;
   };
   EXPECT_LT(team_calls(200, 10e-9, 10.000001e-9), 40);  // loaded: serial but for the probes
-  EXPECT_GT(team_calls(2000, 10e-9, 5e-9), 1800);       // idle again: the team, once probed
+  // Idle again: the team from its next probe on (the interval the loaded
+  // phase reached, 256 calls at most after 200, then a few serial probes).
+  EXPECT_GT(team_calls(2000, 10e-9, 5e-9), 1600);
   team_calls(50, 10e-9, 30e-9);                         // loaded again
-  EXPECT_EQ(team_calls(20, 10e-9, 30e-9), 0);           // the running cost has turned
+  // The running cost has turned: serial, but for at most one probe burst
+  // (whether one falls here depends on the probe interval and on the quiet
+  // time after the last losing probe, which is wall-clock).
+  EXPECT_LE(team_calls(20, 10e-9, 30e-9), 4);
 }
 
 }  // namespace
