@@ -154,6 +154,7 @@ void solver_report(ExplicitSolver& solver, const config::RunConfig& c, const Sol
                    json& energy, json& contact, json& counters) {
   const Step steps = solver.step_count();
   const Step element_steps = solver.counters().element_updates - t.updates0;
+  const ExplicitSolver::TeamCounts teams = solver.team_counts();
   solver_out = {{"steps", steps},
                 {"dt", solver.dt()},
                 {"stable_dt", solver.stable_dt()},
@@ -165,9 +166,7 @@ void solver_report(ExplicitSolver& solver, const config::RunConfig& c, const Sol
                 {"threads", solver.threads()},
                 // Calls of the step's parallel loops that took a team, and that
                 // ran on the calling thread (solver/core/team_chooser.hpp).
-                {"parallel_loops",
-                 {{"team_calls", solver.team_counts().team_phases},
-                  {"serial_calls", solver.team_counts().serial_phases}}},
+                {"parallel_loops", {{"team_calls", teams.team_phases}, {"serial_calls", teams.serial_phases}}},
                 {"added_mass_fraction", solver.added_mass_fraction()},
                 {"mass_scaling", mass_scaling_name(c)},
                 {"resumed_from_step", t.resume_step},

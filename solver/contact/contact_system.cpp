@@ -230,10 +230,11 @@ void ContactSystem::Impl::update_curve_pad(const Model& model) {
 
 void ContactSystem::set_threads(int threads) { impl_->threads = std::max(1, threads); }
 void ContactSystem::set_team_adaptive(bool adaptive) {
-  for (TeamChooser* c : {&impl_->seg_chooser, &impl_->wall_chooser, &impl_->asp_chooser}) c->set_adaptive(adaptive);
+  for (TeamChooser* c : impl_->choosers()) c->set_adaptive(adaptive);
 }
 std::vector<const TeamChooser*> ContactSystem::team_choosers() const {
-  return {&impl_->seg_chooser, &impl_->wall_chooser, &impl_->asp_chooser};
+  const auto own = impl_->choosers();
+  return {own.begin(), own.end()};
 }
 
 SlotContext ContactSystem::Impl::slot_context(const Model& model, Real dt) const {

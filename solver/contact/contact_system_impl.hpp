@@ -3,6 +3,7 @@
 // histories and per-step results, the broad-phase bookkeeping and the
 // statistics. Shared by the files of the contact system only.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -61,6 +62,7 @@ struct ContactSystem::Impl {
   // is serial in slot order). The solver sets its own count.
   int threads = 1;
   TeamChooser seg_chooser, wall_chooser, asp_chooser;  // of the slot loops (team_chooser.hpp)
+  std::array<TeamChooser*, 3> choosers() { return {&seg_chooser, &wall_chooser, &asp_chooser}; }
 
   // Active bodies (quiescent grains sleep): nullptr = all. Boundary-node ranges of the active
   // bodies, so the per-step rebuild check visits active nodes only.

@@ -110,6 +110,9 @@ SceneReport::GrainKindMesh grain_kind_mesh(const SceneSpec& spec, const GrainKin
   return g;
 }
 
+// The grains' equal-area diameter [m].
+Real equal_area_diameter(const SceneSpec& spec) { return std::sqrt(4 * spec.grain_area / pi); }
+
 // The grain meshes, one per kind, checked before anything else is built,
 // with their packing outlines.
 struct GrainKinds {
@@ -200,19 +203,25 @@ struct WallFigures {
   Real& asperity_radius;
 };
 
+// A wall's asperity layout at height y: its figures into the report, its
+// asperities into the packing's obstacles.
+void take_rough_layout(const RoughWallLayout& l, Real y, CellWalls& walls, WallFigures out) {
+  out.roughness = l.roughness;
+  out.pitch = l.pitch;
+  out.asperity_radius = l.asperity_radius;
+  for (Real x : l.centres_x) walls.region.obstacles.push_back({x, y, l.asperity_radius});
+}
+
 void lay_out_deformable_wall(const SceneSpec& spec, const std::string& name, const WallSpec& w, Real y,
                              const GrainMesh& first_mesh, CellWalls& walls, WallFigures out, SceneReport& report) {
   const CellSpec& cell = spec.cell;
-  const Real d = std::sqrt(4 * spec.grain_area / pi);
+  const Real d = equal_area_diameter(spec);
   walls.strips.push_back({name, &w,
                           layout_deformable_wall(w, name, y, cell.length, cell.periodic_x, d,
                                                  mean_boundary_segment(first_mesh), spec.grains.front().material,
                                                  static_cast<Index>(spec.materials.size()), spec.mesh_quality)});
   const RoughWallLayout& rough = walls.strips.back().layout.rough;
-  out.roughness = rough.roughness;
-  out.pitch = rough.pitch;
-  out.asperity_radius = rough.asperity_radius;
-  for (Real x : rough.centres_x) walls.region.obstacles.push_back({x, y, rough.asperity_radius});
+  take_rough_layout(rough, y, walls, out);
   if (rough.asperity_radius > 0)
     report.notes.push_back(name + " wall (deformable) rough: " + std::to_string(rough.centres_x.size()) +
                            " meshed half-disk asperities of radius " + format_number(rough.asperity_radius) +
@@ -224,16 +233,13 @@ void lay_out_deformable_wall(const SceneSpec& spec, const std::string& name, con
 void add_rigid_wall(const SceneSpec& spec, const std::string& name, const WallSpec& w, Real y, Real ny, Model& model,
                     CellWalls& walls, WallFigures out, SceneReport& report) {
   const CellSpec& cell = spec.cell;
-  const Real d = std::sqrt(4 * spec.grain_area / pi);
+  const Real d = equal_area_diameter(spec);
   RigidWall wall = make_wall(name, 0, y, 0, ny, w);
   wall.length = cell.length;
   const RoughWallLayout layout = layout_rough_wall(w.roughness, d, w.asperity_radius, cell.length, cell.periodic_x,
                                                    name + " wall", w.touching_asperities);
   apply_rough_wall(layout, y, wall);
-  out.roughness = layout.roughness;
-  out.pitch = layout.pitch;
-  out.asperity_radius = layout.asperity_radius;
-  for (Real x : layout.centres_x) walls.region.obstacles.push_back({x, y, layout.asperity_radius});
+  take_rough_layout(layout, y, walls, out);
   if (layout.asperity_radius > 0) {
     report.notes.push_back(name + " wall rough: " + std::to_string(layout.centres_x.size()) +
                            " half-disk asperities of radius " + format_number(layout.asperity_radius) + " m, pitch " +
@@ -348,7 +354,7 @@ Model build_scene(const SceneSpec& spec, SceneReport* report_out) {
   validate(spec);
   SceneReport report;
   const Real cell_area = spec.cell.length * spec.cell.gap;
-  const Real d = std::sqrt(4 * spec.grain_area / pi);  // equal-area diameter
+  const Real d = equal_area_diameter(spec);
   report.grain_diameter = d;
   const GrainKinds kinds = mesh_grain_kinds(spec, report);
   const Index count = grain_count(spec, kinds.all_round);

@@ -29,9 +29,12 @@ std::size_t PhaseWork::first_piece(int t, int T) const {
 
 void PhaseWork::reset_cursors(int T) const {
   if (cursors_.size() < static_cast<std::size_t>(T)) cursors_ = std::vector<Cursor>(static_cast<std::size_t>(T));
+  std::size_t begin = 0;  // first_piece(0, T)
   for (int t = 0; t < T; ++t) {
-    cursors_[t].next.store(first_piece(t, T), std::memory_order_relaxed);
-    cursors_[t].end = first_piece(t + 1, T);
+    const std::size_t end = first_piece(t + 1, T);
+    cursors_[t].next.store(begin, std::memory_order_relaxed);
+    cursors_[t].end = end;
+    begin = end;
   }
 }
 
