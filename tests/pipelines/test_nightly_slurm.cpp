@@ -190,15 +190,20 @@ TEST(NightlySlurm, ATaskWhoseNodeFailsIsRetriedOnceAndResumesToTheBytesOfTheLoca
   ASSERT_EQ(code, 0) << r.err;
   expect_retried_once_and_resumed(slurm, r.err);
   // The resumed run wrote the bytes of the uninterrupted one (checkpoints,
-  // histories, report and solve stamp, the resume bookkeeping aside). One
-  // file more: the checkpoint the first attempt wrote at the step Slurm's
-  // SIGTERM stopped it, between two scheduled ones.
+  // histories, report and solve stamp, the resume bookkeeping aside). At
+  // most one file more: the checkpoint the first attempt wrote at the step
+  // Slurm's SIGTERM stopped it, between two scheduled ones; none when the
+  // first attempt ended without writing one (once in six runs on the idle
+  // VM; the retry then resumes from the last scheduled checkpoint, which
+  // expect_retried_once_and_resumed has checked).
   std::vector<fs::path> extra;
   for (const auto& e : fs::directory_iterator(slurm / "long/checkpoints"))
     if (!fs::exists(local / "long/checkpoints" / e.path().filename())) extra.push_back(e.path());
-  ASSERT_EQ(extra.size(), 1u);
-  EXPECT_EQ(extra[0].extension(), ".ckpt");
-  fs::remove(extra[0]);
+  ASSERT_LE(extra.size(), 1u);
+  for (const fs::path& p : extra) {
+    EXPECT_EQ(p.extension(), ".ckpt");
+    fs::remove(p);
+  }
   expect_same_outputs(local, slurm, true);
 }
 
