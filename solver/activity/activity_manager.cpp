@@ -209,11 +209,12 @@ Real ActivityManager::check(Model& model, Real t, Real dt, const std::function<R
       // part now (the deactivation term holds it) and the same number comes
       // back on waking (vibration_energy is invariant), so the term returns to
       // zero; what the ledger sees is the linearisation's mismatch only.
-      vib_[b] = project_vibration(model, b, s, modes_[mode_set], dt, omega_cap_[b]);
-      vib_[b].energy0 = vibration_energy(modes_[mode_set], vib_[b]);
+      const CoupledModalDamping* cd = coupled_of(mode_set, dt);
+      vib_[b] = project_vibration(model, b, s, modes_[mode_set], dt, omega_cap_[b], cd);
+      vib_[b].energy0 = vibration_energy(modes_[mode_set], vib_[b], cd);
       dropped += vib_[b].energy0;
       vibrating_[b] = 1;
-      place_vibrating_body(model, b, s, modes_[mode_set], vib_[b], dt);
+      place_vibrating_body(model, b, s, modes_[mode_set], vib_[b], dt, cd);
     } else {
       const Real strain = elastic_energy(b);
       Real ke = 0;
@@ -250,8 +251,9 @@ Index ActivityManager::wake_due(Model& model, Real t, Real dt) {
     if (active_[b] || t_safe_[b] > t) continue;
     if (vibrating_[b]) {
       const GrainModes& modes = modes_[mode_of_body_[b]];
-      place_vibrating_body(model, b, rigid_[b], modes, vib_[b], dt);
-      const Real e = vibration_energy(modes, vib_[b]);
+      const CoupledModalDamping* cd = coupled_of(mode_of_body_[b], vib_[b].dt);
+      place_vibrating_body(model, b, rigid_[b], modes, vib_[b], dt, cd);
+      const Real e = vibration_energy(modes, vib_[b], cd);
       restored_energy_ += e;
       if (!vib_[b].decay.empty()) modal_dissipated_ += vib_[b].energy0 - e;  // damped while asleep
       vibrating_[b] = 0;
@@ -300,7 +302,8 @@ void ActivityManager::place_all(Model& model, Real dt) const {
   for (Index b = 0; b < model.n_bodies(); ++b)
     if (!active_[b]) {
       if (vibrating_[b])
-        place_vibrating_body(model, b, rigid_[b], modes_[mode_of_body_[b]], vib_[b], dt);
+        place_vibrating_body(model, b, rigid_[b], modes_[mode_of_body_[b]], vib_[b], dt,
+                             coupled_of(mode_of_body_[b], vib_[b].dt));
       else
         place_rigid_body(model, b, rigid_[b], 0.5 * dt);
     }
@@ -326,6 +329,13 @@ Index ActivityManager::modes_of(const Model& model, Index b) {
   return mode_of_body_[b] = static_cast<Index>(modes_.size()) - 1;
 }
 
+const CoupledModalDamping* ActivityManager::coupled_of(Index set, Real dt) const {
+  if (set < 0 || modes_[set].damping_matrix.empty()) return nullptr;
+  if (coupled_.size() < modes_.size()) coupled_.resize(modes_.size());
+  if (coupled_[set].first != dt) coupled_[set] = {dt, build_coupled_damping(modes_[set], dt)};
+  return coupled_[set].second.empty() ? nullptr : &coupled_[set].second;
+}
+
 Real ActivityManager::quiescent_kinetic_energy() const {
   Real e = 0;
   for (size_t b = 0; b < active_.size(); ++b)
@@ -343,8 +353,10 @@ namespace {
 constexpr char kActivityMagic[9] = "GFACTIV1";
 // 2: kept vibrations, mode sets, static safe times; 3: their modal damping
 // (appended: each mode set's damping, each vibration's decay and energy0;
-// layout 2 is read as undamped).
-constexpr std::uint32_t kActivityVersion = 3;
+// layout 2 is read as undamped); 4: the whole modal damping matrices and the
+// coupled vibrations' eigen-coordinates (appended; layouts 2 and 3 are read
+// with the diagonal alone).
+constexpr std::uint32_t kActivityVersion = 4;
 }  // namespace
 
 void ActivityManager::save_state(std::vector<char>& out) const {
@@ -397,6 +409,8 @@ void ActivityManager::save_state(std::vector<char>& out) const {
     w.put_vector(q.decay);
     w.put(q.energy0);
   }
+  for (const GrainModes& g : modes_) w.put_vector(g.damping_matrix);
+  for (const ModalState& q : vib_) w.put_vector(q.coupled_y);
 }
 
 void ActivityManager::restore_state(const std::vector<char>& in) {
@@ -459,6 +473,15 @@ void ActivityManager::restore_state(const std::vector<char>& in) {
       r.get(q.energy0);
     }
   }
+  if (r.version() >= 4) {
+    for (GrainModes& g : modes_) {
+      r.get_vector(g.damping_matrix, "modal damping matrix");
+      if (!g.damping_matrix.empty() && g.damping_matrix.size() != static_cast<size_t>(g.n_dof()) * g.n_dof())
+        throw Error("activity state: a modal damping matrix of the wrong size");
+    }
+    for (ModalState& q : vib_) r.get_vector(q.coupled_y, "coupled modal coordinates");
+  }
+  coupled_.clear();  // rebuilt on first use from the matrices (the same bits)
   restored_energy_ = 0;
   modal_dissipated_ = 0;
   r.finish();

@@ -18,9 +18,11 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <utility>
 #include <vector>
 
 #include "solver/activity/activity_settings.hpp"
+#include "solver/activity/coupled_modal_damping.hpp"
 #include "solver/activity/grain_modes.hpp"
 #include "solver/activity/rigid_motion.hpp"
 #include "solver/core/types.hpp"
@@ -150,6 +152,10 @@ class ActivityManager {
   // Largest dofs for which modes are built (a dense eigen-decomposition,
   // O(n^3): 1,500 dofs take about a second).
   static constexpr Index kMaxModalDofs = 1500;
+  // The coupled damping decomposition of mode set `set` at step dt, built on
+  // first use (nullptr: the set keeps the diagonal alone).
+  const CoupledModalDamping* coupled_of(Index set, Real dt) const;
+  mutable std::vector<std::pair<Real, CoupledModalDamping>> coupled_;  // per mode set: (dt, decomposition)
   BodyForceFunction force_, damping_;
   Real modal_dissipated_ = 0;
   std::vector<GrainModes> modes_;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solver/activity/coupled_modal_damping.hpp"
 #include "solver/core/errors.hpp"
 
 namespace granfem {
@@ -108,9 +109,10 @@ void precess_pairs(const GrainModes& modes, Real spin, Real tau, std::vector<Rea
   }
 }
 
-// Modal amplitudes at time tau: each mode's central-difference solution, then
-// the pairs' precession.
-void amplitudes_at(const GrainModes& modes, const ModalState& q, Real tau, std::vector<Real>& out) {
+// Modal amplitudes at time tau: each mode's central-difference solution (the
+// coupled ones' together), then the pairs' precession.
+void amplitudes_at(const GrainModes& modes, const ModalState& q, Real tau, std::vector<Real>& out,
+                   const CoupledModalDamping* coupled) {
   const Index n = modes.n_dof();
   out.resize(n);
   for (Index j = 0; j < n; ++j)
@@ -118,6 +120,11 @@ void amplitudes_at(const GrainModes& modes, const ModalState& q, Real tau, std::
   if (!q.decay.empty())
     for (Index j = 0; j < n; ++j)
       if (q.decay[j] != 0) out[j] *= std::exp(q.decay[j] * tau);
+  if (!q.coupled_y.empty()) {
+    if (!coupled || coupled->empty() || coupled->dt != q.dt)
+      throw Error("grain modes: a coupled vibration evaluated without its damping decomposition");
+    coupled_amplitudes(*coupled, q.coupled_y, tau, out);
+  }
   precess_pairs(modes, q.spin, tau, out);
 }
 
@@ -134,7 +141,7 @@ inline void arm(const Nodes& nd, const RigidState& s, Index k, Real& px, Real& p
 }  // namespace
 
 ModalState project_vibration(const Model& model, Index b, const RigidState& s, const GrainModes& modes, Real dt,
-                             Real omega_cap) {
+                             Real omega_cap, const CoupledModalDamping* coupled) {
   const Nodes& nd = model.nodes;
   const Body& body = model.bodies[b];
   const Index n = modes.n_dof();
@@ -180,10 +187,24 @@ ModalState project_vibration(const Model& model, Index b, const RigidState& s, c
   // The uncoupled solution's value at -dt: the pair's actual one turned back
   // by -Omega gyro dt (amplitudes_at turns it forward).
   precess_pairs(modes, s.omega, dt, qm);
-  Real amp2 = 0;
+  Real amp2 = 0, coupled_bound = 0;
   if (!modes.damping.empty()) q.decay.assign(n, 0);
+  // The coupled closed form carries every vibration mode below the step's
+  // limit: not for a reduced-order grain's capped set.
+  std::vector<std::uint8_t> in_coupled(n, 0);
+  if (coupled && !coupled->empty() && coupled->dt == dt && std::isinf(omega_cap)) {
+    q.coupled_y = coupled_coordinates(*coupled, q.a, qm);
+    coupled_bound = coupled_amplitude_bound(*coupled, q.coupled_y);
+    for (const Index j : coupled->modes) in_coupled[j] = 1;
+  }
   for (Index j = 0; j < n; ++j) {
     const Real q0 = q.a[j];
+    if (in_coupled[j]) {
+      // Coupled: amplitudes from q.coupled_y; w marks it as vibrating.
+      q.w[j] = 2 * std::asin(std::min<Real>(1, 0.5 * modes.omega[j] * dt)) / dt;
+      q.a[j] = q.c[j] = 0;
+      continue;
+    }
     if (modes.omega[j] > 0 && (modes.omega[j] * dt >= 2 || modes.omega[j] > omega_cap * (1 + 1e-9))) {
       // A mode the grain does not carry (a reduced-order grain: above its
       // retained ones, and above its step's stability limit, which exceeds its
@@ -215,17 +236,18 @@ ModalState project_vibration(const Model& model, Index b, const RigidState& s, c
   }
   Real sm_min = modes.sqrt_mass.empty() ? 1 : modes.sqrt_mass[0];
   for (Real v : modes.sqrt_mass) sm_min = std::min(sm_min, v);
-  // |u_node| <= |w| / sqrt(m_node) and |w|^2 = sum q_j^2 <= sum (a_j^2 + c_j^2).
-  q.displacement_bound = std::sqrt(amp2) / sm_min;
+  // |u_node| <= |w| / sqrt(m_node), |w| <= |w_uncoupled| + |w_coupled| and
+  // |w_uncoupled|^2 = sum q_j^2 <= sum (a_j^2 + c_j^2).
+  q.displacement_bound = (std::sqrt(amp2) + coupled_bound) / sm_min;
   return q;
 }
 
-Real vibration_energy(const GrainModes& modes, const ModalState& q) {
+Real vibration_energy(const GrainModes& modes, const ModalState& q, const CoupledModalDamping* coupled) {
   const Real dt = q.dt;
   std::vector<Real> before, now, after;
-  amplitudes_at(modes, q, q.tau - dt, before);
-  amplitudes_at(modes, q, q.tau, now);
-  amplitudes_at(modes, q, q.tau + dt, after);
+  amplitudes_at(modes, q, q.tau - dt, before, coupled);
+  amplitudes_at(modes, q, q.tau, now, coupled);
+  amplitudes_at(modes, q, q.tau + dt, after, coupled);
   Real e = 0;
   for (Index j = 0; j < modes.n_dof(); ++j) {
     if (q.w[j] == 0) continue;
@@ -236,18 +258,19 @@ Real vibration_energy(const GrainModes& modes, const ModalState& q) {
 }
 
 void place_vibrating_body(Model& model, Index b, const RigidState& s, const GrainModes& modes, const ModalState& q,
-                          Real dt) {
+                          Real dt, const CoupledModalDamping* coupled) {
   Nodes& nd = model.nodes;
   const Body& body = model.bodies[b];
   const Index n = modes.n_dof();
   std::vector<Real> qn, qb, pn(n);
-  amplitudes_at(modes, q, q.tau, qn);
-  amplitudes_at(modes, q, q.tau - dt, qb);
+  amplitudes_at(modes, q, q.tau, qn, coupled);
+  amplitudes_at(modes, q, q.tau - dt, qb, coupled);
   for (Index j = 0; j < n; ++j) pn[j] = q.w[j] == 0 ? 0 : (qn[j] - qb[j]) / dt;  // v^{n-1/2}
   std::vector<Real> wd(n, 0.0), wv(n, 0.0);
   for (Index j = 0; j < n; ++j) {
     const Real* psi = modes.psi.data() + static_cast<size_t>(j) * n;
     const Real qj = qn[j], pj = pn[j];
+    if (qj == 0 && pj == 0) continue;  // not carried, or decayed away
     for (Index i = 0; i < n; ++i) {
       wd[i] += psi[i] * qj;
       wv[i] += psi[i] * pj;
@@ -276,6 +299,12 @@ void add_modal_damping(const Model& model, Index b, GrainModes& modes, const Bod
   const Index n = modes.n_dof(), nn = model.nodes.n_nodes();
   std::vector<Real> vx(nn, 0.0), vy(nn, 0.0), gx(nn, 0.0), gy(nn, 0.0);
   modes.damping.assign(n, 0);
+  Index vibration_modes = 0;
+  for (Index j = 0; j < n; ++j) vibration_modes += modes.omega[j] > 0;
+  const bool whole = vibration_modes <= kMaxCoupledModes;
+  // M^-1/2 g_j as a mode-space vector: D_ij = -psi_i . (M^-1/2 g_j).
+  std::vector<Real> mg(whole ? n : 0);
+  modes.damping_matrix.assign(whole ? static_cast<size_t>(n) * n : 0, 0.0);
   for (Index j = 0; j < n; ++j) {
     if (modes.omega[j] == 0) continue;  // rigid modes: no volume change, no damping
     const Real* psi = modes.psi.data() + static_cast<size_t>(j) * n;
@@ -287,7 +316,28 @@ void add_modal_damping(const Model& model, Index b, GrainModes& modes, const Bod
     Real c = 0;
     for (Index i = body.node_begin; i < body.node_end; ++i) c -= vx[i] * gx[i] + vy[i] * gy[i];
     modes.damping[j] = std::max<Real>(c, 0);
+    if (!whole) continue;
+    for (Index i = 0; i < modes.n_nodes; ++i) {
+      mg[2 * i] = gx[body.node_begin + i] / modes.sqrt_mass[2 * i];
+      mg[2 * i + 1] = gy[body.node_begin + i] / modes.sqrt_mass[2 * i + 1];
+    }
+    Real* col = modes.damping_matrix.data() + static_cast<size_t>(j) * n;
+    for (Index i = 0; i < n; ++i) {
+      if (modes.omega[i] == 0) continue;
+      const Real* psi_i = modes.psi.data() + static_cast<size_t>(i) * n;
+      Real d = 0;
+      for (Index r = 0; r < n; ++r) d -= psi_i[r] * mg[r];
+      col[i] = d;
+    }
   }
+  // Symmetrised (C is symmetric; the products differ by round-off).
+  if (whole)
+    for (Index j = 0; j < n; ++j)
+      for (Index i = j + 1; i < n; ++i) {
+        Real& a = modes.damping_matrix[static_cast<size_t>(j) * n + i];
+        Real& b2 = modes.damping_matrix[static_cast<size_t>(i) * n + j];
+        a = b2 = 0.5 * (a + b2);
+      }
 }
 
 std::vector<Real> grain_mode_key(const Model& model, Index b) {

@@ -29,6 +29,8 @@
 
 namespace granfem {
 
+struct CoupledModalDamping;  // coupled_modal_damping.hpp
+
 // Internal nodal forces of body b's elements at node positions x, y (global
 // node arrays; only body b's entries are read and written) [N/m].
 // [out] fx, fy: global node arrays, body b's entries overwritten.
@@ -58,6 +60,10 @@ struct GrainModes {
   // solver/elements/bulk_viscosity.hpp), the diagonal of the modal damping
   // matrix. Empty: undamped.
   std::vector<Real> damping;
+  // The whole modal damping matrix D_ij = phi_i^T C phi_j [1/s], column-major
+  // n_dof x n_dof (coupled_modal_damping.hpp); empty where only the diagonal
+  // is kept (undamped, or more modes than kMaxCoupledModes).
+  std::vector<Real> damping_matrix;
   Index n_dof() const { return 2 * n_nodes; }
 };
 
@@ -78,7 +84,9 @@ std::vector<Real> grain_mode_key(const Model& model, Index b);
 bool same_grain_mode_key(const std::vector<Real>& a, const std::vector<Real>& b);
 
 // Fills modes.damping: c_j = -phi_j . g(phi_j), g = damping(b, phi_j) the
-// viscous forces of a velocity field phi_j (linear in it) [N/m per m/s].
+// viscous forces of a velocity field phi_j (linear in it) [N/m per m/s]; and
+// modes.damping_matrix, D_ij = -phi_i . g(phi_j), up to kMaxCoupledModes
+// vibration modes.
 void add_modal_damping(const Model& model, Index b, GrainModes& modes, const BodyForceFunction& damping);
 
 // Vibration state of a sleeping grain: per mode, q(tau) = e^(decay tau)
@@ -88,7 +96,10 @@ void add_modal_damping(const Model& model, Index b, GrainModes& modes, const Bod
 // (1 - c dt) q_{k-1}, whose roots are r e^(+-i W dt): r = sqrt(1 - c dt),
 // cos(W dt) = (2 - c dt - (omega dt)^2) / (2 r), decay = ln(r) / dt, which the
 // element run follows mode by mode to the coupling of the modes through C's
-// off-diagonal terms.
+// off-diagonal terms. With the whole damping matrix (coupled_modal_damping.hpp)
+// the damped modes' amplitudes come from their eigen-coordinates coupled_y
+// instead (their a, c and decay are then 0; w keeps the undamped discrete
+// frequency).
 struct ModalState {
   std::vector<Real> a, c;       // [sqrt(kg/m) m]
   std::vector<Real> w;          // discrete frequencies W for the step in use [rad/s]
@@ -98,26 +109,32 @@ struct ModalState {
   Real displacement_bound = 0;  // bound on any node's vibration displacement [m]
   std::vector<Real> decay;      // per mode [1/s] (<= 0); empty: undamped
   Real energy0 = 0;             // vibration_energy at tau = 0 [J/m]
+  std::vector<Real> coupled_y;  // coupled modes' eigen-coordinates, (re, im) pairs; empty: none
 };
 
 // Projects body b's current state (positions x^n, velocities v^{n-1/2}) onto
 // its rigid fit s plus modal vibration in the body frame. [in] dt: the step;
 // omega_cap: modes above it are not carried (a reduced-order grain keeps only
-// its lowest ones; what the projection finds above is round-off) [rad/s].
+// its lowest ones; what the projection finds above is round-off) [rad/s];
+// coupled: the damping matrix's decomposition for dt (nullptr or empty: each
+// mode damped on its own by its diagonal term). A state projected with it is
+// evaluated with it: the same pointer goes to vibration_energy and
+// place_vibrating_body.
 ModalState project_vibration(const Model& model, Index b, const RigidState& s, const GrainModes& modes, Real dt,
-                             Real omega_cap = std::numeric_limits<Real>::infinity());
+                             Real omega_cap = std::numeric_limits<Real>::infinity(),
+                             const CoupledModalDamping* coupled = nullptr);
 
 // The vibration's energy at q.tau in the ledger's central-difference form,
 // sum over modes of (1/2) p_{-1/2} p_{+1/2} + (1/2) omega^2 q^2, an exact
 // invariant of the recurrence, so the same at every tau [J/m]. It matches the
 // ledger's kinetic (1/2) v^{n-1/2} M v^{n+1/2} plus strain energy of the body's
 // vibration to the order of the strain.
-Real vibration_energy(const GrainModes& modes, const ModalState& q);
+Real vibration_energy(const GrainModes& modes, const ModalState& q, const CoupledModalDamping* coupled = nullptr);
 
 // Writes body b's nodes at the rigid state s plus the vibration at time tau:
 // positions at s's time, velocities at s's time - dt/2 (central differences).
 // [out] model.nodes.x, y, vx, vy of body b.
 void place_vibrating_body(Model& model, Index b, const RigidState& s, const GrainModes& modes, const ModalState& q,
-                          Real dt);
+                          Real dt, const CoupledModalDamping* coupled = nullptr);
 
 }  // namespace granfem

@@ -197,15 +197,17 @@ TEST(BulkViscosityModes, SleepingGrainWithKeptModesRingsDownAsTheAllActiveRun) {
       ring_down, err, err_late, err_undamped);
   // Precondition: bulk viscosity visibly rings the grain down (0.32).
   ASSERT_LT(ring_down, 0.5);
-  // The damped modes follow it. 0.06 over the whole history, 0.035 after its
-  // first quarter (measured 0.047 and 0.026): the modal damping is the
-  // diagonal of the damping matrix (the coupling it leaves out moves energy
-  // between the highest modes in their first few periods, as the +5 % rate
-  // of a single high mode over its first two e-foldings shows), and the
+  // The damped modes follow it: 1.5e-4 over the whole history and after its
+  // first quarter (measured 7.3e-5 and 1.0e-4: what is left is the
+  // linearisation and the spin's coupling of the modes). That needs the
+  // whole modal damping matrix (coupled_modal_damping.hpp): with its diagonal
+  // alone the error was 0.047 and 0.026, the coupling it leaves out moving
+  // energy between the highest modes in their first few periods (the +5 %
+  // rate of a single high mode over its first two e-foldings above). The
   // quadratic term is left out (1e-3 of the linear one at these rates). Kept
-  // undamped, the sleeping grain misses by 4.2, the bound's 70 times.
-  EXPECT_LT(err, 0.06);
-  EXPECT_LT(err_late, 0.035);
+  // undamped, the sleeping grain misses by 4.2.
+  EXPECT_LT(err, 1.5e-4);
+  EXPECT_LT(err_late, 1.5e-4);
   EXPECT_GT(err_undamped, 1.0);
 }
 
