@@ -71,6 +71,23 @@ Real state_kinetic_energy(const ReducedBasis& B, const ReducedState& S) {
   return e;
 }
 
+
+// The retained modes' block of the modal damping matrix (K x K, column-major;
+// the diagonal alone where the mode set keeps no whole matrix; empty:
+// undamped).
+std::vector<Real> retained_damping(const GrainModes& g, const std::vector<Index>& elastic, Index K) {
+  if (g.damping.empty()) return {};
+  const Index n = g.n_dof();
+  std::vector<Real> d(static_cast<size_t>(K) * K, 0.0);
+  for (Index c = 0; c < K; ++c)
+    for (Index r = 0; r < K; ++r)
+      d[static_cast<size_t>(c) * K + r] =
+          g.damping_matrix.empty()
+              ? (r == c ? g.damping[elastic[r]] : 0.0)
+              : g.damping_matrix[static_cast<size_t>(elastic[c]) * n + elastic[r]];
+  return d;
+}
+
 }  // namespace
 
 ReducedGrains::ReducedGrains(const Model& model, const FidelitySettings& settings,
@@ -158,6 +175,7 @@ Index ReducedGrains::basis_for(const Model& model, Index b, const BodyForceFunct
       B.damping.push_back(g.damping.empty() ? 0.0 : g.damping[j]);
       B.omega_max = std::max(B.omega_max, g.omega[j]);
     }
+    B.damping_matrix = retained_damping(g, elastic, B.n_modes);
   }
   B.inv_mass_eff.assign(B.n_nodes, 0.0);
   for (Index i = 0; i < B.n_nodes; ++i) {
@@ -175,8 +193,17 @@ Index ReducedGrains::basis_for(const Model& model, Index b, const BodyForceFunct
 
 Real ReducedGrains::modes_stable_dt() const {
   Real dt = std::numeric_limits<Real>::infinity();
-  for (const ReducedBasis& B : bases_)
+  for (const ReducedBasis& B : bases_) {
     if (B.omega_max > 0) dt = std::min(dt, 2 / B.omega_max);
+    if (B.damping_matrix.empty()) continue;
+    const Index K = B.n_modes;
+    for (Index j = 0; j < K; ++j) {
+      Real row = 0;
+      for (Index k = 0; k < K; ++k) row += std::abs(B.damping_matrix[static_cast<size_t>(k) * K + j]);
+      const Real om = std::sqrt(B.omega2[j]), xi = row / (2 * om);
+      dt = std::min(dt, 2 / om * (std::sqrt(1 + xi * xi) - xi));
+    }
+  }
   return dt;
 }
 

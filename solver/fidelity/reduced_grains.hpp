@@ -14,15 +14,19 @@
 // and walls act on boundary nodes only) are F = sum f_i, T = sum (x_i - c) x f_i,
 // Q_j = sum phi_j,i . R^T f_i -- the transpose of dx/d(c, theta, q), so the
 // power of the node forces is the generalized power exactly -- and
-//   M c'' = F,  I theta'' = T,  q_j'' + omega_j^2 q_j = Q_j - (alpha + d_j) q_j',
-// with I = sum m_i |a_i|^2, alpha the mass-proportional damping and d_j the
-// modal damping of bulk viscosity's linear term (its diagonal). The inertial
+//   M c'' = F,  I theta'' = T,  q'' + Omega^2 q = Q - alpha q' - D q',
+// with I = sum m_i |a_i|^2, alpha the mass-proportional damping and D the
+// retained modes' block of bulk viscosity's linear term, Phi^T C Phi, whole:
+// its off-diagonal terms move energy between modes as the element run's
+// viscous forces do. The inertial
 // coupling of spin and vibration (centrifugal and Coriolis terms) is of order
 // (Omega / omega_1)^2 ~ 1e-10 for steel grains at these spins and is dropped,
 // as the sleeping grains' closed form does. Each coordinate is advanced by
 // the same damped central differences as an element node (eq. (1)-(4) of
-// Kabir & Lovell 2008), with the damping averaged over the two half steps, so
-// the ledger's exact discrete balance holds coordinate by coordinate.
+// Kabir & Lovell 2008), with alpha averaged over the two half steps and the
+// viscous force from q'^{n-1/2} (the element kernel's bulk viscosity reads
+// v^{n-1/2}), so the ledger's exact discrete balance holds coordinate by
+// coordinate.
 //
 // Only the boundary nodes are placed every step (contact reads nothing else);
 // the interior nodes and with them the element stresses are placed on demand
@@ -52,7 +56,10 @@ struct ReducedBasis {
   std::vector<Real> arm_x, arm_y;   // reference arms a_i [m]
   std::vector<Real> phi;            // mode j, node i: (phi[(j n + i) 2], phi[(j n + i) 2 + 1]) [1/sqrt(kg/m)]
   std::vector<Real> omega2;         // omega_j^2 [1/s^2]
-  std::vector<Real> damping;        // d_j [1/s] (0: undamped)
+  std::vector<Real> damping;        // d_j = D_jj [1/s] (0: undamped)
+  // The retained modes' whole damping matrix D_jk = phi_j^T C phi_k [1/s],
+  // K x K column-major; empty: undamped.
+  std::vector<Real> damping_matrix;
   std::vector<Index> boundary;      // local ids of the boundary nodes
   Real mass = 0, inertia = 0;       // M [kg/m], I [kg m^2/m]
   std::vector<Real> inv_mass_eff;   // per node: 1/M + |a_i|^2/I + sum_j |phi_j,i|^2 [m/kg]
@@ -99,8 +106,10 @@ class ReducedGrains {
   }
   const std::vector<ReducedBasis>& bases() const { return bases_; }
 
-  // Stable step of the retained modes, 2 / omega_max, over the reduced grains
-  // (infinity when every one is rigid) [s].
+  // Stable step of the retained modes over the reduced grains, per mode
+  // (2 / omega_j)(sqrt(1 + xi_j^2) - xi_j) with xi_j = sum_k |D_jk| / (2 omega_j)
+  // (the viscous force is explicit; Gershgorin's bound on D's row), 2 / omega_max
+  // undamped (infinity when every one is rigid) [s].
   Real modes_stable_dt() const;
   // Per node, for the contact penalty's bound: the effective mass a boundary
   // node of a reduced grain presents, 1 / (n_engaged inv_mass_eff) (0 for

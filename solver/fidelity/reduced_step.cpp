@@ -40,28 +40,33 @@ void generalized_forces(const Model& model, Index b, const ReducedBasis& B, cons
   }
 }
 
-// One coordinate's next half-step velocity under damping a (averaged over the
-// half steps, as the node update's alpha): the node update's formula.
-inline Real next_rate(Real dt, Real a, Real v, Real force_per_mass) {
-  const CentralDifferenceCoefficients k = central_difference_coefficients(dt, a);
-  return next_velocity(k, v, force_per_mass, Real(1));
-}
-
-// The half-step rates of every coordinate of one grain after the step: rigid
-// (V, omega) with alpha, modes with alpha + d_j.
+// The half-step rates of every coordinate of one grain after the step, rigid
+// (V, omega) and modal, and the viscous modal force's rates dp = D q'^{n-1/2}.
 struct Rates {
   Real vx, vy, omega;
   Real p[kMaxReducedModes + 1];
+  Real dp[kMaxReducedModes + 1];
 };
 
+// alpha (in cd) averaged over the half steps, as the node update's; the
+// viscous modal force -D q'^{n-1/2} explicit, as the element kernel's bulk
+// viscosity.
 void predict_rates(const ReducedBasis& B, const ReducedState& S, const GeneralizedForces& g,
-                   const CentralDifferenceCoefficients& cd, Real alpha, Rates& r) {
+                   const CentralDifferenceCoefficients& cd, Rates& r) {
   r.vx = next_velocity(cd, S.vx, g.fx, 1 / B.mass);
   r.vy = next_velocity(cd, S.vy, g.fy, 1 / B.mass);
   r.omega = next_velocity(cd, S.omega, g.torque, 1 / B.inertia);
-  for (Index j = 0; j < B.n_modes; ++j) {
-    const Real f = g.q[j] - B.omega2[j] * S.q[j];
-    r.p[j] = B.damping[j] == 0 ? next_velocity(cd, S.p[j], f, Real(1)) : next_rate(cd.dt, alpha + B.damping[j], S.p[j], f);
+  const Index K = B.n_modes;
+  for (Index j = 0; j < K; ++j) r.dp[j] = 0;
+  if (!B.damping_matrix.empty())
+    for (Index k = 0; k < K; ++k) {
+      const Real* col = B.damping_matrix.data() + static_cast<size_t>(k) * K;
+      const Real pk = S.p[k];
+      for (Index j = 0; j < K; ++j) r.dp[j] += col[j] * pk;
+    }
+  for (Index j = 0; j < K; ++j) {
+    const Real f = g.q[j] - B.omega2[j] * S.q[j] - r.dp[j];
+    r.p[j] = next_velocity(cd, S.p[j], f, Real(1));
   }
 }
 
@@ -79,15 +84,15 @@ ReducedStepWork ReducedGrains::advance(Model& model, const CentralDifferenceCoef
     ReducedState& S = state_[b];
     generalized_forces(model, b, B, S, g);
     max_engaged_ = std::max(max_engaged_, g.engaged);
-    predict_rates(B, S, g, cd, alpha, r);
+    predict_rates(B, S, g, cd, r);
     // Damping work of the step, alpha dt m_z |z_bar|^2 per coordinate
-    // (explicit_step.cpp's form), and the modal damping's dt d_j p_bar_j^2.
+    // (explicit_step.cpp's form), and the viscous modal force's dt p_bar . D p^{n-1/2}.
     const Real bvx = 0.5 * (S.vx + r.vx), bvy = 0.5 * (S.vy + r.vy), bw = 0.5 * (S.omega + r.omega);
     Real zz = B.mass * (bvx * bvx + bvy * bvy) + B.inertia * bw * bw;
     for (Index j = 0; j < B.n_modes; ++j) {
       const Real bp = 0.5 * (S.p[j] + r.p[j]);
       zz += bp * bp;
-      w.modal += dt * B.damping[j] * bp * bp;
+      w.modal += dt * r.dp[j] * bp;
     }
     w.damping += alpha * dt * zz;
     S.vx = r.vx;
@@ -119,7 +124,7 @@ ReducedLedgerTerms ReducedGrains::ledger_terms(const Model& model, const Central
     const ReducedBasis& B = bases_[basis_of_[b]];
     const ReducedState& S = state_[b];
     generalized_forces(model, b, B, S, g);
-    predict_rates(B, S, g, cd, alpha, r);
+    predict_rates(B, S, g, cd, r);
     const Real bvx = 0.5 * (S.vx + r.vx), bvy = 0.5 * (S.vy + r.vy), bw = 0.5 * (S.omega + r.omega);
     t.kinetic += 0.5 * (B.mass * (S.vx * r.vx + S.vy * r.vy) + B.inertia * S.omega * r.omega);
     t.kinetic_mean += 0.5 * (B.mass * (bvx * bvx + bvy * bvy) + B.inertia * bw * bw);
@@ -130,7 +135,7 @@ ReducedLedgerTerms ReducedGrains::ledger_terms(const Model& model, const Central
       t.kinetic_mean += 0.5 * bp * bp;
       t.strain += 0.5 * B.omega2[j] * S.q[j] * S.q[j];
       tail += bp * S.p[j];
-      t.modal_tail += 0.5 * dt * B.damping[j] * bp * S.p[j];
+      t.modal_tail += 0.5 * dt * r.dp[j] * S.p[j];
     }
     t.damping_tail += 0.5 * dt * alpha * tail;
   }

@@ -17,8 +17,10 @@
 
 #include <cmath>
 #include <optional>
+#include <random>
 
 #include "solver/activity/activity_manager.hpp"
+#include "solver/scene/grain_shapes.hpp"
 #include "solver/time/explicit_solver.hpp"
 #include "tests/verification/contact_test_support.hpp"
 
@@ -70,6 +72,80 @@ TEST(FidelityFreeGrain, MotionInsideTheRetainedModesMatchesFem) {
   // Measured 7.2e-9 of the amplitude (1.2e-16 m): the kernel's nonlinearity
   // at this strain (~4e-6) and round-off; 3e-8 leaves a factor of 4.
   EXPECT_LT(worst / amplitude, 3e-8);
+}
+
+// A modal grain that keeps every vibration mode of its mesh (the paper's
+// 60-degree diamond: 9 quads, 16 nodes, 29 modes) is the linearised element
+// run, bulk viscosity's linear term included: its damping enters as the whole
+// modal matrix D = Phi^T C Phi, from q'^{n-1/2} as the element kernel reads
+// v^{n-1/2}. Started ringing (node velocities of 1e-3 m/s with no rigid
+// part), the two runs agree node by node while the high modes ring down.
+TEST(FidelityFreeGrain, ModalGrainKeepingEveryModeRingsDownAsTheElementRun) {
+  Model m1 = steel_model();
+  add_grain(m1, mesh_diamond(grain_area, 3.141592653589793 / 3, 1, false), 0, 0, 0, ElementKind::quad4_1pt, 0, 0,
+            "diamond");
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<Real> u(-1e-3, 1e-3);
+  for (Index i = 0; i < m1.nodes.n_nodes(); ++i) {
+    m1.nodes.vx[i] = u(rng);
+    m1.nodes.vy[i] = u(rng);
+  }
+  SolverSettings ss;
+  ss.bulk_viscosity = {0, 0.06};  // the linear term alone: the quadratic one is not modal
+  {
+    Model probe = m1;
+    ss.dt_fixed = ExplicitSolver(probe, ss).dt();
+  }
+  ss.fidelity.grains = {GrainModelKind::modal, 29};
+  ExplicitSolver modal(m1, ss);  // the rigid part is taken out by the projection
+  ASSERT_EQ(modal.grain_modes(0), 29);
+  (void)modal.current_nodes();
+  Model m2 = m1;
+  SolverSettings sf = ss;
+  sf.fidelity = {};
+  ExplicitSolver fem(m2, sf);
+  ASSERT_EQ(fem.dt(), modal.dt());
+  const auto stored = [](ExplicitSolver& s) {
+    s.update_energy();
+    const EnergyLedger& l = s.energy();
+    return l.kinetic + l.internal + l.hourglass;
+  };
+  const Real e0 = stored(fem);
+  (void)stored(modal);  // the ledger starts here
+  Real worst = 0, amplitude = 0, c0x, c0y;
+  fem.body_centroid(0, c0x, c0y);
+  for (Step n = 0; n < 2000; ++n) {
+    modal.step();
+    fem.step();
+    if (n % 20 != 0) continue;
+    const Nodes& a = modal.current_nodes();
+    const Nodes& b = fem.current_nodes();
+    Real cx, cy;
+    fem.body_centroid(0, cx, cy);
+    for (Index i = 0; i < a.n_nodes(); ++i) {
+      worst = std::max(worst, std::hypot(a.x[i] - b.x[i], a.y[i] - b.y[i]));
+      amplitude = std::max(amplitude, std::hypot(b.x[i] - b.x0[i] - (cx - c0x), b.y[i] - b.y0[i] - (cy - c0y)));
+    }
+  }
+  const Real e_fem = stored(fem), e_modal = stored(modal);
+  std::printf(
+      "diamond, every mode kept, linear bulk viscosity: worst node distance %.3e of the amplitude %.3e m; stored "
+      "energy after 2000 steps: fem %.4e, modal %.4e of the start (relative difference %.2e); balance fem %.2e, "
+      "modal %.2e\n",
+      worst / amplitude, amplitude, e_fem / e0, e_modal / e0, e_modal / e_fem - 1, fem.energy().balance_error(),
+      modal.energy().balance_error());
+  // Precondition: the viscosity visibly rings it down (to 0.342 of its
+  // energy in 2,000 steps).
+  ASSERT_LT(e_fem / e0, 0.5);
+  // Measured 4.8e-8 of the amplitude apart and the stored energies 1.6e-8
+  // apart (the kernel's nonlinearity at a strain of ~1e-5); with the
+  // diagonal of D alone and the viscous force averaged over the half steps
+  // (the earlier form) 8.0e-4 and 1.1e-2. Bounds: 1e-6 and 1e-6.
+  EXPECT_LT(worst / amplitude, 1e-6);
+  EXPECT_NEAR(e_modal / e_fem, 1.0, 1e-6);
+  // The ledger books the viscous modal force's work exactly (measured 0;
+  // round-off of its sums would be ~1e-15).
+  EXPECT_LT(modal.energy().balance_error(), 1e-12);
 }
 
 // Nodes' linear momentum (against M V) and angular momentum about the mass
