@@ -35,15 +35,34 @@ CoupledModalDamping build_coupled_damping(const GrainModes& modes, Real dt) {
   const Eigen::VectorXcd lam = es.eigenvalues();
   const Eigen::MatrixXcd Vinv = V.partialPivLu().inverse();
   // A defective or nearly defective T would make V ill-conditioned and the
-  // closed form amplify round-off: checked by reconstruction.
-  const Real err = (V * lam.asDiagonal() * Vinv - T.cast<std::complex<Real>>()).norm();
-  if (!(err <= 1e-9 * T.norm()) || lam.cwiseAbs().maxCoeff() > 1 + 1e-12) return {};
+  // closed form amplify round-off: checked on random vectors, T z against
+  // V Lambda V^-1 z and z against V V^-1 z (O(m^2), where the whole product
+  // would be O(m^3)).
+  Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(2 * m, 3);
+  for (Index i = 0; i < 2 * m; ++i)
+    for (int c = 0; c < 3; ++c) Z(i, c) = std::sin(1.0 + 0.7 * static_cast<Real>(i) + 2.3 * c);  // fixed, generic
+  const Eigen::MatrixXcd Y = Vinv * Z.cast<std::complex<Real>>();
+  const Real err_t = (V * (lam.asDiagonal() * Y) - (T * Z).cast<std::complex<Real>>()).norm() / (T.norm() * Z.norm());
+  const Real err_v = (V * Y - Z.cast<std::complex<Real>>()).norm() / Z.norm();
+  if (!(err_t <= 1e-10 && err_v <= 1e-10) || lam.cwiseAbs().maxCoeff() > 1 + 1e-12) return {};
   d.dt = dt;
-  d.log_lambda.resize(2 * m);
   d.column_norm.resize(2 * m);
+  d.log_lambda.resize(2 * m);
+  d.weight.resize(2 * m);
   d.v_q.resize(static_cast<size_t>(m) * 2 * m);
   d.v_inv.assign(Vinv.data(), Vinv.data() + static_cast<size_t>(4) * m * m);
   for (Index i = 0; i < 2 * m; ++i) {
+    // T is real: its complex eigenvalues come in conjugate pairs, with
+    // conjugate eigenvectors, so the pair's two terms are each other's
+    // conjugates and their sum is twice the real part of the first. The
+    // second then has weight 0 and the first 2 (the real ones 1).
+    const bool second = i > 0 && lam[i].imag() < 0 && lam[i] == std::conj(lam[i - 1]) &&
+                        V.col(i) == V.col(i - 1).conjugate() && d.weight[i - 1] == 1;
+    d.weight[i] = 1;
+    if (second) {
+      d.weight[i - 1] = 2;
+      d.weight[i] = 0;
+    }
     d.log_lambda[i] = std::log(lam[i]);
     Real s = 0;
     for (Index r = 0; r < m; ++r) {
@@ -81,10 +100,11 @@ void coupled_amplitudes(const CoupledModalDamping& d, const std::vector<Real>& y
   const Real floor = kNegligibleCoupledComponent * coupled_amplitude_bound(d, y);
   std::vector<Real> acc(m, 0.0);
   for (Index i = 0; i < 2 * m; ++i) {
+    if (d.weight[i] == 0) continue;  // a conjugate pair's second: in its first's weight
     const std::complex<Real> yi(y[2 * i], y[2 * i + 1]);
     const Real size = d.column_norm[i] * std::abs(yi) * std::exp(k * d.log_lambda[i].real());
     if (!(size > floor)) continue;
-    const std::complex<Real> w = std::exp(k * d.log_lambda[i]) * yi;  // lambda_i^k y_i
+    const std::complex<Real> w = d.weight[i] * std::exp(k * d.log_lambda[i]) * yi;  // lambda_i^k y_i
     const std::complex<Real>* col = d.v_q.data() + static_cast<size_t>(i) * m;
     for (Index r = 0; r < m; ++r) acc[r] += col[r].real() * w.real() - col[r].imag() * w.imag();
   }

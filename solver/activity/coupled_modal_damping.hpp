@@ -31,6 +31,9 @@ struct CoupledModalDamping {
   // matrix (2m x 2m, column-major).
   std::vector<std::complex<Real>> log_lambda, v_q, v_inv;
   std::vector<Real> column_norm;  // |V_q column i| (2m), for the displacement bound
+  // Per eigenvalue: 1, or 2 and 0 for the first and second of a conjugate
+  // pair (the pair's sum is twice the first's real part).
+  std::vector<Real> weight;
   bool empty() const { return modes.empty(); }
 };
 

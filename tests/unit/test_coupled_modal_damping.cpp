@@ -47,6 +47,11 @@ TEST(CoupledModalDamping, ClosedFormIsTheSteppedRecurrence) {
   const GrainModes g = coupled_system(n, dt, 7);
   const CoupledModalDamping d = build_coupled_damping(g, dt);
   ASSERT_EQ(static_cast<Index>(d.modes.size()), n - 2);  // every vibration mode, no rigid one
+  // Underdamped modes: conjugate pairs, each evaluated once (weight 2 and 0).
+  const auto pairs = std::count(d.weight.begin(), d.weight.end(), 0.0);
+  std::printf("%lld conjugate pairs of %zu eigenvalues\n", static_cast<long long>(pairs), d.weight.size());
+  EXPECT_EQ(pairs, std::count(d.weight.begin(), d.weight.end(), 2.0));
+  EXPECT_GT(pairs, 0);
   std::mt19937 rng(11);
   std::uniform_real_distribution<Real> u(-1, 1);
   std::vector<Real> q(n, 0.0), qm(n, 0.0);
