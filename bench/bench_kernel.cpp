@@ -1,7 +1,7 @@
 // build/granfem-bench kernel: the element update on a synthetic block
 // (OpenRadioss element_sandbox style), apart from any scene.
 //
-//   granfem-bench kernel --element quad4_1pt|quad4_full|tri3 --elements N --threads T [--steps S]
+//   granfem-bench kernel --element quad4_1pt|quad4_full|tri3 --elements N --threads T [--steps S] [--mirror on|off]
 //   granfem-bench kernel --default-suite [--out DIR]   (N = 1e3, 1e5, 1e6; T = 1, 2; all kinds)
 //
 // A square steel plate of about N elements vibrates freely (a smooth initial
@@ -84,7 +84,7 @@ struct Result {
 // One synthetic plate of about `elements` elements, its solver and the timings.
 class Plate {
  public:
-  Plate(ElementKind kind, Index elements) : kind_(kind) {
+  Plate(ElementKind kind, Index elements, bool mirror = true) : kind_(kind) {
     const Index cells = kind == ElementKind::tri3 ? std::max<Index>(1, elements / 2) : elements;
     const Index side = std::max<Index>(1, static_cast<Index>(std::lround(std::sqrt(double(cells)))));
     model_.materials = {LinearElastic{}};
@@ -103,6 +103,7 @@ class Plate {
     }
     SolverSettings s;
     s.threads = 1;
+    s.coordinate_mirror = mirror;
     solver_ = std::make_unique<ExplicitSolver>(model_, s);
     mirror_ = s.coordinate_mirror && kind == ElementKind::quad4_1pt && cpu_has_avx512_loops();
     // The phase-split copy: same kernels, same data, driven here directly.
@@ -265,7 +266,7 @@ int kernel_main(const std::vector<std::string>& args) {
   Index elements = 100000;
   int threads = 1;
   Step steps = 0;
-  bool suite = false;
+  bool suite = false, mirror = true;
   std::string out;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -284,7 +285,14 @@ int kernel_main(const std::vector<std::string>& args) {
       threads = std::stoi(next());
     else if (a == "--steps")
       steps = std::stoll(next());
-    else if (a == "--default-suite")
+    else if (a == "--mirror") {
+      const std::string v = next();
+      if (v != "on" && v != "off") {
+        std::fprintf(stderr, "kernel: --mirror must be on or off\n");
+        return 2;
+      }
+      mirror = v == "on";
+    } else if (a == "--default-suite")
       suite = true;
     else if (a == "--out")
       out = next();
@@ -294,7 +302,7 @@ int kernel_main(const std::vector<std::string>& args) {
     }
   }
   if (!suite) {
-    Plate p(kind, elements);
+    Plate p(kind, elements, mirror);
     std::printf("%s\n", p.measure(threads, steps).json.c_str());
     return 0;
   }
