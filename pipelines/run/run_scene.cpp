@@ -215,6 +215,9 @@ void solve(const PreparedRun& run, const fs::path& dir, const RunOptions& opt, c
     const auto t_cal = Clock::now();
     restitution = calibrate_restitution(c, run.document.doc, dir, *cs);
     r.stages["restitution_seconds"] = seconds_since(t_cal);
+    for (const auto& p : restitution->pairs)
+      if (p.contains("warning"))
+        std::fprintf(stderr, "granfem: warning: %s\n", p["warning"].get<std::string>().c_str());
     r.outputs.push_back("restitution.json");
   }
   ExplicitSolver solver(model, ss, cs);

@@ -170,7 +170,7 @@ class ActivityManager {
   Real reach_ = 0;
   std::vector<std::uint8_t> active_;
   std::vector<std::uint8_t> pinned_;
-  std::vector<Real> omega_cap_;  // per body [rad/s], infinity unless capped
+  std::vector<Real> omega_cap_;    // per body [rad/s], infinity unless capped
   std::vector<RigidState> rigid_;  // valid for quiescent bodies
   std::vector<Real> t_safe_;       // [s], quiescent bodies
   std::vector<Real> radius_;       // reference bounding radius per body [m]

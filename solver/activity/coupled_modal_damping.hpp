@@ -24,8 +24,8 @@
 namespace granfem {
 
 struct CoupledModalDamping {
-  Real dt = 0;                // the step the companion matrix is for [s]
-  std::vector<Index> modes;   // the coupled (damped, carried) modes j, ascending; m of them
+  Real dt = 0;               // the step the companion matrix is for [s]
+  std::vector<Index> modes;  // the coupled (damped, carried) modes j, ascending; m of them
   // The eigenvalues' logarithms per step (2m), the q_k rows of the
   // eigenvectors (m x 2m, column-major) and the inverse of the eigenvector
   // matrix (2m x 2m, column-major).

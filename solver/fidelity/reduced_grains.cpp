@@ -71,7 +71,6 @@ Real state_kinetic_energy(const ReducedBasis& B, const ReducedState& S) {
   return e;
 }
 
-
 // The retained modes' block of the modal damping matrix (K x K, column-major;
 // the diagonal alone where the mode set keeps no whole matrix; empty:
 // undamped).
@@ -81,10 +80,9 @@ std::vector<Real> retained_damping(const GrainModes& g, const std::vector<Index>
   std::vector<Real> d(static_cast<size_t>(K) * K, 0.0);
   for (Index c = 0; c < K; ++c)
     for (Index r = 0; r < K; ++r)
-      d[static_cast<size_t>(c) * K + r] =
-          g.damping_matrix.empty()
-              ? (r == c ? g.damping[elastic[r]] : 0.0)
-              : g.damping_matrix[static_cast<size_t>(elastic[c]) * n + elastic[r]];
+      d[static_cast<size_t>(c) * K + r] = g.damping_matrix.empty()
+                                              ? (r == c ? g.damping[elastic[r]] : 0.0)
+                                              : g.damping_matrix[static_cast<size_t>(elastic[c]) * n + elastic[r]];
   return d;
 }
 

@@ -52,18 +52,18 @@ constexpr Index kMaxReducedModes = 64;
 // The modal basis of one grain shape (shared by every grain of that mesh).
 struct ReducedBasis {
   Index n_nodes = 0;
-  Index n_modes = 0;                // K
-  std::vector<Real> arm_x, arm_y;   // reference arms a_i [m]
-  std::vector<Real> phi;            // mode j, node i: (phi[(j n + i) 2], phi[(j n + i) 2 + 1]) [1/sqrt(kg/m)]
-  std::vector<Real> omega2;         // omega_j^2 [1/s^2]
-  std::vector<Real> damping;        // d_j = D_jj [1/s] (0: undamped)
+  Index n_modes = 0;               // K
+  std::vector<Real> arm_x, arm_y;  // reference arms a_i [m]
+  std::vector<Real> phi;           // mode j, node i: (phi[(j n + i) 2], phi[(j n + i) 2 + 1]) [1/sqrt(kg/m)]
+  std::vector<Real> omega2;        // omega_j^2 [1/s^2]
+  std::vector<Real> damping;       // d_j = D_jj [1/s] (0: undamped)
   // The retained modes' whole damping matrix D_jk = phi_j^T C phi_k [1/s],
   // K x K column-major; empty: undamped.
   std::vector<Real> damping_matrix;
-  std::vector<Index> boundary;      // local ids of the boundary nodes
-  Real mass = 0, inertia = 0;       // M [kg/m], I [kg m^2/m]
-  std::vector<Real> inv_mass_eff;   // per node: 1/M + |a_i|^2/I + sum_j |phi_j,i|^2 [m/kg]
-  Real omega_max = 0;               // highest retained frequency [rad/s]
+  std::vector<Index> boundary;     // local ids of the boundary nodes
+  Real mass = 0, inertia = 0;      // M [kg/m], I [kg m^2/m]
+  std::vector<Real> inv_mass_eff;  // per node: 1/M + |a_i|^2/I + sum_j |phi_j,i|^2 [m/kg]
+  Real omega_max = 0;              // highest retained frequency [rad/s]
 };
 
 // The state of one reduced grain: x^n, v^{n-1/2} in generalized coordinates.
@@ -75,8 +75,8 @@ struct ReducedState {
 
 // What a step's reduced update adds to the ledger's running sums [J/m].
 struct ReducedStepWork {
-  Real damping = 0;  // mass-proportional: alpha dt sum m_z |z_bar|^2
-  Real modal = 0;    // bulk viscosity's modal damping: dt sum d_j p_bar_j^2
+  Real damping = 0;     // mass-proportional: alpha dt sum m_z |z_bar|^2
+  Real modal = 0;       // bulk viscosity's modal damping: dt sum d_j p_bar_j^2
   Index bad_body = -1;  // a grain whose coordinates are no longer finite (-1: none)
 };
 

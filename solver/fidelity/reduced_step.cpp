@@ -13,8 +13,8 @@ namespace {
 // about the mass centre and Q_j = sum phi_j,i . R(theta)^T f_i.
 struct GeneralizedForces {
   Real fx = 0, fy = 0, torque = 0;
-  Index engaged = 0;                // boundary nodes that carry a force
-  Real q[kMaxReducedModes + 1];     // Q_j, j < K
+  Index engaged = 0;             // boundary nodes that carry a force
+  Real q[kMaxReducedModes + 1];  // Q_j, j < K
 };
 
 void generalized_forces(const Model& model, Index b, const ReducedBasis& B, const ReducedState& S,
@@ -105,7 +105,8 @@ ReducedStepWork ReducedGrains::advance(Model& model, const CentralDifferenceCoef
       S.p[j] = r.p[j];
       S.q[j] += dt * S.p[j];
     }
-    if (w.bad_body < 0 && !(std::isfinite(S.cx + S.cy + S.theta) && std::isfinite(S.vx + S.vy + S.omega))) w.bad_body = b;
+    if (w.bad_body < 0 && !(std::isfinite(S.cx + S.cy + S.theta) && std::isfinite(S.vx + S.vy + S.omega)))
+      w.bad_body = b;
     place(model, b, true, dt);
     ++grain_steps_[static_cast<int>(kind_[b])];
   }

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <utility>
 
 #include "solver/core/errors.hpp"
 #include "solver/time/explicit_solver.hpp"
@@ -18,6 +20,40 @@ void y_extent(const GrainMesh& m, Real& lo, Real& hi) {
   hi = *std::max_element(m.y.begin(), m.y.end());
 }
 
+// The mesh turned about its origin (the centroid, as make_grain_mesh gives
+// it) so that its longest boundary edge faces down (up: up), its outward
+// normal along -y (+y). A polygon's corner meeting a corner head-on glances
+// off: face-on is the impact whose e is defined.
+GrainMesh turned_face_on(const GrainMesh& mesh, bool up) {
+  const int npe = mesh.nodes_per_element;
+  std::map<std::pair<Index, Index>, int> uses;  // undirected edge -> elements using it
+  for (Index e = 0; e < mesh.n_elements(); ++e)
+    for (int a = 0; a < npe; ++a) {
+      const Index i = mesh.conn[e * npe + a], j = mesh.conn[e * npe + (a + 1) % npe];
+      ++uses[{std::min(i, j), std::max(i, j)}];
+    }
+  Real best = -1, nx = 0, ny = -1;
+  for (Index e = 0; e < mesh.n_elements(); ++e)
+    for (int a = 0; a < npe; ++a) {
+      const Index i = mesh.conn[e * npe + a], j = mesh.conn[e * npe + (a + 1) % npe];
+      if (uses[{std::min(i, j), std::max(i, j)}] != 1) continue;  // interior
+      const Real dx = mesh.x[j] - mesh.x[i], dy = mesh.y[j] - mesh.y[i], len = std::hypot(dx, dy);
+      if (len > best * (1 + 1e-9)) {  // the first of equal longest edges
+        best = len;
+        nx = dy / len;  // counter-clockwise elements: outward normal (dy, -dx) / len
+        ny = -dx / len;
+      }
+    }
+  const Real turn = (up ? 0.5 : -0.5) * 3.141592653589793 - std::atan2(ny, nx);
+  const Real c = std::cos(turn), s = std::sin(turn);
+  GrainMesh out = mesh;
+  for (Index k = 0; k < mesh.n_nodes(); ++k) {
+    out.x[k] = c * mesh.x[k] - s * mesh.y[k];
+    out.y[k] = s * mesh.x[k] + c * mesh.y[k];
+  }
+  return out;
+}
+
 }  // namespace
 
 Real measured_restitution(const ImpactSpec& spec, Real zeta) { return impact_outcome(spec, zeta).e; }
@@ -26,16 +62,18 @@ ImpactOutcome impact_outcome(const ImpactSpec& spec, Real zeta) {
   Model m;
   m.plane = spec.plane;
   const bool two_kinds = spec.mesh_b.n_nodes() > 0;
-  const GrainMesh& mesh_b = two_kinds ? spec.mesh_b : spec.mesh;
+  const GrainMesh mesh_a = spec.face_on ? turned_face_on(spec.mesh, false) : spec.mesh;
+  const GrainMesh& plain_b = two_kinds ? spec.mesh_b : spec.mesh;
+  const GrainMesh mesh_b = (two_kinds ? spec.face_on_b : spec.face_on) ? turned_face_on(plain_b, true) : plain_b;
   m.materials = {spec.material, two_kinds ? spec.material_b : spec.material};
   Real lo, hi_a, lo_b, hi;
-  y_extent(spec.mesh, lo, hi_a);
+  y_extent(mesh_a, lo, hi_a);
   y_extent(mesh_b, lo_b, hi);
   const Real clearance = 1e-6;  // [m]: the contact starts within a few steps
   const Real v = spec.speed;
   // Grain A moves down (-y) onto the wall y = 0, or onto grain B below it,
   // which moves up; the closing speed is v either way.
-  const Index a = add_grain(m, spec.mesh, 0, clearance - lo, 0, spec.element, 0, 0, "round");
+  const Index a = add_grain(m, mesh_a, 0, clearance - lo, 0, spec.element, 0, 0, "round");
   Index b = -1;
   if (spec.against_wall) {
     RigidWall w;

@@ -9,10 +9,10 @@
 // I France 6 (1996) 5) does not hold for the penalty contact of a meshed grain.
 // The impact is therefore run with the solver itself: one grain head-on
 // against a rigid wall (grain-wall), or two grains head-on (grain-grain),
-// starting 1 um apart at closing speed v, until the contact has ended and
-// stayed open for 200 steps; e = separation speed / approach speed of the
-// grains' centres of mass (body_mean_velocity). No friction (a head-on impact
-// has no tangential slip).
+// starting 1 um apart at closing speed v (polygons face-on: ImpactSpec),
+// until the contact has ended and stayed open for 200 steps; e = separation
+// speed / approach speed of the grains' centres of mass (body_mean_velocity).
+// No friction (a head-on impact has no tangential slip).
 //
 // The dashpot is the body dashpot by default (contact_settings.hpp,
 // DashpotVelocity): the node dashpot is explicit in the node's own velocity
@@ -30,9 +30,9 @@
 namespace granfem {
 
 struct ImpactSpec {
-  GrainMesh mesh;     // the grain, centred anywhere (it is moved)
-  Material material;  // its material
-  GrainMesh mesh_b;   // grain-grain: the lower grain (no nodes: the same as mesh)
+  GrainMesh mesh;       // the grain, centred anywhere (it is moved)
+  Material material;    // its material
+  GrainMesh mesh_b;     // grain-grain: the lower grain (no nodes: the same as mesh)
   Material material_b;  // its material (with mesh_b)
   ElementKind element = ElementKind::quad4_1pt;
   PlaneMode plane = PlaneMode::plane_strain;
@@ -44,6 +44,11 @@ struct ImpactSpec {
   // grains); the impact runs on one thread, without activity or alarms.
   SolverSettings solver;
   DashpotVelocity dashpot = DashpotVelocity::body;
+  // Turn the grain (face_on) and grain B (face_on_b; with mesh_b, else
+  // face_on serves both) so that their longest boundary faces meet: a
+  // polygon's corners meeting head-on glance off each other, so its e is
+  // that of a face-on impact. Round grains keep their mesh's orientation.
+  bool face_on = false, face_on_b = false;
 };
 
 // One impact at damping ratio zeta: e [-], and the ledger at its end.

@@ -107,4 +107,54 @@ TEST(CliRestitution, ResumeReusesTheCalibrationAndGivesTheSameBytes) {
   EXPECT_EQ(rep["energy"], rref["energy"]);
 }
 
+// Grain kinds in one contact group share one damping ratio, calibrated on the
+// groups' first kinds: the report gives e of every kind pair at that ratio
+// and warns (stderr and report) when one is 0.02 or more off the target;
+// kinds in contact groups of their own are calibrated pair by pair.
+TEST(CliRestitution, MixedKindsReportEveryKindPairAndOwnGroupsCalibrateEach) {
+  TempDir t;
+  const std::string quiet = R"("solver": {"t_end": "0.02 ms"}, "outputs": {"fringes": {"enabled": false},
+      "force_chains": {"enabled": false}, "movie": {"enabled": false}, "histories": {"enabled": false},
+      "profiles": {"enabled": false}})";
+  const fs::path shared = t.write("shared.json", tiny_with(R"({"scene": {"grains": [{"shape": "round", "weight": 1},
+      {"shape": "diamond", "weight": 1}]}, "contact": {"restitution": {"grain-grain": 0.9, "grain-wall": 0.9}}, )" +
+                                                           quiet + "}"));
+  const Result a =
+      granfem("run " + shared.string() + " --out " + (t.path / "a").string() + " --quiet", t.path / "a.log");
+  ASSERT_EQ(a.code, 0) << a.err;
+  const nlohmann::json ra = read_json(t.path / "a" / "report.json");
+  const nlohmann::json& pa = ra["contact"]["restitution"];
+  ASSERT_EQ(pa.size(), 2u);
+  // grain-grain: round-round (calibrated), round-diamond, diamond-diamond;
+  // grain-wall: round, diamond.
+  ASSERT_EQ(pa[0]["kinds"].size(), 3u) << pa.dump(2);
+  ASSERT_EQ(pa[1]["kinds"].size(), 2u) << pa.dump(2);
+  for (const auto& p : pa) {
+    EXPECT_EQ(p["calibrated_on"], p["kinds"][0]["kinds"]);
+    EXPECT_NEAR(p["kinds"][0]["e"].get<double>(), 0.9, 1e-3);  // the calibration's tolerance
+    // The diamonds at the round grains' ratio: measured 0.64 (diamond-diamond)
+    // and 0.66 (diamond-wall), far from 0.9: warned.
+    EXPECT_LT(p["e_range"][0].get<double>(), 0.8) << p.dump(2);
+    ASSERT_TRUE(p.contains("warning")) << p.dump(2);
+    EXPECT_NE(a.err.find(p["warning"].get<std::string>()), std::string::npos) << a.err;
+  }
+  EXPECT_EQ(pa[0]["kinds"][2]["kinds"], "1:diamond - 1:diamond");
+  // Each kind in its own group: every pair reaches its target, and no warning.
+  const fs::path own = t.write("own.json", tiny_with(R"({"scene": {"grains": [{"shape": "round", "weight": 1,
+      "group": "round"}, {"shape": "diamond", "weight": 1, "group": "diamond"}]}, "contact": {"restitution":
+      {"round-round": 0.8, "round-diamond": 0.8, "diamond-diamond": 0.8, "round-wall": 0.8, "diamond-wall": 0.8}}, )" +
+                                                     quiet + "}"));
+  const Result b = granfem("run " + own.string() + " --out " + (t.path / "b").string() + " --quiet", t.path / "b.log");
+  ASSERT_EQ(b.code, 0) << b.err;
+  const nlohmann::json rb = read_json(t.path / "b" / "report.json");
+  const nlohmann::json& pb = rb["contact"]["restitution"];
+  ASSERT_EQ(pb.size(), 5u);
+  for (const auto& p : pb) {
+    ASSERT_EQ(p["kinds"].size(), 1u) << p.dump(2);
+    EXPECT_NEAR(p["e"].get<double>(), 0.8, 1e-3) << p.dump(2);
+    EXPECT_FALSE(p.contains("warning")) << p.dump(2);
+  }
+  EXPECT_EQ(b.err.find("warning"), std::string::npos) << b.err;
+}
+
 }  // namespace

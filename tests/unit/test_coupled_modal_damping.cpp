@@ -96,8 +96,9 @@ TEST(CoupledModalDamping, ClosedFormIsTheSteppedRecurrence) {
   // mode through D), and never beyond the bound.
   Real r2 = 0;
   for (const Index j : d.modes) r2 += q[j] * q[j];
-  std::printf("coupled closed form vs stepped: worst %.3e of |q0|; peak %.4e, bound %.4e; |q| after 4000 steps %.3e of |q0|\n",
-              worst, peak, bound, std::sqrt(r2 / norm0));
+  std::printf(
+      "coupled closed form vs stepped: worst %.3e of |q0|; peak %.4e, bound %.4e; |q| after 4000 steps %.3e of |q0|\n",
+      worst, peak, bound, std::sqrt(r2 / norm0));
   EXPECT_LT(worst, 1e-10);
   EXPECT_LE(peak, bound);
   EXPECT_LT(std::sqrt(r2 / norm0), 0.5);

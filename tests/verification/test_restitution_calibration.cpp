@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "solver/mesh/grain_mesh.hpp"
+#include "solver/scene/grain_shapes.hpp"
 #include "solver/time/restitution_calibration.hpp"
 
 namespace granfem {
@@ -38,6 +39,30 @@ TEST(RestitutionCalibration, BodyDashpotHitsTheTargetFromHalfToNearlyOne) {
       EXPECT_NEAR(measured_restitution(spec, c.damping_ratio), target, 0.005) << kind << " target " << target;
     }
   }
+}
+
+// Polygons meet face-on (ImpactSpec::face_on): the paper's 60-degree
+// diamonds as meshed meet corner on corner along their long axis and glance
+// off each other, so the head-on e of their centres says nothing of the
+// contact law; face-on the undamped impact restitutes as a disk's does, less
+// what the coarse 9-quad mesh keeps ringing, and a target is reached.
+TEST(RestitutionCalibration, PolygonsMeetFaceOn) {
+  ImpactSpec spec = paper_grain(false, 1.0);
+  spec.mesh = mesh_diamond(4.516e-5, 3.141592653589793 / 3, 1, false);
+  const Real corner = measured_restitution(spec, 0);
+  spec.face_on = true;
+  const Real face = measured_restitution(spec, 0);
+  const RestitutionCalibration c = calibrate_damping_ratio(spec, 0.8, 1e-3);
+  std::printf(
+      "diamond - diamond, undamped: corner on corner e %.4f, face on face %.4f; target 0.8 -> zeta %.4f, e %.5f\n",
+      corner, face, c.damping_ratio, c.e);
+  // Measured 0.13 (corner) and 0.91 (face): the glance loses most of the
+  // approach velocity; face-on, the ringing of the coarse mesh keeps 17 %
+  // of the energy (the 64-quad disk: 2 %).
+  EXPECT_LT(corner, 0.5);
+  EXPECT_GT(face, 0.85);
+  EXPECT_TRUE(c.reached);
+  EXPECT_NEAR(measured_restitution(spec, c.damping_ratio), 0.8, 0.005);
 }
 
 // The calibration runs the scene's grain model (solver.fidelity): modal
