@@ -33,6 +33,10 @@ void read_fidelity(const JsonReader& s, FidelitySettings& f) {
   r.number("engaged_nodes", f.engaged_nodes, Quantity::none, in_range(1, 1e6),
            "the contact bound on a reduced grain's step assumes this many of its boundary nodes loaded at once "
            "(the run reports the most seen: fidelity.max_engaged_nodes)");
+  r.boolean("contact_compliance", f.contact_compliance,
+            "a modal or rigid grain's contact springs carry in series the static compliance of the modes it does "
+            "not keep at each boundary node (residual flexibility: its contacts last and load as an element "
+            "grain's do); false: the penalty spring alone");
   const auto shapes = r.named_objects("shapes", "<shape>",
                                       "per grain shape (round, diamond, triangle, rectangle, polygon, outline): "
                                       "model and modes, replacing the ones above for grains of that shape");
@@ -41,8 +45,7 @@ void read_fidelity(const JsonReader& s, FidelitySettings& f) {
     static const char* known[] = {"round", "diamond", "triangle", "rectangle", "polygon", "outline"};
     bool ok = r.documenting();
     for (const char* k : known) ok = ok || name == k;
-    if (!ok)
-      sr.fail_here("is not a grain shape (round, diamond, triangle, rectangle, polygon, outline)");
+    if (!ok) sr.fail_here("is not a grain shape (round, diamond, triangle, rectangle, polygon, outline)");
     ShapeModelChoice c{name, f.grains};
     read_choice(sr, c.choice);
     sr.reject_unknown_keys();

@@ -42,6 +42,10 @@ struct BoundarySurface {
   // The segment that ends at / starts from each boundary node (-1: none; a
   // closed chain has both), fixed by the topology.
   std::vector<Index> node_seg_in, node_seg_out;
+  // Compliance in series with the penalty springs (ContactSystem::set_compliance:
+  // what a reduced-order grain's truncated modes would add), per boundary node
+  // and per segment (the mean of its ends); empty: none [m per N/m].
+  std::vector<Real> node_compliance, seg_compliance;
 
   // Per body: ranges into the segment and boundary-node arrays, and the
   // closed chains (chain c spans segments [chain_begin[c], chain_begin[c+1])).
@@ -53,6 +57,9 @@ struct BoundarySurface {
   Index n_nodes() const { return static_cast<Index>(node.size()); }
   Index n_chains() const { return chain_begin.empty() ? 0 : static_cast<Index>(chain_begin.size()) - 1; }
 };
+
+// A penalty spring k in series with a compliance c [m per N/m] (c = 0: k).
+inline Real series_stiffness(Real k, Real c) { return k / (1 + k * c); }
 
 // [in] model: bodies, blocks (counter-clockwise elements), materials, reference
 //      coordinates; [in] penalty_scale f_s > 0 [-].

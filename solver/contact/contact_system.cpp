@@ -16,9 +16,9 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <variant>
 
@@ -321,10 +321,28 @@ Real ContactSystem::stable_step_limit(const Model& model, const std::vector<Real
     const Real m = replaced ? (*node_mass)[nd] : model.nodes.mass[nd];
     const Real w = replaced ? (*node_omega)[nd] : we[nd];
     if (!(m > 0)) continue;  // masses not assembled yet: no bound from this node
+    // The penalty spring's own k, not softened by a compliance in series:
+    // the bound then keeps about as many steps per contact as without it (at
+    // the softened bound a rigid grain's impact took 10 steps and gained
+    // energy: e 1.006).
     const Real wc2 = 2 * (1 + smooth_segment_motion_weight) * kscale * S.node_stiffness[bn] / m;
     dt = std::min(dt, 2 / std::sqrt(w * w + wc2));
   }
   return dt;
+}
+
+void ContactSystem::set_compliance(const std::vector<Real>& per_node) {
+  BoundarySurface& S = impl_->surf;
+  S.node_compliance.assign(S.n_nodes(), 0.0);
+  S.seg_compliance.assign(S.n_segments(), 0.0);
+  bool any = false;
+  for (Index bn = 0; bn < S.n_nodes(); ++bn) {
+    S.node_compliance[bn] = per_node.at(S.node[bn]);
+    any = any || S.node_compliance[bn] > 0;
+  }
+  for (Index sg = 0; sg < S.n_segments(); ++sg)
+    S.seg_compliance[sg] = 0.5 * (per_node.at(S.seg_a[sg]) + per_node.at(S.seg_b[sg]));
+  if (!any) S.node_compliance.clear(), S.seg_compliance.clear();
 }
 
 const ContactStats& ContactSystem::stats() const { return impl_->stats; }
@@ -397,8 +415,8 @@ void ContactSystem::save_state(std::vector<char>& out) const {
   w.put(static_cast<std::uint8_t>(I.full_valid));
   w.put(static_cast<std::uint8_t>(I.active_set_changed));
   for (const CandidateSlots* l : {&I.seg_full, &I.wall_full, &I.asp_full})
-    for (const auto* v : {&l->slot_node, &l->slot_body, &l->slot_wall, &l->slot_asperity, &l->slot_gid,
-                          &l->slot_begin, &l->item})
+    for (const auto* v :
+         {&l->slot_node, &l->slot_body, &l->slot_wall, &l->slot_asperity, &l->slot_gid, &l->slot_begin, &l->item})
       w.put_vector(*v);
   if (I.any_body_dashpot) I.dashpot.save(w);  // only with a body dashpot: other runs keep their layout
 }
@@ -510,8 +528,8 @@ void ContactSystem::restore_state(const std::vector<char>& in) {
     I.full_valid = r.get<std::uint8_t>() != 0;
     I.active_set_changed = r.get<std::uint8_t>() != 0;
     for (CandidateSlots* l : {&I.seg_full, &I.wall_full, &I.asp_full})
-      for (auto* v : {&l->slot_node, &l->slot_body, &l->slot_wall, &l->slot_asperity, &l->slot_gid, &l->slot_begin,
-                      &l->item})
+      for (auto* v :
+           {&l->slot_node, &l->slot_body, &l->slot_wall, &l->slot_asperity, &l->slot_gid, &l->slot_begin, &l->item})
         r.get_vector(*v, "full candidate lists");
   }
   // Its forces act on boundary nodes only (surf.node is sorted).

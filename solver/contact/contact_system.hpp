@@ -79,6 +79,11 @@ class ContactSystem {
   // current). nullptr = every body. The mask must outlive its use; a new call
   // (or a changed mask followed by a call) rebuilds the candidate lists.
   void set_active_bodies(const std::vector<std::uint8_t>* mask);
+  // Per node, a compliance in series with the penalty springs at that
+  // boundary node [m per N/m] (0: none): a contact between a slave node and a
+  // master segment then has k_eff = 1 / (1/k + c_node + c_segment), a wall
+  // contact 1 / (1/k + c_node). Set before stable_step_limit.
+  void set_compliance(const std::vector<Real>& per_node);
   // OpenMP threads of the contact loops (default: OpenMP's maximum); the
   // results are the same bits at any count.
   void set_threads(int threads);

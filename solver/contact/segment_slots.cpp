@@ -199,7 +199,11 @@ struct SegmentSlot {
     // LS-DYNA uses the master segment's stiffness; the smaller of master and
     // slave keeps a fine slave mesh stable against a coarse master
     // (stable_step_limit bounds it with the slave's own k).
-    const Real k = std::min(S.seg_stiffness[f.seg], S.node_stiffness[bn]);
+    // A reduced grain's truncated modes add their compliance in series, both
+    // sides' (ContactSystem::set_compliance).
+    const Real k_pen = std::min(S.seg_stiffness[f.seg], S.node_stiffness[bn]);
+    const Real k =
+        S.node_compliance.empty() ? k_pen : series_stiffness(k_pen, S.node_compliance[bn] + S.seg_compliance[f.seg]);
     // Contact direction: the normal of the smooth surface at the closest
     // point, the exact gradient of the gap (smooth_segment.hpp).
     const Real nx = f.best.nx, ny = f.best.ny;

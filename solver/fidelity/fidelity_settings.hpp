@@ -38,6 +38,10 @@ struct FidelitySettings {
   // nodes). The largest number engaged in the run is reported; above this one
   // the bound no longer holds and the energy alarms are the guard [-].
   Real engaged_nodes = 8;
+  // A reduced grain's contact springs carry in series the static compliance
+  // its truncated modes would add at each boundary node (reduced_grains.hpp,
+  // residual flexibility); false: the penalty spring alone.
+  bool contact_compliance = true;
 
   const GrainModelChoice& choice_for(const std::string& shape) const {
     for (const ShapeModelChoice& s : shapes)

@@ -86,6 +86,40 @@ std::vector<Real> retained_damping(const GrainModes& g, const std::vector<Index>
   return d;
 }
 
+// Per boundary node of body b (surf's order): n . R n, R = sum over the
+// elastic modes from kept on of phi phi^T / omega^2 at the node, n its
+// reference outward normal (the mean of its two boundary edges' normals)
+// [m per N/m] (ReducedBasis::boundary_compliance).
+std::vector<Real> residual_compliance(const Model& model, const BoundarySurface& surf, Index b, const GrainModes& g,
+                                      const std::vector<Index>& elastic, Index kept) {
+  const Nodes& nd = model.nodes;
+  const Index base = model.bodies[b].node_begin, n = g.n_dof();
+  std::vector<Real> c;
+  for (Index bn = surf.body_node_begin[b]; bn < surf.body_node_end[b]; ++bn) {
+    Real nx = 0, ny = 0;
+    for (const Index sg : {surf.node_seg_in[bn], surf.node_seg_out[bn]}) {
+      if (sg < 0) continue;
+      const Real tx = nd.x0[surf.seg_b[sg]] - nd.x0[surf.seg_a[sg]], ty = nd.y0[surf.seg_b[sg]] - nd.y0[surf.seg_a[sg]];
+      const Real len = std::hypot(tx, ty);
+      nx += ty / len;  // outward: the right-hand perpendicular (boundary_extraction.hpp)
+      ny -= tx / len;
+    }
+    const Real nn = std::hypot(nx, ny);
+    nx /= nn;
+    ny /= nn;
+    const Index i = surf.node[bn] - base;
+    Real r = 0;
+    for (size_t m = static_cast<size_t>(kept); m < elastic.size(); ++m) {
+      const Index j = elastic[m];
+      const Real* psi = g.psi.data() + static_cast<size_t>(j) * n;
+      const Real un = (psi[2 * i] / g.sqrt_mass[2 * i]) * nx + (psi[2 * i + 1] / g.sqrt_mass[2 * i + 1]) * ny;
+      r += un * un / (g.omega[j] * g.omega[j]);
+    }
+    c.push_back(r);
+  }
+  return c;
+}
+
 }  // namespace
 
 ReducedGrains::ReducedGrains(const Model& model, const FidelitySettings& settings,
@@ -98,6 +132,7 @@ ReducedGrains::ReducedGrains(const Model& model, const FidelitySettings& setting
   state_.assign(nb, {});
   live_.assign(nb, 0);
   std::vector<std::vector<Real>> keys;
+  const BoundarySurface surf = extract_boundary(model, 1.0);  // the boundary nodes and their normals
   for (Index b = 0; b < nb; ++b) {
     const Body& body = model.bodies[b];
     const GrainModelChoice& c = settings.choice_for(body.shape);
@@ -110,25 +145,15 @@ ReducedGrains::ReducedGrains(const Model& model, const FidelitySettings& setting
       throw Error("fidelity: a modal grain keeps 1 to " + std::to_string(kMaxReducedModes - 1) + " modes, not " +
                   std::to_string(c.modes));
     kind_[b] = c.model;
-    basis_of_[b] = basis_for(model, b, force, damping, c.model == GrainModelKind::rigid ? 0 : c.modes, keys);
+    basis_of_[b] = basis_for(model, b, force, damping, c.model == GrainModelKind::rigid ? 0 : c.modes, keys, surf,
+                             settings.contact_compliance);
     ++n_reduced_;
-  }
-  if (n_reduced_ == 0) return;
-  // Boundary nodes per basis, from the first body that uses it.
-  const BoundarySurface surf = extract_boundary(model, 1.0);
-  std::vector<std::uint8_t> done(bases_.size(), 0);
-  for (Index b = 0; b < nb; ++b) {
-    const Index k = basis_of_[b];
-    if (k < 0 || done[k]) continue;
-    done[k] = 1;
-    const Body& body = model.bodies[b];
-    for (Index i = surf.body_node_begin[b]; i < surf.body_node_end[b]; ++i)
-      bases_[k].boundary.push_back(surf.node[i] - body.node_begin);
   }
 }
 
 Index ReducedGrains::basis_for(const Model& model, Index b, const BodyForceFunction& force,
-                               const BodyForceFunction& damping, Index modes, std::vector<std::vector<Real>>& keys) {
+                               const BodyForceFunction& damping, Index modes, std::vector<std::vector<Real>>& keys,
+                               const BoundarySurface& surf, bool compliance) {
   std::vector<Real> key = grain_mode_key(model, b);
   key.push_back(static_cast<Real>(modes));
   for (size_t k = 0; k < keys.size(); ++k)
@@ -147,13 +172,16 @@ Index ReducedGrains::basis_for(const Model& model, Index b, const BodyForceFunct
     B.mass += nd.mass[k];
     B.inertia += nd.mass[k] * (B.arm_x[i] * B.arm_x[i] + B.arm_y[i] * B.arm_y[i]);
   }
-  if (modes > 0) {
+  for (Index i = surf.body_node_begin[b]; i < surf.body_node_end[b]; ++i)
+    B.boundary.push_back(surf.node[i] - body.node_begin);
+  if (modes > 0 || compliance) {
     GrainModes g = build_grain_modes(model, b, force);
     if (damping) add_modal_damping(model, b, g, damping);
     std::vector<Index> elastic;  // ascending frequency (the eigen-solver's order)
     for (Index j = 0; j < g.n_dof(); ++j)
       if (g.omega[j] > 0) elastic.push_back(j);
-    B.n_modes = modes_without_split_pair(g, elastic, modes);
+    B.n_modes = modes > 0 ? modes_without_split_pair(g, elastic, modes) : 0;
+    if (compliance) B.boundary_compliance = residual_compliance(model, surf, b, g, elastic, B.n_modes);
     const std::vector<std::vector<Real>> rigid = rigid_modes(g, B.arm_x, B.arm_y);
     const Index n = g.n_dof();
     std::vector<std::vector<Real>> kept;
@@ -218,6 +246,17 @@ void ReducedGrains::contact_bound_inputs(Index n_nodes, Real engaged_nodes, std:
       omega[base + i] = B.omega_max;
     }
   }
+}
+
+std::vector<Real> ReducedGrains::contact_compliance(Index n_nodes) const {
+  std::vector<Real> c(static_cast<size_t>(n_nodes), 0.0);
+  for (Index b = 0; b < static_cast<Index>(basis_of_.size()); ++b) {
+    if (basis_of_[b] < 0) continue;
+    const ReducedBasis& B = bases_[basis_of_[b]];
+    const Index base = model_.bodies[b].node_begin;
+    for (size_t k = 0; k < B.boundary_compliance.size(); ++k) c[base + B.boundary[k]] = B.boundary_compliance[k];
+  }
+  return c;
 }
 
 void ReducedGrains::project(Model& model, Index b, Real dt) {

@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "solver/activity/grain_modes.hpp"
+#include "solver/contact/boundary_extraction.hpp"
 #include "solver/core/types.hpp"
 #include "solver/fidelity/fidelity_settings.hpp"
 #include "solver/model/model.hpp"
@@ -60,7 +61,13 @@ struct ReducedBasis {
   // The retained modes' whole damping matrix D_jk = phi_j^T C phi_k [1/s],
   // K x K column-major; empty: undamped.
   std::vector<Real> damping_matrix;
-  std::vector<Index> boundary;     // local ids of the boundary nodes
+  std::vector<Index> boundary;  // local ids of the boundary nodes
+  // Per boundary node (as `boundary`): n . R_i n, R_i = sum over the elastic
+  // modes not kept of phi_j,i phi_j,i^T / omega_j^2, n the node's reference
+  // outward normal: the static compliance the truncated modes would add under
+  // a normal load there (residual flexibility, Craig & Chang's static
+  // correction of component modes) [m per N/m].
+  std::vector<Real> boundary_compliance;
   Real mass = 0, inertia = 0;      // M [kg/m], I [kg m^2/m]
   std::vector<Real> inv_mass_eff;  // per node: 1/M + |a_i|^2/I + sum_j |phi_j,i|^2 [m/kg]
   Real omega_max = 0;              // highest retained frequency [rad/s]
@@ -115,6 +122,9 @@ class ReducedGrains {
   // node of a reduced grain presents, 1 / (n_engaged inv_mass_eff) (0 for
   // other nodes), and the retained modes' highest frequency there.
   void contact_bound_inputs(Index n_nodes, Real engaged_nodes, std::vector<Real>& mass, std::vector<Real>& omega) const;
+  // Per node, the residual compliance of reduced grains' boundary nodes
+  // (ReducedBasis::boundary_compliance; 0 elsewhere) [m per N/m].
+  std::vector<Real> contact_compliance(Index n_nodes) const;
 
   // Body b's state from its nodes (x^n, v^{n-1/2}): the mass-weighted rigid
   // fit and the projection of the rest onto the retained modes (what lies
@@ -155,7 +165,7 @@ class ReducedGrains {
  private:
   void place(Model& model, Index b, bool boundary_only, Real dt) const;
   Index basis_for(const Model& model, Index b, const BodyForceFunction& force, const BodyForceFunction& damping,
-                  Index modes, std::vector<std::vector<Real>>& keys);
+                  Index modes, std::vector<std::vector<Real>>& keys, const BoundarySurface& surf, bool compliance);
   std::vector<ReducedBasis> bases_;
   std::vector<Index> basis_of_;  // per body: its basis, -1 = fem
   std::vector<GrainModelKind> kind_;

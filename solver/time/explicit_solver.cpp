@@ -72,6 +72,8 @@ void ExplicitSolver::Impl::build_masses() {
 void ExplicitSolver::Impl::build_contact(const ContactSettings& contact_settings) {
   contact = std::make_unique<ContactSystem>(model, contact_settings);
   contact->set_threads(threads);
+  if (reduced && settings.fidelity.contact_compliance)
+    contact->set_compliance(reduced->contact_compliance(model.nodes.n_nodes()));
   control.add_contact_limit(model, *contact, reduced.get(), settings.fidelity.engaged_nodes);
 }
 

@@ -2,36 +2,56 @@
 // against full FEM in impacts of two of the paper's steel disks (0.07 in^2,
 // 64 quads), frictionless and undamped, each model at its own stable step
 // (dt_safety 0.9), closing at 1 m/s, head-on and with the line of centres
-// offset by R/2 (oblique). Measured on this build:
+// offset by R/2 (oblique). Measured on this build, with the truncated modes'
+// static compliance in series with the contact springs (the default,
+// solver.fidelity.contact_compliance):
 //
 //   head-on      e       duration [us]  peak [N/m]  vm at peak [MPa]  step [s]
 //   fem          0.9909  7.13           8.03e4      35.0              7.67e-8
-//   rigid        0.9999  4.46           1.21e5       0                4.96e-7
-//   modal K=4    0.9672  5.08           1.05e5      14.6              2.67e-7
-//   modal K=8    0.9630  5.62           9.71e4      23.2              2.01e-7
-//   modal K=16   0.9869  6.49           9.39e4      26.0              1.32e-7
-//   modal K=32   0.9865  6.66           8.45e4      29.2              1.07e-7
+//   rigid        0.9974  5.95           8.96e4       0                4.96e-7
+//   modal K=4    0.9893  6.42           8.86e4      11.8              2.67e-7
+//   modal K=8    0.9885  6.63           8.33e4      18.8              2.01e-7
+//   modal K=16   0.9926  6.88           8.62e4      24.5              1.32e-7
+//   modal K=32   0.9901  6.98           8.09e4      28.8              1.07e-7
 //   oblique
 //   fem          0.9450  6.13           8.67e4      28.9              7.67e-8
-//   rigid        0.9662  4.46           1.18e5       0                4.96e-7
-//   modal K=4    0.9370  4.81           1.02e5      14.8              2.67e-7
-//   modal K=8    0.9448  5.22           9.94e4      21.0              2.01e-7
-//   modal K=16   0.9458  5.69           9.21e4      20.0              1.32e-7
-//   modal K=32   0.9437  5.69           9.07e4      24.2              1.07e-7
+//   rigid        0.9654  5.95           8.72e4       0                4.96e-7
+//   modal K=4    0.9497  6.42           8.62e4      11.2              2.67e-7
+//   modal K=8    0.9469  6.43           8.50e4      18.1              2.01e-7
+//   modal K=16   0.9456  6.09           8.66e4      20.0              1.32e-7
+//   modal K=32   0.9449  6.02           8.69e4      23.4              1.07e-7
+//
+// and with the penalty springs alone (contact_compliance false):
+//
+//   head-on      e       duration [us]  peak [N/m]
+//   rigid        0.9999  4.46           1.21e5
+//   modal K=4    0.9672  5.08           1.05e5
+//   modal K=8    0.9630  5.62           9.71e4
+//   modal K=16   0.9869  6.49           9.39e4
+//   modal K=32   0.9865  6.66           8.45e4
+//   oblique
+//   rigid        0.9662  4.46           1.18e5
+//   modal K=4    0.9370  4.81           1.02e5
+//   modal K=8    0.9448  5.22           9.94e4
+//   modal K=16   0.9458  5.69           9.21e4
+//   modal K=32   0.9437  5.69           9.07e4
 //
 // (K counts the modes asked for; K = 4 keeps 5, the fifth completing a pair
-// of equal frequency.) The contact stiffens as modes are dropped -- the grain's
-// own compliance in series with the penalty spring is what the truncated
-// modes miss -- so the duration grows and the peak force falls towards fem's
-// as K grows; rigid grains collide on the penalty spring alone. The step
-// grows as K falls: the retained modes' 2 / omega_K, and for rigid grains the
-// contact bound with the grain's whole mass behind a boundary node.
+// of equal frequency.) A truncated grain is stiffer than the element grain
+// where it is struck: the local deformation under a contact lies in the modes
+// it drops. Alone, the penalty spring then meets a stiffer grain, the contact
+// is short and hard and rings the kept modes (e 0.963 at K = 8 head-on); with
+// the dropped modes' static compliance n . sum phi phi^T / omega^2 in series
+// at each boundary node (residual flexibility, Craig & Chang's static
+// correction of component modes) every model lasts, loads and restitutes
+// close to fem. The stress at the peak still misses the local contact stress
+// (it lies in the dropped modes): 0.34 of fem's at K = 4, 0.82 at K = 32.
 //
 // Checks: the nodes' momentum is conserved to round-off (the modes carry no
 // momentum, and contact forces are equal and opposite); the ledger closes;
-// every reduced model takes a larger step than fem; the duration does not
-// shrink as K grows; at K = 32 restitution, duration and peak force are
-// within the bounds below of fem's.
+// every reduced model takes a larger step than fem; with the compliance every
+// modal model's restitution, duration and peak force are within the bounds
+// below of fem's, and at K = 8 without it the restitution is not.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -59,7 +79,7 @@ struct ImpactResult {
 
 // Two disks closing at v_close along x; disk 1 offset by `offset` in y
 // (0: head-on). model: fem, modal (K) or rigid.
-ImpactResult impact(GrainModelKind model, Index K, Real v_close, Real offset) {
+ImpactResult impact(GrainModelKind model, Index K, Real v_close, Real offset, bool compliance = true) {
   Model m = steel_model();
   const Real R = round_outer_radius(grain_area, 16);
   const Real gap = 1e-6;
@@ -67,6 +87,7 @@ ImpactResult impact(GrainModelKind model, Index K, Real v_close, Real offset) {
   add_disk(m, R + gap / 2, offset, -v_close / 2, 0);
   SolverSettings ss;
   ss.fidelity.grains = {model, K};
+  ss.fidelity.contact_compliance = compliance;
   ContactSettings cs;
   ExplicitSolver solver(m, ss, cs);
   ImpactResult r;
@@ -143,7 +164,6 @@ TEST(FidelityImpact, ReducedGrainsAgainstFem) {
                 "momentum %.1e  balance %.1e\n",
                 offset / R, "fem", 0, fem.restitution, fem.duration, fem.peak_force, fem.peak_von_mises, fem.dt,
                 fem.momentum_error, fem.balance_error);
-    Real previous_duration = 0;
     for (const Index K : {0, 4, 8, 16, 32}) {
       const GrainModelKind kind = K == 0 ? GrainModelKind::rigid : GrainModelKind::modal;
       const ImpactResult r = impact(kind, K, v, offset);
@@ -154,26 +174,37 @@ TEST(FidelityImpact, ReducedGrainsAgainstFem) {
       // Momentum: measured <= 2.1e-15 of one disk's momentum; 1e-14 leaves
       // round-off over 1e5 steps of sums of 162 nodes.
       EXPECT_LT(r.momentum_error, 1e-14);
-      // Ledger: measured <= 6.5e-3 (K = 4 oblique); each contact onset costs
+      // Ledger: measured <= 5.2e-3 (rigid head-on); each contact onset costs
       // O(k (v dt)^2), and the reduced steps are up to 6.5x fem's (fem: 5e-4).
       EXPECT_LT(r.balance_error, 1e-2);
       EXPECT_GT(r.dt, 1.3 * fem.dt);  // measured >= 1.40x (K = 32)
-      // Measured non-decreasing (K = 16 -> 32 oblique: 5.692 -> 5.693 us);
-      // one step of slack for the count of contact steps.
-      EXPECT_GE(r.duration, previous_duration - r.dt) << "K = " << K;
-      previous_duration = r.duration;
-      if (K == 32) {
-        // Measured: e within 0.0044 (head-on) and 0.0013; duration 6.6 % and
-        // 7.2 % short; peak force 5.2 % and 4.6 % high.
-        EXPECT_NEAR(r.restitution, fem.restitution, 0.006);
-        EXPECT_NEAR(r.duration / fem.duration, 1.0, 0.09);
-        EXPECT_NEAR(r.peak_force / fem.peak_force, 1.0, 0.07);
-      }
       if (kind == GrainModelKind::rigid) {
         EXPECT_EQ(r.peak_von_mises, 0.0);  // rigid grains carry no stress
-      } else {
-        EXPECT_GT(r.peak_von_mises, 0.4 * fem.peak_von_mises);  // measured >= 0.41 (K = 4)
+        continue;
       }
+      // Every K: e within 0.006 of fem's (measured <= 0.0047, K = 4
+      // oblique), the duration within 12 % (measured -10.0 %, K = 4 head-on)
+      // and the peak force within 12 % (+10.3 %, K = 4 head-on).
+      EXPECT_NEAR(r.restitution, fem.restitution, 0.006) << "K = " << K;
+      EXPECT_NEAR(r.duration / fem.duration, 1.0, 0.12) << "K = " << K;
+      EXPECT_NEAR(r.peak_force / fem.peak_force, 1.0, 0.12) << "K = " << K;
+      if (K == 32) {
+        // Measured: e within 0.0008 and 0.0001; duration 2.1 % and 1.9 %
+        // short; peak force 0.8 % and 0.2 % high.
+        EXPECT_NEAR(r.restitution, fem.restitution, 0.002);
+        EXPECT_NEAR(r.duration / fem.duration, 1.0, 0.04);
+        EXPECT_NEAR(r.peak_force / fem.peak_force, 1.0, 0.02);
+      }
+      EXPECT_GT(r.peak_von_mises, 0.3 * fem.peak_von_mises);  // measured >= 0.34 (K = 4 head-on)
+    }
+    if (offset == 0) {
+      // Without the compliance, K = 8 head-on: measured e 0.9630 (0.028 below
+      // fem's), 5.62 us.
+      const ImpactResult bare = impact(GrainModelKind::modal, 8, v, offset, false);
+      std::printf("offset 0.00 R  modal  K= 8  penalty alone: e %.4f  duration %.3e s  peak %.4e N/m\n",
+                  bare.restitution, bare.duration, bare.peak_force);
+      EXPECT_GT(std::abs(bare.restitution - fem.restitution), 0.02);
+      EXPECT_LT(bare.duration / fem.duration, 0.85);
     }
   }
 }
