@@ -35,6 +35,32 @@ Real fem_step(const Model& m) {
   return ExplicitSolver(copy, ss).dt();
 }
 
+// Runs both solvers `steps` steps in lockstep; every `every` steps the
+// largest node distance between them and the element run's largest node
+// excursion from its mean translation (the vibration's displacement scale) [m].
+struct Lockstep {
+  Real worst = 0, amplitude = 0;
+};
+Lockstep run_lockstep(ExplicitSolver& modal, ExplicitSolver& fem, Step steps, Step every) {
+  Lockstep r;
+  Real c0x, c0y;
+  fem.body_centroid(0, c0x, c0y);  // x^0 = the reference positions (ringing starts undisplaced)
+  for (Step n = 0; n < steps; ++n) {
+    modal.step();
+    fem.step();
+    if (n % every != 0) continue;
+    const Nodes& a = modal.current_nodes();
+    const Nodes& b = fem.current_nodes();
+    Real cx, cy;
+    fem.body_centroid(0, cx, cy);
+    for (Index i = 0; i < a.n_nodes(); ++i) {
+      r.worst = std::max(r.worst, std::hypot(a.x[i] - b.x[i], a.y[i] - b.y[i]));
+      r.amplitude = std::max(r.amplitude, std::hypot(b.x[i] - b.x0[i] - (cx - c0x), b.y[i] - b.y0[i] - (cy - c0y)));
+    }
+  }
+  return r;
+}
+
 TEST(FidelityFreeGrain, MotionInsideTheRetainedModesMatchesFem) {
   Model m1 = steel_model();
   ringing_disk(m1, 1e-3, 0.0);
@@ -48,24 +74,7 @@ TEST(FidelityFreeGrain, MotionInsideTheRetainedModesMatchesFem) {
   sf.fidelity = {};
   ExplicitSolver fem(m2, sf);
   ASSERT_EQ(fem.dt(), modal.dt());
-  // Vibration displacement scale: the largest node excursion from the mean
-  // translation over the run.
-  Real worst = 0, amplitude = 0;
-  Real c0x, c0y;
-  fem.body_centroid(0, c0x, c0y);  // x^0 = the reference positions (ringing starts undisplaced)
-  for (Step n = 0; n < 4000; ++n) {
-    modal.step();
-    fem.step();
-    if (n % 40 != 0) continue;
-    const Nodes& a = modal.current_nodes();
-    const Nodes& b = fem.current_nodes();
-    Real cx, cy;
-    fem.body_centroid(0, cx, cy);
-    for (Index i = 0; i < a.n_nodes(); ++i) {
-      worst = std::max(worst, std::hypot(a.x[i] - b.x[i], a.y[i] - b.y[i]));
-      amplitude = std::max(amplitude, std::hypot(b.x[i] - b.x0[i] - (cx - c0x), b.y[i] - b.y0[i] - (cy - c0y)));
-    }
-  }
+  const auto [worst, amplitude] = run_lockstep(modal, fem, 4000, 40);
   std::printf("worst node distance %.3e m, vibration amplitude %.3e m, ratio %.3e\n", worst, amplitude,
               worst / amplitude);
   EXPECT_GT(amplitude, 1e-9);  // measured 1.6e-8 m: the ringing is there to compare
@@ -112,21 +121,7 @@ TEST(FidelityFreeGrain, ModalGrainKeepingEveryModeRingsDownAsTheElementRun) {
   };
   const Real e0 = stored(fem);
   (void)stored(modal);  // the ledger starts here
-  Real worst = 0, amplitude = 0, c0x, c0y;
-  fem.body_centroid(0, c0x, c0y);
-  for (Step n = 0; n < 2000; ++n) {
-    modal.step();
-    fem.step();
-    if (n % 20 != 0) continue;
-    const Nodes& a = modal.current_nodes();
-    const Nodes& b = fem.current_nodes();
-    Real cx, cy;
-    fem.body_centroid(0, cx, cy);
-    for (Index i = 0; i < a.n_nodes(); ++i) {
-      worst = std::max(worst, std::hypot(a.x[i] - b.x[i], a.y[i] - b.y[i]));
-      amplitude = std::max(amplitude, std::hypot(b.x[i] - b.x0[i] - (cx - c0x), b.y[i] - b.y0[i] - (cy - c0y)));
-    }
-  }
+  const auto [worst, amplitude] = run_lockstep(modal, fem, 2000, 20);
   const Real e_fem = stored(fem), e_modal = stored(modal);
   std::printf(
       "diamond, every mode kept, linear bulk viscosity: worst node distance %.3e of the amplitude %.3e m; stored "
