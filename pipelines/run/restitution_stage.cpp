@@ -129,7 +129,6 @@ json calibrate_pair(const config::RunConfig& c, const config::RestitutionTarget&
   const bool grain_grain = pairs.front().second >= 0;
   ImpactSpec spec = impact_of(c, pairs.front().first, pairs.front().second, speed);
   const RestitutionCalibration cal = calibrate_damping_ratio(spec, t.e, tolerance);
-  impacts += cal.impacts;
   const char* kind = grain_grain ? "grain-grain" : "grain-wall";
   if (!cal.reached) {
     char msg[400];
@@ -158,7 +157,7 @@ json calibrate_pair(const config::RunConfig& c, const config::RestitutionTarget&
     e_min = std::min(e_min, e);
     e_max = std::max(e_max, e);
   }
-  impacts += run - cal.impacts;
+  impacts += run;
   json r = {{"pair", t.pair},
             {"impact", kind},
             {"target", t.e},

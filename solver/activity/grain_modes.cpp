@@ -132,6 +132,10 @@ void amplitudes_at(const GrainModes& modes, const ModalState& q, Real tau, std::
 
 namespace {
 
+// W dt of central differences for a mode of frequency omega (Hughes, The
+// Finite Element Method, 9.1.3): 2 asin(omega dt / 2).
+inline Real discrete_phase_per_step(Real omega, Real dt) { return 2 * std::asin(std::min<Real>(1, 0.5 * omega * dt)); }
+
 // Body-frame arm P_i = X_i - CX0 of node k.
 inline void arm(const Nodes& nd, const RigidState& s, Index k, Real& px, Real& py) {
   px = nd.x0[k] - s.cx0;
@@ -201,7 +205,7 @@ ModalState project_vibration(const Model& model, Index b, const RigidState& s, c
     const Real q0 = q.a[j];
     if (in_coupled[j]) {
       // Coupled: amplitudes from q.coupled_y; w marks it as vibrating.
-      q.w[j] = 2 * std::asin(std::min<Real>(1, 0.5 * modes.omega[j] * dt)) / dt;
+      q.w[j] = discrete_phase_per_step(modes.omega[j], dt) / dt;
       q.a[j] = q.c[j] = 0;
       continue;
     }
@@ -223,7 +227,7 @@ ModalState project_vibration(const Model& model, Index b, const RigidState& s, c
       q.c[j] = (q0 * std::cos(wdt) - qm[j] * r) / std::sin(wdt);
     } else if (modes.omega[j] > 0) {
       // Discrete frequency of central differences, and c from q(-dt) = qm.
-      const Real wdt = 2 * std::asin(std::min<Real>(1, 0.5 * modes.omega[j] * dt));
+      const Real wdt = discrete_phase_per_step(modes.omega[j], dt);
       q.w[j] = wdt / dt;
       q.c[j] = (q0 * std::cos(wdt) - qm[j]) / std::sin(wdt);
     } else {

@@ -22,8 +22,7 @@ void asperity_slots(const SlotContext& c, const CandidateSlots& slots, SlotOutpu
       const Real xi = q.xi;
       // The chord's own penalty stiffness (constant along it: the force is
       // the gradient of (1/2) k pen^2, test_asperity_tip.cpp).
-      const Real k = S.seg_compliance.empty() ? S.seg_stiffness[q.seg]
-                                              : series_stiffness(S.seg_stiffness[q.seg], S.seg_compliance[q.seg]);
+      const Real k = segment_contact_stiffness(S, q.seg);
       const Real vrx = (1 - xi) * c.VX[a] + xi * c.VX[b] - w.vx, vry = (1 - xi) * c.VY[a] + xi * c.VY[b] - w.vy;
       const Real m_eff = (1 - xi) * c.M[a] + xi * c.M[b];  // against a rigid (infinitely heavy) wall
       const Index bg = slots.slot_body[i];

@@ -17,6 +17,7 @@
 // of the element that owns the segment; times Model::thickness, the same
 // factor the element forces carry.
 #pragma once
+#include <algorithm>
 #include <vector>
 
 #include "solver/core/types.hpp"
@@ -60,6 +61,24 @@ struct BoundarySurface {
 
 // A penalty spring k in series with a compliance c [m per N/m] (c = 0: k).
 inline Real series_stiffness(Real k, Real c) { return k / (1 + k * c); }
+
+// The normal stiffness of a contact [N/m], with S's compliances in series
+// where it has them: boundary node bn against a rigid surface; segment s
+// against a rigid asperity; slave node bn against master segment s (the
+// smaller penalty of the two, LS-DYNA's master rule kept stable for a fine
+// slave mesh, and both sides' compliances).
+inline Real node_contact_stiffness(const BoundarySurface& S, Index bn) {
+  const Real k = S.node_stiffness[bn];
+  return S.node_compliance.empty() ? k : series_stiffness(k, S.node_compliance[bn]);
+}
+inline Real segment_contact_stiffness(const BoundarySurface& S, Index s) {
+  const Real k = S.seg_stiffness[s];
+  return S.seg_compliance.empty() ? k : series_stiffness(k, S.seg_compliance[s]);
+}
+inline Real pair_contact_stiffness(const BoundarySurface& S, Index bn, Index s) {
+  const Real k = std::min(S.seg_stiffness[s], S.node_stiffness[bn]);
+  return S.node_compliance.empty() ? k : series_stiffness(k, S.node_compliance[bn] + S.seg_compliance[s]);
+}
 
 // [in] model: bodies, blocks (counter-clockwise elements), materials, reference
 //      coordinates; [in] penalty_scale f_s > 0 [-].

@@ -198,12 +198,9 @@ struct SegmentSlot {
     const Real xi = std::clamp(f.best.t, Real(0), Real(1));
     // LS-DYNA uses the master segment's stiffness; the smaller of master and
     // slave keeps a fine slave mesh stable against a coarse master
-    // (stable_step_limit bounds it with the slave's own k).
-    // A reduced grain's truncated modes add their compliance in series, both
-    // sides' (ContactSystem::set_compliance).
-    const Real k_pen = std::min(S.seg_stiffness[f.seg], S.node_stiffness[bn]);
-    const Real k =
-        S.node_compliance.empty() ? k_pen : series_stiffness(k_pen, S.node_compliance[bn] + S.seg_compliance[f.seg]);
+    // (stable_step_limit bounds it with the slave's own k); a reduced grain's
+    // truncated modes add their compliance in series (ContactSystem::set_compliance).
+    const Real k = pair_contact_stiffness(S, bn, f.seg);
     // Contact direction: the normal of the smooth surface at the closest
     // point, the exact gradient of the gap (smooth_segment.hpp).
     const Real nx = f.best.nx, ny = f.best.ny;

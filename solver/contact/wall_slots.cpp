@@ -18,11 +18,8 @@ void wall_slots(const SlotContext& c, const CandidateSlots& slots, SlotOutput o)
       const Real pen = -d.phi;
       const Index bs = c.model.nodes.body[ns];
       const ContactResponse cr =
-          c.respond(pen,
-                    S.node_compliance.empty() ? S.node_stiffness[bn]
-                                              : series_stiffness(S.node_stiffness[bn], S.node_compliance[bn]),
-                    d.nx, d.ny, c.VX[ns] - w.vx, c.VY[ns] - w.vy, c.body_vx(bs) - w.vx, c.body_vy(bs) - w.vy, c.M[ns],
-                    c.model.bodies[bs].group, w.group, o.hist[i]);
+          c.respond(pen, node_contact_stiffness(S, bn), d.nx, d.ny, c.VX[ns] - w.vx, c.VY[ns] - w.vy,
+                    c.body_vx(bs) - w.vx, c.body_vy(bs) - w.vy, c.M[ns], c.model.bodies[bs].group, w.group, o.hist[i]);
       // A half-plane has no wrong side to push towards, so a deep node is
       // still pushed out, and reported.
       r.deep = pen > pass_through_depth * S.node_size[bn];

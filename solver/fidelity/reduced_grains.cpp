@@ -176,7 +176,7 @@ Index ReducedGrains::basis_for(const Model& model, Index b, const BodyForceFunct
     B.boundary.push_back(surf.node[i] - body.node_begin);
   if (modes > 0 || compliance) {
     GrainModes g = build_grain_modes(model, b, force);
-    if (damping) add_modal_damping(model, b, g, damping);
+    if (damping && modes > 0) add_modal_damping(model, b, g, damping);  // a rigid grain has no modes to damp
     std::vector<Index> elastic;  // ascending frequency (the eigen-solver's order)
     for (Index j = 0; j < g.n_dof(); ++j)
       if (g.omega[j] > 0) elastic.push_back(j);
@@ -198,7 +198,6 @@ Index ReducedGrains::basis_for(const Model& model, Index b, const BodyForceFunct
       kept.push_back(psi);
       for (Index i = 0; i < n; ++i) B.phi.push_back(psi[i] / g.sqrt_mass[i]);
       B.omega2.push_back(g.omega[j] * g.omega[j]);
-      B.damping.push_back(g.damping.empty() ? 0.0 : g.damping[j]);
       B.omega_max = std::max(B.omega_max, g.omega[j]);
     }
     B.damping_matrix = retained_damping(g, elastic, B.n_modes);

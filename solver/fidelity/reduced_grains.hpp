@@ -57,7 +57,6 @@ struct ReducedBasis {
   std::vector<Real> arm_x, arm_y;  // reference arms a_i [m]
   std::vector<Real> phi;           // mode j, node i: (phi[(j n + i) 2], phi[(j n + i) 2 + 1]) [1/sqrt(kg/m)]
   std::vector<Real> omega2;        // omega_j^2 [1/s^2]
-  std::vector<Real> damping;       // d_j = D_jj [1/s] (0: undamped)
   // The retained modes' whole damping matrix D_jk = phi_j^T C phi_k [1/s],
   // K x K column-major; empty: undamped.
   std::vector<Real> damping_matrix;
@@ -83,7 +82,7 @@ struct ReducedState {
 // What a step's reduced update adds to the ledger's running sums [J/m].
 struct ReducedStepWork {
   Real damping = 0;     // mass-proportional: alpha dt sum m_z |z_bar|^2
-  Real modal = 0;       // bulk viscosity's modal damping: dt sum d_j p_bar_j^2
+  Real modal = 0;       // bulk viscosity's modal damping: dt p_bar . D p^{n-1/2}
   Index bad_body = -1;  // a grain whose coordinates are no longer finite (-1: none)
 };
 

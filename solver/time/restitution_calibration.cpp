@@ -4,8 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <utility>
+#include <vector>
 
 #include "solver/core/errors.hpp"
 #include "solver/time/explicit_solver.hpp"
@@ -25,25 +24,17 @@ void y_extent(const GrainMesh& m, Real& lo, Real& hi) {
 // normal along -y (+y). A polygon's corner meeting a corner head-on glances
 // off: face-on is the impact whose e is defined.
 GrainMesh turned_face_on(const GrainMesh& mesh, bool up) {
-  const int npe = mesh.nodes_per_element;
-  std::map<std::pair<Index, Index>, int> uses;  // undirected edge -> elements using it
-  for (Index e = 0; e < mesh.n_elements(); ++e)
-    for (int a = 0; a < npe; ++a) {
-      const Index i = mesh.conn[e * npe + a], j = mesh.conn[e * npe + (a + 1) % npe];
-      ++uses[{std::min(i, j), std::max(i, j)}];
-    }
+  const std::vector<Index> loop = mesh_boundary_loop(mesh);  // counter-clockwise
   Real best = -1, nx = 0, ny = -1;
-  for (Index e = 0; e < mesh.n_elements(); ++e)
-    for (int a = 0; a < npe; ++a) {
-      const Index i = mesh.conn[e * npe + a], j = mesh.conn[e * npe + (a + 1) % npe];
-      if (uses[{std::min(i, j), std::max(i, j)}] != 1) continue;  // interior
-      const Real dx = mesh.x[j] - mesh.x[i], dy = mesh.y[j] - mesh.y[i], len = std::hypot(dx, dy);
-      if (len > best * (1 + 1e-9)) {  // the first of equal longest edges
-        best = len;
-        nx = dy / len;  // counter-clockwise elements: outward normal (dy, -dx) / len
-        ny = -dx / len;
-      }
+  for (size_t k = 0; k < loop.size(); ++k) {
+    const Index i = loop[k], j = loop[(k + 1) % loop.size()];
+    const Real dx = mesh.x[j] - mesh.x[i], dy = mesh.y[j] - mesh.y[i], len = std::hypot(dx, dy);
+    if (len > best * (1 + 1e-9)) {  // the first of equal longest edges
+      best = len;
+      nx = dy / len;  // counter-clockwise: outward normal (dy, -dx) / len
+      ny = -dx / len;
     }
+  }
   const Real turn = (up ? 0.5 : -0.5) * 3.141592653589793 - std::atan2(ny, nx);
   const Real c = std::cos(turn), s = std::sin(turn);
   GrainMesh out = mesh;
