@@ -142,9 +142,14 @@ json fidelity_report(const ExplicitSolver& solver, const FidelitySettings& setti
       {"max_engaged_nodes", f.max_engaged_nodes},
       {"engaged_nodes_assumed", settings.engaged_nodes},
       {"projection_dropped_kinetic", f.projection_dropped}};
-  if (n[2] > 0)
-    j["stress"] =
-        "rigid grains carry no stress: their von Mises field is 0 (absent), only fem and modal grains' is computed";
+  const bool corrected = settings.stress_recovery == StressRecovery::static_correction;
+  if (n[1] + n[2] > 0) {
+    j["stress_recovery"] = corrected ? "static_correction" : "kept_modes";
+    j["stress"] = corrected ? "modal and rigid grains: the kept modes plus the truncated modes' static response to "
+                              "the last step's contact loads (mode acceleration; rigid grains: that response alone)"
+                            : "modal grains: the kept modes alone (the local contact stress is missing); rigid "
+                              "grains carry no stress (von Mises 0)";
+  }
   return j;
 }
 
@@ -201,10 +206,11 @@ void solver_report(ExplicitSolver& solver, const config::RunConfig& c, const Sol
   // needs tens of strain units to level off (its steadiness section judges).
   const Real wall_speed = std::abs(c.scene.cell.top.vx - c.scene.cell.bottom.vx);
   if (wall_speed > 0 && c.scene.cell.gap > 0)
-    solver_out["shear"] = {{"strain_units", wall_speed * solver.time() / c.scene.cell.gap},
-                           {"wall_speed", wall_speed},
-                           {"gap", c.scene.cell.gap},
-                           {"definition", "U t / H: U the walls' relative x speed [m/s], H the gap [m], t the time reached"}};
+    solver_out["shear"] = {
+        {"strain_units", wall_speed * solver.time() / c.scene.cell.gap},
+        {"wall_speed", wall_speed},
+        {"gap", c.scene.cell.gap},
+        {"definition", "U t / H: U the walls' relative x speed [m/s], H the gap [m], t the time reached"}};
   energy = ledger_json(solver.energy(), bv.on());
   contact = contact_report(solver);
   counters = counters_report(solver, t);

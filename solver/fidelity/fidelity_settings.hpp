@@ -15,6 +15,15 @@ namespace granfem {
 
 enum class GrainModelKind { fem, modal, rigid };
 
+// How a reduced grain's stresses are recovered for outputs (the dynamics are
+// the same either way; residual_flexibility.hpp):
+//   static_correction  the kept modes plus the truncated modes' static
+//                      response to the contact loads (mode acceleration):
+//                      the local contact stress; a rigid grain then carries
+//                      the quasi-static stress of its loads
+//   kept_modes         the kept modes alone (a rigid grain is stress-free)
+enum class StressRecovery { static_correction, kept_modes };
+
 inline const char* grain_model_name(GrainModelKind k) {
   return k == GrainModelKind::fem ? "fem" : k == GrainModelKind::modal ? "modal" : "rigid";
 }
@@ -42,6 +51,7 @@ struct FidelitySettings {
   // its truncated modes would add at each boundary node (reduced_grains.hpp,
   // residual flexibility); false: the penalty spring alone.
   bool contact_compliance = true;
+  StressRecovery stress_recovery = StressRecovery::static_correction;
 
   const GrainModelChoice& choice_for(const std::string& shape) const {
     for (const ShapeModelChoice& s : shapes)

@@ -86,14 +86,12 @@ std::vector<Real> retained_damping(const GrainModes& g, const std::vector<Index>
   return d;
 }
 
-// Per boundary node of body b (surf's order): n . R n, R = sum over the
-// elastic modes from kept on of phi phi^T / omega^2 at the node, n its
-// reference outward normal (the mean of its two boundary edges' normals)
-// [m per N/m] (ReducedBasis::boundary_compliance).
-std::vector<Real> residual_compliance(const Model& model, const BoundarySurface& surf, Index b, const GrainModes& g,
-                                      const std::vector<Index>& elastic, Index kept) {
+// Per boundary node of body b (surf's order): n . R n from the residual
+// flexibility R, n the node's reference outward normal (the mean of its two
+// boundary edges' normals) [m per N/m] (ReducedBasis::boundary_compliance).
+std::vector<Real> residual_compliance(const Model& model, const BoundarySurface& surf, Index b,
+                                      const ResidualFlexibility& R) {
   const Nodes& nd = model.nodes;
-  const Index base = model.bodies[b].node_begin, n = g.n_dof();
   std::vector<Real> c;
   for (Index bn = surf.body_node_begin[b]; bn < surf.body_node_end[b]; ++bn) {
     Real nx = 0, ny = 0;
@@ -105,17 +103,7 @@ std::vector<Real> residual_compliance(const Model& model, const BoundarySurface&
       ny -= tx / len;
     }
     const Real nn = std::hypot(nx, ny);
-    nx /= nn;
-    ny /= nn;
-    const Index i = surf.node[bn] - base;
-    Real r = 0;
-    for (size_t m = static_cast<size_t>(kept); m < elastic.size(); ++m) {
-      const Index j = elastic[m];
-      const Real* psi = g.psi.data() + static_cast<size_t>(j) * n;
-      const Real un = (psi[2 * i] / g.sqrt_mass[2 * i]) * nx + (psi[2 * i + 1] / g.sqrt_mass[2 * i + 1]) * ny;
-      r += un * un / (g.omega[j] * g.omega[j]);
-    }
-    c.push_back(r);
+    c.push_back(normal_compliance(R, bn - surf.body_node_begin[b], nx / nn, ny / nn));
   }
   return c;
 }
@@ -145,15 +133,16 @@ ReducedGrains::ReducedGrains(const Model& model, const FidelitySettings& setting
       throw Error("fidelity: a modal grain keeps 1 to " + std::to_string(kMaxReducedModes - 1) + " modes, not " +
                   std::to_string(c.modes));
     kind_[b] = c.model;
-    basis_of_[b] = basis_for(model, b, force, damping, c.model == GrainModelKind::rigid ? 0 : c.modes, keys, surf,
-                             settings.contact_compliance);
+    basis_of_[b] =
+        basis_for(model, b, force, damping, c.model == GrainModelKind::rigid ? 0 : c.modes, keys, surf, settings);
+    static_stress_ = static_stress_ || !bases_[basis_of_[b]].residual.empty();
     ++n_reduced_;
   }
 }
 
 Index ReducedGrains::basis_for(const Model& model, Index b, const BodyForceFunction& force,
                                const BodyForceFunction& damping, Index modes, std::vector<std::vector<Real>>& keys,
-                               const BoundarySurface& surf, bool compliance) {
+                               const BoundarySurface& surf, const FidelitySettings& settings) {
   std::vector<Real> key = grain_mode_key(model, b);
   key.push_back(static_cast<Real>(modes));
   for (size_t k = 0; k < keys.size(); ++k)
@@ -174,14 +163,20 @@ Index ReducedGrains::basis_for(const Model& model, Index b, const BodyForceFunct
   }
   for (Index i = surf.body_node_begin[b]; i < surf.body_node_end[b]; ++i)
     B.boundary.push_back(surf.node[i] - body.node_begin);
-  if (modes > 0 || compliance) {
+  const bool compliance = settings.contact_compliance;
+  const bool recovery = settings.stress_recovery == StressRecovery::static_correction;
+  if (modes > 0 || compliance || recovery) {
     GrainModes g = build_grain_modes(model, b, force);
     if (damping && modes > 0) add_modal_damping(model, b, g, damping);  // a rigid grain has no modes to damp
     std::vector<Index> elastic;  // ascending frequency (the eigen-solver's order)
     for (Index j = 0; j < g.n_dof(); ++j)
       if (g.omega[j] > 0) elastic.push_back(j);
     B.n_modes = modes > 0 ? modes_without_split_pair(g, elastic, modes) : 0;
-    if (compliance) B.boundary_compliance = residual_compliance(model, surf, b, g, elastic, B.n_modes);
+    if (compliance || recovery) {
+      ResidualFlexibility R = residual_flexibility(g, elastic, B.n_modes, B.boundary);
+      if (compliance) B.boundary_compliance = residual_compliance(model, surf, b, R);
+      if (recovery) B.residual = std::move(R);
+    }
     const std::vector<std::vector<Real>> rigid = rigid_modes(g, B.arm_x, B.arm_y);
     const Index n = g.n_dof();
     std::vector<std::vector<Real>> kept;

@@ -30,8 +30,10 @@
 //
 // Only the boundary nodes are placed every step (contact reads nothing else);
 // the interior nodes and with them the element stresses are placed on demand
-// (outputs, sleep checks). Rigid grains (K = 0) carry no stress: their
-// elements are stress-free at every placement.
+// (outputs, sleep checks). The stresses an output reads add, by default, the
+// truncated modes' static response to the contact loads (mode acceleration,
+// residual_flexibility.hpp); with the kept modes alone, rigid grains (K = 0)
+// carry no stress.
 #pragma once
 #include <cstdint>
 #include <limits>
@@ -41,6 +43,7 @@
 #include "solver/contact/boundary_extraction.hpp"
 #include "solver/core/types.hpp"
 #include "solver/fidelity/fidelity_settings.hpp"
+#include "solver/fidelity/residual_flexibility.hpp"
 #include "solver/model/model.hpp"
 #include "solver/time/central_difference.hpp"
 
@@ -67,6 +70,9 @@ struct ReducedBasis {
   // a normal load there (residual flexibility, Craig & Chang's static
   // correction of component modes) [m per N/m].
   std::vector<Real> boundary_compliance;
+  // The truncated modes' static response to boundary loads, kept for the
+  // stress recovery (StressRecovery::static_correction; empty otherwise).
+  ResidualFlexibility residual;
   Real mass = 0, inertia = 0;      // M [kg/m], I [kg m^2/m]
   std::vector<Real> inv_mass_eff;  // per node: 1/M + |a_i|^2/I + sum_j |phi_j,i|^2 [m/kg]
   Real omega_max = 0;              // highest retained frequency [rad/s]
@@ -144,6 +150,14 @@ class ReducedGrains {
   ReducedLedgerTerms ledger_terms(const Model& model, const CentralDifferenceCoefficients& cd, Real alpha) const;
   // Kinetic energy at v^{n-1/2}, (1/2)(M |V|^2 + I omega^2 + |p|^2) [J/m].
   Real kinetic_energy() const;
+  // Stress recovery (StressRecovery::static_correction): adds to x, y (global
+  // node arrays, body b's nodes holding its placed state) the truncated
+  // modes' static response R f to the forces on b's boundary nodes (the
+  // model's fx, fy: the last step's contact loads, from x^n), rotated from the
+  // grain's frame. Returns false, changing nothing, where there is none: b
+  // not a live reduced grain, no residual kept, or no load.
+  bool add_static_correction(const Model& model, Index b, Real* x, Real* y) const;
+  bool recovers_static_stress() const { return static_stress_; }
   // Places every live grain's nodes, interior included (outputs, checks).
   void place_all(Model& model, Real dt);
   bool interior_stale() const { return interior_stale_; }
@@ -164,7 +178,8 @@ class ReducedGrains {
  private:
   void place(Model& model, Index b, bool boundary_only, Real dt) const;
   Index basis_for(const Model& model, Index b, const BodyForceFunction& force, const BodyForceFunction& damping,
-                  Index modes, std::vector<std::vector<Real>>& keys, const BoundarySurface& surf, bool compliance);
+                  Index modes, std::vector<std::vector<Real>>& keys, const BoundarySurface& surf,
+                  const FidelitySettings& settings);
   std::vector<ReducedBasis> bases_;
   std::vector<Index> basis_of_;  // per body: its basis, -1 = fem
   std::vector<GrainModelKind> kind_;
@@ -172,6 +187,7 @@ class ReducedGrains {
   std::vector<std::uint8_t> live_;
   Index n_reduced_ = 0;
   bool interior_stale_ = false;
+  bool static_stress_ = false;  // any basis keeps its residual for the stress recovery
   Real dt_ = 0;  // the step of the last advance (placements of velocities) [s]
   Step grain_steps_[3] = {0, 0, 0};
   Real dropped_ = 0;

@@ -184,6 +184,30 @@ void ReducedGrains::place_all(Model& model, Real dt) {
   interior_stale_ = false;
 }
 
+bool ReducedGrains::add_static_correction(const Model& model, Index b, Real* x, Real* y) const {
+  if (basis_of_[b] < 0 || !live_[b]) return false;
+  const ReducedBasis& B = bases_[basis_of_[b]];
+  if (B.residual.empty()) return false;
+  const Nodes& nd = model.nodes;
+  const Index base = model.bodies[b].node_begin;
+  const ReducedState& S = state_[b];
+  const Real c = std::cos(S.theta), s = std::sin(S.theta);
+  std::vector<Real> u;
+  for (size_t k = 0; k < B.boundary.size(); ++k) {
+    const Index i = base + B.boundary[k];
+    const Real fx = nd.fx[i], fy = nd.fy[i];
+    if (fx == 0 && fy == 0) continue;
+    if (u.empty()) u.assign(2 * static_cast<size_t>(B.n_nodes), 0.0);
+    add_static_response(B.residual, static_cast<Index>(k), c * fx + s * fy, -s * fx + c * fy, u.data());
+  }
+  if (u.empty()) return false;
+  for (Index i = 0; i < B.n_nodes; ++i) {
+    x[base + i] += c * u[2 * i] - s * u[2 * i + 1];
+    y[base + i] += s * u[2 * i] + c * u[2 * i + 1];
+  }
+  return true;
+}
+
 void ReducedGrains::wrap_periodic(Model& model) {
   if (!model.periodic_x) return;
   const Real len = model.x_max - model.x_min;

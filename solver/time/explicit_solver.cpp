@@ -181,8 +181,9 @@ void ExplicitSolver::update_energy() { impl_->ledger_pass(); }
 void ExplicitSolver::update_stresses() {
   Impl& s = *impl_;
   s.sync_quiescent_nodes();
-  const Real* x = s.model.nodes.x.data();
-  const Real* y = s.model.nodes.y.data();
+  const Real *x, *y;
+  std::vector<std::uint8_t> corrected;
+  s.stress_positions(-1, x, y, corrected);
   Index n_elements = 0;
   for (const ElementReference& r : s.refs) n_elements += r.n;
   run_chosen(s.stress_chooser, s.threads, n_elements, s.team_elements, [&](const int T) {
@@ -194,10 +195,11 @@ void ExplicitSolver::update_stresses() {
       }
     });
   });
-  // Rigid grains carry no stress: exactly 0, not the round-off of a rigid placement.
+  // A rigid grain without a static correction carries no stress: exactly 0,
+  // not the round-off of a rigid placement.
   if (!s.reduced) return;
   for (Index b = 0; b < s.model.n_bodies(); ++b) {
-    if (s.reduced->model_of(b) != GrainModelKind::rigid) continue;
+    if (s.reduced->model_of(b) != GrainModelKind::rigid || corrected[b]) continue;
     const Body& body = s.model.bodies[b];
     ElementBlock& blk = s.model.blocks[body.block];
     const auto np = static_cast<std::ptrdiff_t>(points_per_element(blk.kind));
@@ -233,8 +235,15 @@ Real ExplicitSolver::von_mises_of(Index block, Index element) const {
   Impl& s = *impl_;
   s.sync_quiescent_nodes();
   ElementBlock& blk = s.model.blocks.at(block);
-  if (s.reduced && !blk.body.empty() && s.reduced->model_of(blk.body.at(element)) == GrainModelKind::rigid) return 0;
-  element_stresses(s.refs.at(block), s.model.nodes.x.data(), s.model.nodes.y.data(), element, element + 1, blk);
+  const Real* x = s.model.nodes.x.data();
+  const Real* y = s.model.nodes.y.data();
+  if (s.reduced && !blk.body.empty()) {
+    const Index b = blk.body.at(element);
+    std::vector<std::uint8_t> corrected;
+    s.stress_positions(b, x, y, corrected);
+    if (s.reduced->model_of(b) == GrainModelKind::rigid && !corrected[b]) return 0;
+  }
+  element_stresses(s.refs.at(block), x, y, element, element + 1, blk);
   const int np = points_per_element(blk.kind);
   Real a = 0, b = 0, c = 0, d = 0;
   for (int p = 0; p < np; ++p) {

@@ -153,6 +153,8 @@ struct ExplicitSolver::Impl {
   // nodes' contact forces are cleared over reduced_node_ranges.
   std::unique_ptr<ReducedGrains> reduced;
   std::vector<IndexRange> reduced_node_ranges;
+  // Positions with the reduced grains' static correction (stress_positions).
+  std::vector<Real> recovery_x, recovery_y;
   Step fem_grain_steps = 0;
   bool quiescent_nodes_stale = false;
   // Time: t_base + (step - step_base) dt; a jump between contacts moves the base.
@@ -188,6 +190,11 @@ struct ExplicitSolver::Impl {
   void check_node_pass() const;
   void advance_quiescent_grains();
   void advance_reduced_grains();  // reduced_grain_phase.cpp
+  // The node positions stresses are read from: the nodes, or where reduced
+  // grains recover their stresses with the static correction, a copy with
+  // body `only`'s (-1: every body's) correction added; corrected[b] = 1 for
+  // the bodies that got one (sized to the bodies).
+  void stress_positions(Index only, const Real*& x, const Real*& y, std::vector<std::uint8_t>& corrected);
   void ranges_from_mask(const std::vector<std::uint8_t>* active);
   void advance_boundaries(const StepPlan& p);
   void wrap_periodic(bool patch_xy);

@@ -67,4 +67,23 @@ void ExplicitSolver::Impl::advance_reduced_grains() {
   energy.bulk_sum += w.modal;
 }
 
+void ExplicitSolver::Impl::stress_positions(Index only, const Real*& x, const Real*& y,
+                                            std::vector<std::uint8_t>& corrected) {
+  const Nodes& nd = model.nodes;
+  x = nd.x.data();
+  y = nd.y.data();
+  corrected.assign(model.n_bodies(), 0);
+  if (!reduced || !reduced->recovers_static_stress()) return;
+  recovery_x.resize(nd.x.size());
+  recovery_y.resize(nd.y.size());
+  const Index first = only < 0 ? 0 : only, last = only < 0 ? model.n_bodies() : only + 1;
+  const Index node_begin = model.bodies[first].node_begin, node_end = model.bodies[last - 1].node_end;
+  std::copy(nd.x.begin() + node_begin, nd.x.begin() + node_end, recovery_x.begin() + node_begin);
+  std::copy(nd.y.begin() + node_begin, nd.y.begin() + node_end, recovery_y.begin() + node_begin);
+  for (Index b = first; b < last; ++b)
+    corrected[b] = reduced->add_static_correction(model, b, recovery_x.data(), recovery_y.data()) ? 1 : 0;
+  x = recovery_x.data();
+  y = recovery_y.data();
+}
+
 }  // namespace granfem

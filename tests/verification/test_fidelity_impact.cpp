@@ -8,18 +8,18 @@
 //
 //   head-on      e       duration [us]  peak [N/m]  vm at peak [MPa]  step [s]
 //   fem          0.9909  7.13           8.03e4      35.0              7.67e-8
-//   rigid        0.9974  5.95           8.96e4       0                4.96e-7
-//   modal K=4    0.9893  6.42           8.86e4      11.8              2.67e-7
-//   modal K=8    0.9885  6.63           8.33e4      18.8              2.01e-7
-//   modal K=16   0.9926  6.88           8.62e4      24.5              1.32e-7
-//   modal K=32   0.9901  6.98           8.09e4      28.8              1.07e-7
+//   rigid        0.9974  5.95           8.96e4      39.2              4.96e-7
+//   modal K=4    0.9893  6.42           8.86e4      38.6              2.67e-7
+//   modal K=8    0.9885  6.63           8.33e4      36.8              2.01e-7
+//   modal K=16   0.9926  6.88           8.62e4      37.0              1.32e-7
+//   modal K=32   0.9901  6.98           8.09e4      35.0              1.07e-7
 //   oblique
 //   fem          0.9450  6.13           8.67e4      28.9              7.67e-8
-//   rigid        0.9654  5.95           8.72e4       0                4.96e-7
-//   modal K=4    0.9497  6.42           8.62e4      11.2              2.67e-7
-//   modal K=8    0.9469  6.43           8.50e4      18.1              2.01e-7
-//   modal K=16   0.9456  6.09           8.66e4      20.0              1.32e-7
-//   modal K=32   0.9449  6.02           8.69e4      23.4              1.07e-7
+//   rigid        0.9654  5.95           8.72e4      30.0              4.96e-7
+//   modal K=4    0.9497  6.42           8.62e4      29.3              2.67e-7
+//   modal K=8    0.9469  6.43           8.50e4      29.3              2.01e-7
+//   modal K=16   0.9456  6.09           8.66e4      29.1              1.32e-7
+//   modal K=32   0.9449  6.02           8.69e4      29.9              1.07e-7
 //
 // and with the penalty springs alone (contact_compliance false):
 //
@@ -44,14 +44,21 @@
 // the dropped modes' static compliance n . sum phi phi^T / omega^2 in series
 // at each boundary node (residual flexibility, Craig & Chang's static
 // correction of component modes) every model lasts, loads and restitutes
-// close to fem. The stress at the peak still misses the local contact stress
-// (it lies in the dropped modes): 0.34 of fem's at K = 4, 0.82 at K = 32.
+// close to fem. The stress at the peak (vm, the largest element von Mises)
+// is recovered with the truncated modes' static response to the contact
+// loads (mode acceleration, solver.fidelity.stress_recovery's default): it
+// follows the peak force, within 12 % of fem's for every model, the rigid
+// one included. With the kept modes alone it missed the local contact stress
+// (it lies in the truncated modes): 11.8 MPa at K = 4 (0.34 of fem's), 18.8
+// at K = 8, 28.8 at K = 32 head-on, and a rigid grain had none.
 //
 // Checks: the nodes' momentum is conserved to round-off (the modes carry no
 // momentum, and contact forces are equal and opposite); the ledger closes;
 // every reduced model takes a larger step than fem; with the compliance every
 // modal model's restitution, duration and peak force are within the bounds
-// below of fem's, and at K = 8 without it the restitution is not.
+// below of fem's, and at K = 8 without it the restitution is not; the
+// recovered peak stress is within its bound of fem's, and with the kept modes
+// alone it is not (the motion being the same bits).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -79,7 +86,8 @@ struct ImpactResult {
 
 // Two disks closing at v_close along x; disk 1 offset by `offset` in y
 // (0: head-on). model: fem, modal (K) or rigid.
-ImpactResult impact(GrainModelKind model, Index K, Real v_close, Real offset, bool compliance = true) {
+ImpactResult impact(GrainModelKind model, Index K, Real v_close, Real offset, bool compliance = true,
+                    StressRecovery recovery = StressRecovery::static_correction) {
   Model m = steel_model();
   const Real R = round_outer_radius(grain_area, 16);
   const Real gap = 1e-6;
@@ -88,6 +96,7 @@ ImpactResult impact(GrainModelKind model, Index K, Real v_close, Real offset, bo
   SolverSettings ss;
   ss.fidelity.grains = {model, K};
   ss.fidelity.contact_compliance = compliance;
+  ss.fidelity.stress_recovery = recovery;
   ContactSettings cs;
   ExplicitSolver solver(m, ss, cs);
   ImpactResult r;
@@ -160,17 +169,19 @@ TEST(FidelityImpact, ReducedGrainsAgainstFem) {
   const Real R = round_outer_radius(grain_area, 16);
   for (const Real offset : {0.0, 0.5 * R}) {
     const ImpactResult fem = impact(GrainModelKind::fem, 0, v, offset);
-    std::printf("offset %.2f R  %-6s K=%2d  e %.4f  duration %.3e s  peak %.4e N/m  vm %.4e Pa  dt %.3e s  "
-                "momentum %.1e  balance %.1e\n",
-                offset / R, "fem", 0, fem.restitution, fem.duration, fem.peak_force, fem.peak_von_mises, fem.dt,
-                fem.momentum_error, fem.balance_error);
+    std::printf(
+        "offset %.2f R  %-6s K=%2d  e %.4f  duration %.3e s  peak %.4e N/m  vm %.4e Pa  dt %.3e s  "
+        "momentum %.1e  balance %.1e\n",
+        offset / R, "fem", 0, fem.restitution, fem.duration, fem.peak_force, fem.peak_von_mises, fem.dt,
+        fem.momentum_error, fem.balance_error);
     for (const Index K : {0, 4, 8, 16, 32}) {
       const GrainModelKind kind = K == 0 ? GrainModelKind::rigid : GrainModelKind::modal;
       const ImpactResult r = impact(kind, K, v, offset);
-      std::printf("offset %.2f R  %-6s K=%2d  e %.4f  duration %.3e s  peak %.4e N/m  vm %.4e Pa  dt %.3e s  "
-                  "momentum %.1e  balance %.1e\n",
-                  offset / R, grain_model_name(kind), static_cast<int>(K), r.restitution, r.duration, r.peak_force,
-                  r.peak_von_mises, r.dt, r.momentum_error, r.balance_error);
+      std::printf(
+          "offset %.2f R  %-6s K=%2d  e %.4f  duration %.3e s  peak %.4e N/m  vm %.4e Pa  dt %.3e s  "
+          "momentum %.1e  balance %.1e\n",
+          offset / R, grain_model_name(kind), static_cast<int>(K), r.restitution, r.duration, r.peak_force,
+          r.peak_von_mises, r.dt, r.momentum_error, r.balance_error);
       // Momentum: measured <= 2.1e-15 of one disk's momentum; 1e-14 leaves
       // round-off over 1e5 steps of sums of 162 nodes.
       EXPECT_LT(r.momentum_error, 1e-14);
@@ -178,10 +189,16 @@ TEST(FidelityImpact, ReducedGrainsAgainstFem) {
       // O(k (v dt)^2), and the reduced steps are up to 6.5x fem's (fem: 5e-4).
       EXPECT_LT(r.balance_error, 1e-2);
       EXPECT_GT(r.dt, 1.3 * fem.dt);  // measured >= 1.40x (K = 32)
-      if (kind == GrainModelKind::rigid) {
-        EXPECT_EQ(r.peak_von_mises, 0.0);  // rigid grains carry no stress
-        continue;
+      // The stress at the peak with the static correction (every model, the
+      // rigid one included): within 12 % of fem's (measured +11.8 % rigid
+      // head-on, +10.2 % K = 4; it follows the peak force, as a quasi-static
+      // local field does), within 1 % at K = 32 (measured 0.0 %, +3.4 %
+      // oblique: 4 %).
+      EXPECT_NEAR(r.peak_von_mises / fem.peak_von_mises, 1.0, 0.12) << "K = " << K;
+      if (K == 32) {
+        EXPECT_NEAR(r.peak_von_mises / fem.peak_von_mises, 1.0, 0.04);
       }
+      if (kind == GrainModelKind::rigid) continue;
       // Every K: e within 0.006 of fem's (measured <= 0.0047, K = 4
       // oblique), the duration within 12 % (measured -10.0 %, K = 4 head-on)
       // and the peak force within 12 % (+10.3 %, K = 4 head-on).
@@ -195,8 +212,17 @@ TEST(FidelityImpact, ReducedGrainsAgainstFem) {
         EXPECT_NEAR(r.duration / fem.duration, 1.0, 0.04);
         EXPECT_NEAR(r.peak_force / fem.peak_force, 1.0, 0.02);
       }
-      EXPECT_GT(r.peak_von_mises, 0.3 * fem.peak_von_mises);  // measured >= 0.34 (K = 4 head-on)
     }
+    // The kept modes alone miss the local contact stress (it lies in the
+    // truncated modes): K = 4 measured 0.34 (head-on) and 0.39 (oblique) of
+    // fem's peak; a rigid grain is then stress-free.
+    const ImpactResult kept4 = impact(GrainModelKind::modal, 4, v, offset, true, StressRecovery::kept_modes);
+    const ImpactResult kept0 = impact(GrainModelKind::rigid, 0, v, offset, true, StressRecovery::kept_modes);
+    std::printf("offset %.2f R  kept modes alone: K = 4 vm %.4e Pa (%.2f of fem), rigid %.1e Pa\n", offset / R,
+                kept4.peak_von_mises, kept4.peak_von_mises / fem.peak_von_mises, kept0.peak_von_mises);
+    EXPECT_LT(kept4.peak_von_mises, 0.5 * fem.peak_von_mises);
+    EXPECT_EQ(kept4.restitution, impact(GrainModelKind::modal, 4, v, offset).restitution);  // the motion is the same
+    EXPECT_EQ(kept0.peak_von_mises, 0.0);
     if (offset == 0) {
       // Without the compliance, K = 8 head-on: measured e 0.9630 (0.028 below
       // fem's), 5.62 us.
