@@ -197,6 +197,12 @@ Index ReducedGrains::basis_for(const Model& model, Index b, const BodyForceFunct
     }
     B.damping_matrix = retained_damping(g, elastic, B.n_modes);
   }
+  B.phi_by_node.resize(B.phi.size());
+  for (Index j = 0; j < B.n_modes; ++j)
+    for (Index i = 0; i < B.n_nodes; ++i)
+      for (int d = 0; d < 2; ++d)
+        B.phi_by_node[2 * (static_cast<size_t>(i) * B.n_modes + j) + d] =
+            B.phi[2 * (static_cast<size_t>(j) * B.n_nodes + i) + d];
   B.inv_mass_eff.assign(B.n_nodes, 0.0);
   for (Index i = 0; i < B.n_nodes; ++i) {
     Real e = 1 / B.mass + (B.arm_x[i] * B.arm_x[i] + B.arm_y[i] * B.arm_y[i]) / B.inertia;

@@ -59,7 +59,11 @@ struct ReducedBasis {
   Index n_modes = 0;               // K
   std::vector<Real> arm_x, arm_y;  // reference arms a_i [m]
   std::vector<Real> phi;           // mode j, node i: (phi[(j n + i) 2], phi[(j n + i) 2 + 1]) [1/sqrt(kg/m)]
-  std::vector<Real> omega2;        // omega_j^2 [1/s^2]
+  // The same values node by node, the modes of a node contiguous, for the
+  // per-step loops over a grain's nodes: node i, mode j at
+  // (phi_by_node[(i K + j) 2], phi_by_node[(i K + j) 2 + 1]).
+  std::vector<Real> phi_by_node;
+  std::vector<Real> omega2;  // omega_j^2 [1/s^2]
   // The retained modes' whole damping matrix D_jk = phi_j^T C phi_k [1/s],
   // K x K column-major; empty: undamped.
   std::vector<Real> damping_matrix;
@@ -188,7 +192,7 @@ class ReducedGrains {
   Index n_reduced_ = 0;
   bool interior_stale_ = false;
   bool static_stress_ = false;  // any basis keeps its residual for the stress recovery
-  Real dt_ = 0;  // the step of the last advance (placements of velocities) [s]
+  Real dt_ = 0;                 // the step of the last advance (placements of velocities) [s]
   Step grain_steps_[3] = {0, 0, 0};
   Real dropped_ = 0;
   Index max_engaged_ = 0;

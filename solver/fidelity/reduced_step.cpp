@@ -33,10 +33,8 @@ void generalized_forces(const Model& model, Index b, const ReducedBasis& B, cons
     g.fy += fy;
     g.torque += (nd.x[k] - S.cx) * fy - (nd.y[k] - S.cy) * fx;
     const Real bx = c * fx + s * fy, by = -s * fx + c * fy;
-    for (Index j = 0; j < B.n_modes; ++j) {
-      const Real* ph = B.phi.data() + 2 * (static_cast<size_t>(j) * B.n_nodes + i);
-      g.q[j] += ph[0] * bx + ph[1] * by;
-    }
+    const Real* ph = B.phi_by_node.data() + 2 * static_cast<size_t>(i) * B.n_modes;
+    for (Index j = 0; j < B.n_modes; ++j) g.q[j] += ph[2 * j] * bx + ph[2 * j + 1] * by;
   }
 }
 
@@ -154,14 +152,16 @@ void ReducedGrains::place(Model& model, Index b, bool boundary_only, Real dt) co
   const Real c = std::cos(S.theta), s = std::sin(S.theta);
   const Real th = S.theta - 0.5 * dt * S.omega;
   const Real ch = std::cos(th), sh = std::sin(th);
+  const Real* q = S.q.data();
+  const Real* p = S.p.data();
   const auto one = [&](Index i) {
     Real ux = 0, uy = 0, wx = 0, wy = 0;
+    const Real* ph = B.phi_by_node.data() + 2 * static_cast<size_t>(i) * B.n_modes;
     for (Index j = 0; j < B.n_modes; ++j) {
-      const Real* ph = B.phi.data() + 2 * (static_cast<size_t>(j) * B.n_nodes + i);
-      ux += S.q[j] * ph[0];
-      uy += S.q[j] * ph[1];
-      wx += S.p[j] * ph[0];
-      wy += S.p[j] * ph[1];
+      ux += q[j] * ph[2 * j];
+      uy += q[j] * ph[2 * j + 1];
+      wx += p[j] * ph[2 * j];
+      wy += p[j] * ph[2 * j + 1];
     }
     const Index k = base + i;
     const Real bx = B.arm_x[i] + ux, by = B.arm_y[i] + uy;
