@@ -1,11 +1,17 @@
 // What every benchmark prints beside its figures: the machine, the date, the
 // build, and a monotonic clock (docs/CONVENTIONS.md, Benchmarks).
 #pragma once
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "solver/scene/scene_spec.hpp"
 
@@ -29,6 +35,21 @@ inline std::string cpu_model() {
 inline double load_average() {
   double l[1] = {0};
   return getloadavg(l, 1) == 1 ? l[0] : -1;
+}
+
+// Runs argv (a child process, argv[0] a path), returns its exit code (-1: it
+// did not start or did not exit); adds its CPU time to cpu_s.
+inline int spawn_wait(const std::vector<std::string>& argv, double& cpu_s) {
+  std::vector<char*> a;
+  for (const std::string& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+  a.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, a[0], nullptr, nullptr, a.data(), environ) != 0) return -1;
+  int status = 0;
+  rusage ru{};
+  if (wait4(pid, &status, 0, &ru) != pid) return -1;
+  cpu_s += ru.ru_utime.tv_sec + ru.ru_stime.tv_sec + 1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 inline std::string utc_date() {

@@ -23,9 +23,6 @@
 // (neither --phases nor --scenes: both). --out DIR writes DIR/threads.json and
 // DIR/threads.md.
 #include <omp.h>
-#include <spawn.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -165,20 +162,6 @@ std::vector<std::string> window_sets(double w) {
           "outputs.profiles.to=" + seconds_text(w), "outputs.histories.average_from=" + seconds_text(0.5 * w)};
 }
 
-// Runs argv, returns its exit code; adds its CPU time to cpu_s.
-int spawn_wait(const std::vector<std::string>& argv, double& cpu_s) {
-  std::vector<char*> a;
-  for (const std::string& s : argv) a.push_back(const_cast<char*>(s.c_str()));
-  a.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, a[0], nullptr, nullptr, a.data(), environ) != 0) return -1;
-  int status = 0;
-  rusage ru{};
-  if (wait4(pid, &status, 0, &ru) != pid) return -1;
-  cpu_s += ru.ru_utime.tv_sec + ru.ru_stime.tv_sec + 1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 json run_scene_once(const std::string& granfem, const Scene& s, const std::string& mode, const fs::path& out) {
   std::vector<std::string> argv = {granfem, "run", s.config, "--out", out.string(), "--force", "--quiet"};
   std::vector<std::string> sets = window_sets(s.window);
@@ -314,8 +297,9 @@ void write_md(const fs::path& p, const json& j) {
     for (const json& r : j["scenes"])
       f << "| " << r["scene"].get<std::string>() << " | " << r["threads_option"].get<std::string>() << " | "
         << r.value("threads", 0) << " | " << r.value("awake_elements_per_step", 0.0) << " | "
-        << r.value("team_call_fraction", 0.0) << " | " << r["wall_s"].get<double>() << " | " << r.value("solve_s", 0.0) << " | " << r.value("render_s", 0.0) << " | "
-        << r["cpu_s"].get<double>() << " | " << r["load_average_before"].get<double>() << " |\n";
+        << r.value("team_call_fraction", 0.0) << " | " << r["wall_s"].get<double>() << " | " << r.value("solve_s", 0.0)
+        << " | " << r.value("render_s", 0.0) << " | " << r["cpu_s"].get<double>() << " | "
+        << r["load_average_before"].get<double>() << " |\n";
   }
 }
 
