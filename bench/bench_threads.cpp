@@ -16,7 +16,9 @@
 // movie's frames in proportion: 25); the dense cell (fig3a_round_sf055, solid
 // fraction 0.55) runs 10 ms all-active (its grains start apart and at rest:
 // asleep over any short window, so `solver.activity.enabled=false` makes
-// the window dense in work), the Couette cell 20 ms as shipped.
+// the window dense in work), the Couette cell 20 ms as shipped. The paper
+// scenes run with element grains (solver.fidelity.model=fem; they ship with
+// modal ones): the element passes are what a team shares.
 //
 //   granfem-bench threads [--phases] [--scenes] [--rounds R] [--granfem PATH]
 //                         [--scene NAME=CONFIG@SECONDS]... [--out DIR]
@@ -340,14 +342,15 @@ int threads_main(const std::vector<std::string>& args) {
   }
   if (!do_phases && !do_scenes) do_phases = do_scenes = true;
   if (list.empty())
-    list = {// the movie's 250 frames per 5 s, in proportion
-            {"fig6_round", "configs/paper/fig6_round.json", 0.5, {"outputs.movie.frames=25"}},
-            // dense in work: every grain's elements every step (the brute-force reference path)
-            {"fig3a_round_sf055_all_active",
-             "configs/paper/fig3a_round_sf055.json",
-             0.01,
-             {"solver.activity.enabled=false", "outputs.movie.frames=10"}},
-            {"couette_steady", "configs/validation/couette_steady.json", 0.02, {}}};
+    list = {
+        // the movie's 250 frames per 5 s, in proportion
+        {"fig6_round", "configs/paper/fig6_round.json", 0.5, {"outputs.movie.frames=25", "solver.fidelity.model=fem"}},
+        // dense in work: every grain's elements every step (the brute-force reference path)
+        {"fig3a_round_sf055_all_active",
+         "configs/paper/fig3a_round_sf055.json",
+         0.01,
+         {"solver.activity.enabled=false", "outputs.movie.frames=10", "solver.fidelity.model=fem"}},
+        {"couette_steady", "configs/validation/couette_steady.json", 0.02, {}}};
   json j = {{"bench", "threads"}, {"cpu", cpu_model()},      {"date", utc_date()},     {"build", build_kind()},
             {"command", command}, {"phases", json::array()}, {"scenes", json::array()}};
   if (do_phases) j["phases"] = phases(rounds);
