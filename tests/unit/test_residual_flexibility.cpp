@@ -38,17 +38,7 @@ struct Disk {
     ExplicitSolver assemble(m, ss);  // lumped masses into m
     r = build_element_reference(m.blocks[0], m.nodes, std::get<LinearElastic>(m.materials[0]), m.plane, m.thickness,
                                 ss.hourglass_coefficient);
-    force = [this](Index, const Real* x, const Real* y, Real* fx, Real* fy) {
-      std::vector<Real> cf(2 * 4 * r.n, 0.0);
-      element_forces(r, x, y, 0, r.n, cf.data(), nullptr);
-      std::fill(fx, fx + m.nodes.n_nodes(), 0.0);
-      std::fill(fy, fy + m.nodes.n_nodes(), 0.0);
-      for (int a = 0; a < 4; ++a)
-        for (Index e = 0; e < r.n; ++e) {
-          fx[r.conn[a * r.n + e]] += cf[2 * (a * r.n + e)];
-          fy[r.conn[a * r.n + e]] += cf[2 * (a * r.n + e) + 1];
-        }
-    };
+    force = block_force_function(r, m.nodes.n_nodes());
     modes = build_grain_modes(m, 0, force);
     for (Index j = 0; j < modes.n_dof(); ++j)
       if (modes.omega[j] > 0) elastic.push_back(j);

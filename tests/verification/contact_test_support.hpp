@@ -2,14 +2,37 @@
 // the scene helper's mesh_round, body momentum. Header only (each test file is
 // its own executable).
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
+#include "solver/activity/grain_modes.hpp"
+#include "solver/elements/element_kernels.hpp"
+#include "solver/elements/element_reference.hpp"
 #include "solver/mesh/grain_mesh.hpp"
 #include "solver/model/model.hpp"
 #include "solver/time/explicit_solver.hpp"
 
 namespace granfem::contact_test {
+
+// The internal forces of one block's elements (reference r, quad4 corners) at
+// positions x, y, gathered to n_nodes nodes: a one-block model's stiffness
+// probe for build_grain_modes. r is read when called: it must outlive the
+// function.
+inline BodyForceFunction block_force_function(const ElementReference& r, Index n_nodes) {
+  return [&r, n_nodes](Index, const Real* x, const Real* y, Real* fx, Real* fy) {
+    std::vector<Real> cf(2 * 4 * r.n, 0.0);
+    element_forces(r, x, y, 0, r.n, cf.data(), nullptr);
+    std::fill(fx, fx + n_nodes, 0.0);
+    std::fill(fy, fy + n_nodes, 0.0);
+    for (int a = 0; a < 4; ++a)
+      for (Index e = 0; e < r.n; ++e) {
+        fx[r.conn[a * r.n + e]] += cf[2 * (a * r.n + e)];
+        fy[r.conn[a * r.n + e]] += cf[2 * (a * r.n + e) + 1];
+      }
+  };
+}
 
 // The paper's steel (Kabir & Lovell 2008): E 210 GPa, nu 0.294, rho 7850.
 inline Model steel_model(Real nu = 0.294) {

@@ -40,17 +40,7 @@ struct DiskModes {
     bulk.area0.assign(r.n, 0);
     for (Index e = 0; e < r.n; ++e) bulk.area0[e] = r.wt[e] / m.thickness;
     bulk.rho_q2c = r.rho * kLinear.linear * std::sqrt((r.lambda + 2 * r.mu) / r.rho);
-    const BodyForceFunction force = [this](Index, const Real* x, const Real* y, Real* fx, Real* fy) {
-      std::vector<Real> cf(2 * 4 * r.n, 0.0);
-      element_forces(r, x, y, 0, r.n, cf.data(), nullptr);
-      std::fill(fx, fx + m.nodes.n_nodes(), 0.0);
-      std::fill(fy, fy + m.nodes.n_nodes(), 0.0);
-      for (int a = 0; a < 4; ++a)
-        for (Index e = 0; e < r.n; ++e) {
-          fx[r.conn[a * r.n + e]] += cf[2 * (a * r.n + e)];
-          fy[r.conn[a * r.n + e]] += cf[2 * (a * r.n + e) + 1];
-        }
-    };
+    const BodyForceFunction force = block_force_function(r, m.nodes.n_nodes());
     const BodyForceFunction damping = [this](Index, const Real* vx, const Real* vy, Real* fx, Real* fy) {
       std::fill(fx, fx + m.nodes.n_nodes(), 0.0);
       std::fill(fy, fy + m.nodes.n_nodes(), 0.0);
