@@ -81,7 +81,8 @@ struct ImpactResult {
   Real dt = 0;
   Real momentum_error = 0;  // worst |P - P0| / |P0| over the run, nodes' momentum [-]
   Real balance_error = 0;
-  Real peak_von_mises = 0;  // largest element von Mises at the peak force [Pa]
+  Real peak_von_mises = 0;           // largest element von Mises at the peak force [Pa]
+  Real single_element_mismatch = 0;  // largest |von_mises_of(e) - von_mises()[e]| at the peaks [Pa]
 };
 
 // Two disks closing at v_close along x; disk 1 offset by `offset` in y
@@ -135,6 +136,10 @@ ImpactResult impact(GrainModelKind model, Index K, Real v_close, Real offset, bo
         solver.von_mises(vm);
         r.peak_von_mises = 0;
         for (const Real s : vm) r.peak_von_mises = std::max(r.peak_von_mises, s);
+        // One element at a time (the histories' path: only its grain's
+        // positions corrected) gives the whole field's values bit for bit.
+        for (Index e = 0; e < static_cast<Index>(vm.size()); ++e)
+          r.single_element_mismatch = std::max(r.single_element_mismatch, std::abs(solver.von_mises_of(0, e) - vm[e]));
       }
     } else if (started) {
       ++after;
@@ -185,6 +190,7 @@ TEST(FidelityImpact, ReducedGrainsAgainstFem) {
       // Momentum: measured <= 2.1e-15 of one disk's momentum; 1e-14 leaves
       // round-off over 1e5 steps of sums of 162 nodes.
       EXPECT_LT(r.momentum_error, 1e-14);
+      EXPECT_EQ(r.single_element_mismatch, 0.0);
       // Ledger: measured <= 5.2e-3 (rigid head-on); each contact onset costs
       // O(k (v dt)^2), and the reduced steps are up to 6.5x fem's (fem: 5e-4).
       EXPECT_LT(r.balance_error, 1e-2);
