@@ -180,6 +180,7 @@ Index ReducedGrains::basis_for(const Model& model, Index b, const BodyForceFunct
     const std::vector<std::vector<Real>> rigid = rigid_modes(g, B.arm_x, B.arm_y);
     const Index n = g.n_dof();
     std::vector<std::vector<Real>> kept;
+    B.phi.assign(2 * static_cast<size_t>(B.n_nodes) * B.n_modes, 0.0);
     for (Index m = 0; m < B.n_modes; ++m) {
       const Index j = elastic[m];
       std::vector<Real> psi(g.psi.begin() + static_cast<std::ptrdiff_t>(j) * n,
@@ -191,25 +192,18 @@ Index ReducedGrains::basis_for(const Model& model, Index b, const BodyForceFunct
       for (const auto& o : kept) remove_component(psi, o);
       normalise(psi);
       kept.push_back(psi);
-      for (Index i = 0; i < n; ++i) B.phi.push_back(psi[i] / g.sqrt_mass[i]);
+      for (Index r = 0; r < n; ++r)
+        B.phi[2 * (static_cast<size_t>(r / 2) * B.n_modes + m) + r % 2] = psi[r] / g.sqrt_mass[r];
       B.omega2.push_back(g.omega[j] * g.omega[j]);
       B.omega_max = std::max(B.omega_max, g.omega[j]);
     }
     B.damping_matrix = retained_damping(g, elastic, B.n_modes);
   }
-  B.phi_by_node.resize(B.phi.size());
-  for (Index j = 0; j < B.n_modes; ++j)
-    for (Index i = 0; i < B.n_nodes; ++i)
-      for (int d = 0; d < 2; ++d)
-        B.phi_by_node[2 * (static_cast<size_t>(i) * B.n_modes + j) + d] =
-            B.phi[2 * (static_cast<size_t>(j) * B.n_nodes + i) + d];
   B.inv_mass_eff.assign(B.n_nodes, 0.0);
   for (Index i = 0; i < B.n_nodes; ++i) {
     Real e = 1 / B.mass + (B.arm_x[i] * B.arm_x[i] + B.arm_y[i] * B.arm_y[i]) / B.inertia;
-    for (Index j = 0; j < B.n_modes; ++j) {
-      const Real* ph = B.phi.data() + 2 * (static_cast<size_t>(j) * B.n_nodes + i);
-      e += ph[0] * ph[0] + ph[1] * ph[1];
-    }
+    const Real* ph = B.phi.data() + 2 * static_cast<size_t>(i) * B.n_modes;
+    for (Index j = 0; j < B.n_modes; ++j) e += ph[2 * j] * ph[2 * j] + ph[2 * j + 1] * ph[2 * j + 1];
     B.inv_mass_eff[i] = e;
   }
   bases_.push_back(std::move(B));
@@ -288,10 +282,10 @@ void ReducedGrains::project(Model& model, Index b, Real dt) {
     const Real ax = ch * B.arm_x[i] - sh * B.arm_y[i], ay = sh * B.arm_x[i] + ch * B.arm_y[i];
     const Real dvx = nd.vx[k] - (s.vx - s.omega * ay), dvy = nd.vy[k] - (s.vy + s.omega * ax);
     const Real wx = ch * dvx + sh * dvy, wy = -sh * dvx + ch * dvy;
+    const Real* ph = B.phi.data() + 2 * static_cast<size_t>(i) * B.n_modes;
     for (Index j = 0; j < B.n_modes; ++j) {
-      const Real* ph = B.phi.data() + 2 * (static_cast<size_t>(j) * B.n_nodes + i);
-      S.q[j] += m * (ph[0] * ux + ph[1] * uy);
-      S.p[j] += m * (ph[0] * wx + ph[1] * wy);
+      S.q[j] += m * (ph[2 * j] * ux + ph[2 * j + 1] * uy);
+      S.p[j] += m * (ph[2 * j] * wx + ph[2 * j + 1] * wy);
     }
   }
   dropped_ += std::max<Real>(ke_nodes - state_kinetic_energy(B, S), 0);

@@ -58,11 +58,10 @@ struct ReducedBasis {
   Index n_nodes = 0;
   Index n_modes = 0;               // K
   std::vector<Real> arm_x, arm_y;  // reference arms a_i [m]
-  std::vector<Real> phi;           // mode j, node i: (phi[(j n + i) 2], phi[(j n + i) 2 + 1]) [1/sqrt(kg/m)]
-  // The same values node by node, the modes of a node contiguous, for the
-  // per-step loops over a grain's nodes: node i, mode j at
-  // (phi_by_node[(i K + j) 2], phi_by_node[(i K + j) 2 + 1]).
-  std::vector<Real> phi_by_node;
+  // The mode shapes node by node, a node's modes contiguous (the per-step
+  // loops run over a grain's nodes): node i, mode j at
+  // (phi[(i K + j) 2], phi[(i K + j) 2 + 1]) [1/sqrt(kg/m)].
+  std::vector<Real> phi;
   std::vector<Real> omega2;  // omega_j^2 [1/s^2]
   // The retained modes' whole damping matrix D_jk = phi_j^T C phi_k [1/s],
   // K x K column-major; empty: undamped.

@@ -33,7 +33,7 @@ void generalized_forces(const Model& model, Index b, const ReducedBasis& B, cons
     g.fy += fy;
     g.torque += (nd.x[k] - S.cx) * fy - (nd.y[k] - S.cy) * fx;
     const Real bx = c * fx + s * fy, by = -s * fx + c * fy;
-    const Real* ph = B.phi_by_node.data() + 2 * static_cast<size_t>(i) * B.n_modes;
+    const Real* ph = B.phi.data() + 2 * static_cast<size_t>(i) * B.n_modes;
     for (Index j = 0; j < B.n_modes; ++j) g.q[j] += ph[2 * j] * bx + ph[2 * j + 1] * by;
   }
 }
@@ -156,7 +156,7 @@ void ReducedGrains::place(Model& model, Index b, bool boundary_only, Real dt) co
   const Real* p = S.p.data();
   const auto one = [&](Index i) {
     Real ux = 0, uy = 0, wx = 0, wy = 0;
-    const Real* ph = B.phi_by_node.data() + 2 * static_cast<size_t>(i) * B.n_modes;
+    const Real* ph = B.phi.data() + 2 * static_cast<size_t>(i) * B.n_modes;
     for (Index j = 0; j < B.n_modes; ++j) {
       ux += q[j] * ph[2 * j];
       uy += q[j] * ph[2 * j + 1];
