@@ -311,12 +311,7 @@ int run_paper_fidelity(const std::vector<std::string>& args) {
     return 1;
   }
   json summary = json::object();
-  const double fem_solve = mean_se([&] {
-                             std::vector<double> v;
-                             for (const RunResult& r : by_model["fem"]) v.push_back(r.solve_s);
-                             return v;
-                           }())
-                               .mean;
+  double fem_solve = 0;  // fem runs first (parse)
   for (const std::string& m : o.models) {
     std::vector<double> wall, solve;
     for (const RunResult& r : by_model[m]) {
@@ -324,6 +319,7 @@ int run_paper_fidelity(const std::vector<std::string>& args) {
       solve.push_back(r.solve_s);
     }
     const double s = mean_se(solve).mean;
+    if (m == o.models.front()) fem_solve = s;
     summary[m] = {{"runs", by_model[m].size()},
                   {"wall_s", mean_se(wall).mean},
                   {"solve_s", s},
